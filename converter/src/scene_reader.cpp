@@ -1,0 +1,11 @@
+// Placeholder: the readers land with the foundation issue.
+#include "pwmesh/scene_reader.h"
+
+namespace pwmesh {
+
+Result<Scene> readScene(const std::string& path) { return errorStatus(StatusCode::Unsupported, path + ": reader not implemented yet"); }
+Result<Scene> readObj(const std::string& path) { return readScene(path); }
+Result<Scene> readPly(const std::string& path) { return readScene(path); }
+Result<Scene> readOff(const std::string& path) { return readScene(path); }
+
+}  // namespace pwmesh
