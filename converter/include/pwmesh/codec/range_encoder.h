@@ -1,0 +1,93 @@
+// Adaptive binary range encoder, the exact inverse of codec::RangeDecoder.
+// Carries are propagated through a one-byte cache (the classic LZMA scheme).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "pwmesh/codec/entropy_models.h"
+
+namespace pwmesh::codec {
+
+class RangeEncoder {
+ public:
+  // Encodes `bit` with an adaptive probability and updates it; returns `bit`,
+  // so shared modelling code can be written once for both directions.
+  int codeBit(BitModel& m, int bit) {
+    cost_ += bitCost(m.p, bit);
+    const uint32_t bound = (range_ >> kProbBits) * m.p;
+    if (bit == 0) {
+      range_ = bound;
+      m.p = static_cast<uint16_t>(m.p + ((kProbOne - m.p) >> kAdaptShift));
+    } else {
+      low_ += bound;
+      range_ -= bound;
+      m.p = static_cast<uint16_t>(m.p - (m.p >> kAdaptShift));
+    }
+    normalize();
+    return bit;
+  }
+
+  uint32_t codeDirect(int count, uint32_t value) {
+    for (int i = count - 1; i >= 0; --i) {
+      range_ >>= 1;
+      if ((value >> i) & 1u) low_ += range_;
+      normalize();
+    }
+    cost_ += count;
+    return value;
+  }
+
+  int codeSymbol(FrequencyModel& m, int s) {
+    const uint32_t r = range_ / m.total();
+    low_ += static_cast<uint64_t>(r) * m.cumulative(s);
+    range_ = r * m.frequency(s);
+    cost_ += symbolCost(m, s);
+    m.update(s);
+    normalize();
+    return s;
+  }
+
+  // Flushes the coder; the returned bytes are what RangeDecoder reads.
+  std::vector<uint8_t> finish() {
+    for (int i = 0; i < 5; ++i) shiftLow();
+    return std::move(out_);
+  }
+
+  // Ideal code length so far, in bits (for the connectivity/geometry split).
+  double cost() const noexcept { return cost_; }
+  static constexpr bool kIsEncoder = true;
+
+ private:
+  static double bitCost(uint16_t p0, int bit);
+  static double symbolCost(const FrequencyModel& m, int s);
+
+  void normalize() {
+    while (range_ < kTopValue) {
+      range_ <<= 8;
+      shiftLow();
+    }
+  }
+  void shiftLow() {
+    if (static_cast<uint32_t>(low_) < 0xFF000000u || (low_ >> 32) != 0) {
+      const uint8_t carry = static_cast<uint8_t>(low_ >> 32);
+      uint8_t temp = cache_;
+      do {
+        out_.push_back(static_cast<uint8_t>(temp + carry));
+        temp = 0xFF;
+      } while (--cacheSize_ != 0);
+      cache_ = static_cast<uint8_t>(low_ >> 24);
+    }
+    ++cacheSize_;
+    low_ = (low_ & 0x00FFFFFFu) << 8;
+  }
+
+  uint64_t low_ = 0;
+  uint32_t range_ = 0xFFFFFFFFu;
+  uint8_t cache_ = 0;
+  uint64_t cacheSize_ = 1;
+  std::vector<uint8_t> out_;
+  double cost_ = 0;
+};
+
+}  // namespace pwmesh::codec

@@ -1,0 +1,23 @@
+// Checks that a decoded mesh is the source mesh on the quantization grid:
+// the same multiset of grid points and the same oriented triangles, compared
+// by position so that the check needs no vertex permutation.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pwmesh/status.h"
+
+namespace pwmesh {
+
+struct GridMesh {
+  std::vector<int32_t> positions;   // 3 per vertex
+  std::vector<uint32_t> triangles;  // 3 per triangle
+};
+
+// `source` triangles that repeat a vertex index are ignored (the encoder drops them).
+// Returns Ok, or a one-line description of the first difference.
+Status checkSameOnGrid(const GridMesh& source, const GridMesh& decoded);
+
+}  // namespace pwmesh

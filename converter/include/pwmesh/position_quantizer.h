@@ -1,0 +1,17 @@
+// Position quantization on one cube for all axes, rounding to nearest: the
+// same arithmetic as Draco's position quantization (float, origin = per-axis
+// minimum, range = largest extent), so "lossless at Q" means the grid points
+// Draco keeps at -qp Q.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "pwmesh/codec/format.h"
+
+namespace pwmesh {
+
+codec::QuantGrid computeQuantGrid(const float* positions, size_t vertexCount, int bits);
+std::vector<int32_t> quantizePositions(const float* positions, size_t vertexCount, const codec::QuantGrid& grid);
+
+}  // namespace pwmesh

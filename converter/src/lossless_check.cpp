@@ -1,0 +1,65 @@
+#include "pwmesh/lossless_check.h"
+
+#include <algorithm>
+#include <array>
+
+namespace pwmesh {
+namespace {
+
+using Point = std::array<int32_t, 3>;
+using Triangle = std::array<Point, 3>;
+
+Point pointOf(const GridMesh& m, uint32_t v) {
+  return {m.positions[3 * size_t(v)], m.positions[3 * size_t(v) + 1], m.positions[3 * size_t(v) + 2]};
+}
+
+// Rotates the triangle so its smallest point comes first: orientation is kept.
+Triangle canonical(Point a, Point b, Point c) {
+  if (b < a && b < c) return {b, c, a};
+  if (c < a && c < b) return {c, a, b};
+  return {a, b, c};
+}
+
+std::vector<Triangle> trianglesOf(const GridMesh& m, bool skipRepeated) {
+  std::vector<Triangle> out;
+  out.reserve(m.triangles.size() / 3);
+  for (size_t f = 0; f + 2 < m.triangles.size(); f += 3) {
+    const uint32_t a = m.triangles[f], b = m.triangles[f + 1], c = m.triangles[f + 2];
+    if (skipRepeated && (a == b || b == c || a == c)) continue;
+    out.push_back(canonical(pointOf(m, a), pointOf(m, b), pointOf(m, c)));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string describe(const Point& p) {
+  return "(" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")";
+}
+
+}  // namespace
+
+Status checkSameOnGrid(const GridMesh& source, const GridMesh& decoded) {
+  const size_t vs = source.positions.size() / 3, vd = decoded.positions.size() / 3;
+  if (vs != vd)
+    return Status(StatusCode::Corrupt, "decoded mesh has " + std::to_string(vd) + " vertices, the source has " + std::to_string(vs));
+  for (uint32_t v : decoded.triangles)
+    if (v >= vd) return Status(StatusCode::Corrupt, "decoded triangle uses vertex " + std::to_string(v) + " out of range");
+  std::vector<Point> ps, pd;
+  for (uint32_t v = 0; v < vs; ++v) ps.push_back(pointOf(source, v));
+  for (uint32_t v = 0; v < vd; ++v) pd.push_back(pointOf(decoded, v));
+  std::sort(ps.begin(), ps.end());
+  std::sort(pd.begin(), pd.end());
+  for (size_t i = 0; i < ps.size(); ++i)
+    if (ps[i] != pd[i]) return Status(StatusCode::Corrupt, "grid point " + describe(ps[i]) + " of the source is not decoded as such");
+  const std::vector<Triangle> ts = trianglesOf(source, true), td = trianglesOf(decoded, false);
+  if (ts.size() != td.size())
+    return Status(StatusCode::Corrupt, "decoded mesh has " + std::to_string(td.size()) + " triangles, the source has " +
+                                           std::to_string(ts.size()) + " (degenerate ones not counted)");
+  for (size_t i = 0; i < ts.size(); ++i)
+    if (ts[i] != td[i])
+      return Status(StatusCode::Corrupt, "source triangle " + describe(ts[i][0]) + " " + describe(ts[i][1]) + " " +
+                                             describe(ts[i][2]) + " is missing or flipped in the decoded mesh");
+  return Status::ok();
+}
+
+}  // namespace pwmesh

@@ -1,0 +1,334 @@
+#include "mesh_simplifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "pwmesh/codec/format.h"
+
+namespace pwmesh {
+namespace {
+
+constexpr int kMaxRing = 2 * codec::kMaxSideVertices + 2;
+
+uint64_t edgeKey(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (uint64_t(a) << 32) | b;
+}
+
+struct Vec3 {
+  double x, y, z;
+};
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3 cross(const Vec3& a, const Vec3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+// The ring of a vertex in counter-clockwise order, when its triangles form one
+// consistently oriented fan (closed for an interior vertex, open on a boundary).
+struct Ring {
+  uint32_t v[kMaxRing + 1];
+  int size = 0;
+  bool boundary = false;
+};
+
+class Simplifier {
+ public:
+  Simplifier(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles, const SimplifierOptions& options)
+      : pos_(positions), tris_(triangles), options_(options) {}
+
+  std::vector<RemovedVertex> run();
+
+ private:
+  Vec3 point(uint32_t v) const { return {double(pos_[3 * v]), double(pos_[3 * v + 1]), double(pos_[3 * v + 2])}; }
+  bool ringOf(uint32_t v, Ring& ring) const;
+  bool edgeExists(uint64_t key) const {
+    return std::binary_search(edges_.begin(), edges_.end(), key) || newEdges_.count(key) != 0;
+  }
+  void markSharpVertices();
+  bool passesWgc(uint32_t v, uint32_t p1, uint32_t p2) const;
+  // Candidate splits of a ring, best first: (rotation i, split offset s).
+  struct Option {
+    double score;
+    int i, s;
+  };
+  int options(uint32_t v, const Ring& ring, Option* out) const;
+  bool tryRemove(uint32_t v, const Ring& ring, const Option& option);
+
+  const std::vector<int32_t>& pos_;
+  std::vector<uint32_t>& tris_;
+  SimplifierOptions options_;
+  uint32_t vertexCount_ = 0;
+  std::vector<uint32_t> firstFace_, faceList_;  // vertex -> incident triangles (CSR)
+  std::vector<uint64_t> edges_;                 // sorted undirected edges of the fine mesh
+  std::unordered_set<uint64_t> newEdges_;       // edges created by this pass
+  std::vector<uint8_t> state_;                  // 0 free, 1 locked (neighbour of a removed one), 2 removed
+  std::vector<uint8_t> sharp_;
+  std::vector<uint8_t> deadFace_;
+  std::vector<uint32_t> newTriangles_;
+  std::vector<RemovedVertex> removed_;
+};
+
+bool Simplifier::ringOf(uint32_t v, Ring& ring) const {
+  const uint32_t begin = firstFace_[v], end = firstFace_[v + 1];
+  const int faces = int(end - begin);
+  if (faces < 2 || faces > kMaxRing) return false;
+  uint32_t from[kMaxRing], to[kMaxRing];
+  for (int j = 0; j < faces; ++j) {
+    const uint32_t* t = &tris_[3 * size_t(faceList_[begin + uint32_t(j)])];
+    const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    from[j] = t[(k + 1) % 3];
+    to[j] = t[(k + 2) % 3];
+  }
+  // Each ring vertex may start and end at most one fan triangle.
+  int start = -1, starts = 0;
+  for (int j = 0; j < faces; ++j) {
+    bool hasPredecessor = false;
+    for (int i = 0; i < faces; ++i) {
+      if (i != j && from[i] == from[j]) return false;
+      if (i != j && to[i] == to[j]) return false;
+      if (to[i] == from[j]) hasPredecessor = true;
+    }
+    if (!hasPredecessor) {
+      start = j;
+      ++starts;
+    }
+  }
+  if (starts > 1) return false;
+  ring.boundary = starts == 1;
+  int j = ring.boundary ? start : 0;
+  ring.size = 0;
+  for (int step = 0; step < faces; ++step) {
+    ring.v[ring.size++] = from[j];
+    int next = -1;
+    for (int i = 0; i < faces; ++i)
+      if (from[i] == to[j]) next = i;
+    if (step + 1 < faces) {
+      if (next < 0) return false;
+      j = next;
+    } else if (ring.boundary) {
+      ring.v[ring.size++] = to[j];
+    } else if (to[j] != ring.v[0]) {
+      return false;  // several fans around one vertex
+    }
+  }
+  for (int a = 0; a < ring.size; ++a)
+    if (ring.v[a] == v) return false;
+  return true;
+}
+
+void Simplifier::markSharpVertices() {
+  sharp_.assign(vertexCount_, 0);
+  const size_t F = tris_.size() / 3;
+  std::vector<Vec3> normals(F);
+  for (size_t f = 0; f < F; ++f) {
+    const Vec3 a = point(tris_[3 * f]), b = point(tris_[3 * f + 1]), c = point(tris_[3 * f + 2]);
+    Vec3 n = cross(sub(b, a), sub(c, a));
+    const double len = std::sqrt(dot(n, n));
+    normals[f] = len > 0 ? Vec3{n.x / len, n.y / len, n.z / len} : Vec3{0, 0, 0};
+  }
+  struct HalfEdge {
+    uint64_t key;
+    uint32_t face;
+  };
+  std::vector<HalfEdge> hes;
+  hes.reserve(3 * F);
+  for (size_t f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) hes.push_back({edgeKey(tris_[3 * f + k], tris_[3 * f + (k + 1) % 3]), uint32_t(f)});
+  std::sort(hes.begin(), hes.end(), [](const HalfEdge& a, const HalfEdge& b) { return a.key != b.key ? a.key < b.key : a.face < b.face; });
+  for (size_t i = 0; i < hes.size();) {
+    size_t j = i + 1;
+    while (j < hes.size() && hes[j].key == hes[i].key) ++j;
+    bool isSharp = j - i != 2;
+    if (!isSharp) {
+      const Vec3 c = cross(normals[hes[i].face], normals[hes[i + 1].face]);
+      isSharp = std::sqrt(dot(c, c)) > options_.sharpThreshold;
+    }
+    if (isSharp) {
+      sharp_[uint32_t(hes[i].key >> 32)] = 1;
+      sharp_[uint32_t(hes[i].key & 0xFFFFFFFFu)] = 1;
+    }
+    i = j;
+  }
+}
+
+bool Simplifier::passesWgc(uint32_t v, uint32_t p1, uint32_t p2) const {
+  if (!options_.wgc || !sharp_[v]) return true;
+  const Vec3 a = point(p1), b = point(p2), c = point(v);
+  const Vec3 mid{(a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2};
+  const Vec3 w = sub(c, mid), e = sub(a, b);
+  const double e2 = dot(e, e);
+  if (e2 <= 0) return false;
+  const Vec3 x = cross(w, e);
+  return std::sqrt(dot(x, x)) / e2 < options_.wgcThreshold;
+}
+
+int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
+  const int k = ring.size;
+  int n = 0;
+  const Vec3 c = point(v);
+  auto score = [&](uint32_t p1, uint32_t p2) {
+    const Vec3 a = point(p1), b = point(p2);
+    const Vec3 w = sub(c, Vec3{(a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2});
+    const Vec3 e = sub(a, b);
+    const double e2 = dot(e, e);
+    return e2 > 0 ? dot(w, w) / e2 : 1e30;
+  };
+  if (ring.boundary) {
+    if (k < 3 || k - 2 > codec::kMaxSideVertices) return 0;
+    if (!passesWgc(v, ring.v[0], ring.v[k - 1])) return 0;
+    out[n++] = {score(ring.v[0], ring.v[k - 1]), 0, k - 1};
+    return n;
+  }
+  if (k < 4) return 0;
+  // Split after s ring vertices; for odd k the other rounding is the same edge seen from p2.
+  const int s = k / 2;
+  if (s - 1 > codec::kMaxSideVertices || k - s - 1 > codec::kMaxSideVertices) return 0;
+  for (int i = 0; i < k; ++i) {
+    if (2 * s == k && i >= s) break;  // rotations i and i + s give the same edge
+    const uint32_t p1 = ring.v[i], p2 = ring.v[(i + s) % k];
+    if (!passesWgc(v, p1, p2)) continue;
+    out[n++] = {score(p1, p2), i, s};
+  }
+  std::sort(out, out + n, [](const Option& a, const Option& b) {
+    return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
+  });
+  return n;
+}
+
+bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
+  const int k = ring.size;
+  uint32_t sideX[kMaxRing + 1], sideY[kMaxRing + 1];
+  int nx = 0, ny = 0;
+  if (ring.boundary) {
+    for (int t = 0; t < k; ++t) sideX[nx++] = ring.v[t];
+  } else {
+    for (int t = 0; t <= option.s; ++t) sideX[nx++] = ring.v[(option.i + t) % k];
+    for (int t = option.s; t <= k; ++t) sideY[ny++] = ring.v[(option.i + t) % k];
+  }
+  const size_t before = newTriangles_.size();
+  zigzagTriangulate(sideX, nx - 2, newTriangles_);
+  if (ny) zigzagTriangulate(sideY, ny - 2, newTriangles_);
+  // Every new edge (the split edge and the strip diagonals) must not exist yet.
+  uint64_t created[2 * kMaxRing];
+  int nc = 0;
+  auto collect = [&](const uint32_t* P, int size) {
+    // New edges of a zig-zag strip join polygon vertices that are not consecutive.
+    for (size_t t = before; t < newTriangles_.size(); t += 3)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t a = newTriangles_[t + size_t(e)], b = newTriangles_[t + size_t((e + 1) % 3)];
+        int ia = -1, ib = -1;
+        for (int q = 0; q < size; ++q) {
+          if (P[q] == a) ia = q;
+          if (P[q] == b) ib = q;
+        }
+        if (ia < 0 || ib < 0) continue;  // belongs to the other side's strip
+        if (std::abs(ia - ib) >= 2) {
+          const uint64_t key = edgeKey(a, b);
+          if (std::find(created, created + nc, key) == created + nc) created[nc++] = key;
+        }
+      }
+  };
+  collect(sideX, nx);
+  if (ny) collect(sideY, ny);
+  for (int q = 0; q < nc; ++q) {
+    if (edgeExists(created[q])) {
+      newTriangles_.resize(before);
+      return false;
+    }
+  }
+  for (int q = 0; q < nc; ++q) newEdges_.insert(created[q]);
+  state_[v] = 2;
+  for (int t = 0; t < k; ++t)
+    if (state_[ring.v[t]] == 0) state_[ring.v[t]] = 1;
+  for (uint32_t j = firstFace_[v]; j < firstFace_[v + 1]; ++j) deadFace_[faceList_[j]] = 1;
+  RemovedVertex r;
+  r.vertex = v;
+  r.p1 = sideX[0];
+  r.p2 = sideX[nx - 1];
+  r.sideX = static_cast<uint8_t>(nx - 2);
+  r.sideY = static_cast<uint8_t>(ny ? ny - 2 : 0);
+  r.ringSize = k;
+  for (int t = 0; t < k; ++t)
+    for (int a = 0; a < 3; ++a) r.ringSum[a] += pos_[3 * size_t(ring.v[t]) + size_t(a)];
+  removed_.push_back(r);
+  return true;
+}
+
+std::vector<RemovedVertex> Simplifier::run() {
+  vertexCount_ = static_cast<uint32_t>(pos_.size() / 3);
+  const size_t F = tris_.size() / 3;
+  firstFace_.assign(vertexCount_ + 1, 0);
+  for (uint32_t v : tris_) ++firstFace_[v + 1];
+  for (uint32_t v = 0; v < vertexCount_; ++v) firstFace_[v + 1] += firstFace_[v];
+  faceList_.resize(tris_.size());
+  {
+    std::vector<uint32_t> fill(firstFace_.begin(), firstFace_.end() - 1);
+    for (size_t f = 0; f < F; ++f)
+      for (int k = 0; k < 3; ++k) faceList_[fill[tris_[3 * f + size_t(k)]]++] = uint32_t(f);
+  }
+  edges_.clear();
+  edges_.reserve(tris_.size());
+  for (size_t f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) edges_.push_back(edgeKey(tris_[3 * f + size_t(k)], tris_[3 * f + size_t((k + 1) % 3)]));
+  std::sort(edges_.begin(), edges_.end());
+  edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+  if (options_.wgc) markSharpVertices();
+  state_.assign(vertexCount_, 0);
+  deadFace_.assign(F, 0);
+
+  // Rank the candidates: the vertices whose removal moves the surface least go first.
+  struct Candidate {
+    double score;
+    uint32_t v;
+  };
+  std::vector<Candidate> candidates;
+  Ring ring;
+  Option opts[2 * kMaxRing];
+  for (uint32_t v = 0; v < vertexCount_; ++v) {
+    if (firstFace_[v] == firstFace_[v + 1] || !ringOf(v, ring)) continue;
+    const int n = options(v, ring, opts);
+    if (n == 0) continue;
+    const double valencePenalty = 0.02 * std::abs(ring.size - (ring.boundary ? 4 : 6));
+    candidates.push_back({opts[0].score + valencePenalty, v});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score != b.score ? a.score < b.score : a.v < b.v; });
+  for (const Candidate& cand : candidates) {
+    if (state_[cand.v] != 0) continue;
+    if (!ringOf(cand.v, ring)) continue;
+    const int n = options(cand.v, ring, opts);
+    for (int j = 0; j < n; ++j)
+      if (tryRemove(cand.v, ring, opts[j])) break;
+  }
+
+  std::vector<uint32_t> coarse;
+  coarse.reserve(tris_.size());
+  for (size_t f = 0; f < F; ++f)
+    if (!deadFace_[f]) coarse.insert(coarse.end(), &tris_[3 * f], &tris_[3 * f] + 3);
+  coarse.insert(coarse.end(), newTriangles_.begin(), newTriangles_.end());
+  tris_.swap(coarse);
+  return std::move(removed_);
+}
+
+}  // namespace
+
+void zigzagTriangulate(const uint32_t* P, int m, std::vector<uint32_t>& out) {
+  int lo = 0, hi = m + 1;
+  for (int step = 0; step < m; ++step) {
+    if (step % 2 == 0) {
+      out.insert(out.end(), {P[lo], P[hi - 1], P[hi]});
+      --hi;
+    } else {
+      out.insert(out.end(), {P[lo], P[lo + 1], P[hi]});
+      ++lo;
+    }
+  }
+}
+
+std::vector<RemovedVertex> simplifyOnce(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles,
+                                        const SimplifierOptions& options) {
+  Simplifier s(positions, triangles, options);
+  return s.run();
+}
+
+}  // namespace pwmesh

@@ -1,0 +1,40 @@
+// One pass of the multiresolution analysis: inverse irregular subdivision.
+//
+// A pass picks a set of vertices no two of which are neighbours. Each picked
+// vertex c is taken out and its ring is re-triangulated so that the new coarse
+// mesh has an edge p1-p2 across the hole: c is then the vertex that splits that
+// coarse edge when the decoder subdivides it (a 1:2 split of the coarse
+// triangles on either side, followed by the flips that give c its valence).
+// The strip on each side of p1-p2 is a zig-zag, which the decoder walks back.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace pwmesh {
+
+struct RemovedVertex {
+  uint32_t vertex = 0;
+  uint32_t p1 = 0, p2 = 0;  // the coarse edge c splits; side X is left of p2->p1
+  uint8_t sideX = 0;        // ring vertices strictly between p1 and p2, counter-clockwise
+  uint8_t sideY = 0;        // the same on the other side; 0 for a boundary vertex
+  int64_t ringSum[3] = {0, 0, 0};  // sum of the ring's positions, for choosing a predictor
+  int ringSize = 0;
+};
+
+struct SimplifierOptions {
+  bool wgc = false;             // Wavelet Geometric Criterion: keep sharp features
+  double wgcThreshold = 0.25;   // |w x e| / |e|^2 must stay below this for sharp vertices
+  double sharpThreshold = 0.3;  // |n1 x n2| above this marks an edge (and its ends) sharp
+};
+
+// Removes one independent set of vertices. `triangles` (3 per triangle, over
+// `positions`' vertices) becomes the coarse mesh. Deterministic.
+std::vector<RemovedVertex> simplifyOnce(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles,
+                                        const SimplifierOptions& options);
+
+// The zig-zag triangulation of polygon P[0..m+1] (counter-clockwise), whose
+// first triangle holds the closing edge P[m+1] -> P[0]. Appends m triangles.
+void zigzagTriangulate(const uint32_t* P, int m, std::vector<uint32_t>& out);
+
+}  // namespace pwmesh

@@ -1,0 +1,32 @@
+// The mesh a decoder refines level by level: quantized positions, triangles,
+// and for every half-edge its twin, so a refinement can walk the surface.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace pwmesh::codec {
+
+constexpr int32_t kBoundary = -1;     // half-edge with no twin
+constexpr int32_t kNonManifold = -2;  // edge shared by more than two triangles, or inconsistently oriented
+
+// Half-edge h belongs to triangle h / 3 and runs from corner h to the next corner.
+inline uint32_t nextHalfEdge(uint32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
+inline uint32_t prevHalfEdge(uint32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
+
+struct MeshState {
+  std::vector<int32_t> positions;  // x, y, z grid coordinates per vertex
+  std::vector<uint32_t> triangles; // 3 vertex indices per triangle
+  std::vector<int32_t> twins;      // per half-edge: the opposite half-edge, kBoundary or kNonManifold
+
+  uint32_t vertexCount() const { return static_cast<uint32_t>(positions.size() / 3); }
+  uint32_t triangleCount() const { return static_cast<uint32_t>(triangles.size() / 3); }
+  uint32_t from(uint32_t h) const { return triangles[h]; }
+  uint32_t to(uint32_t h) const { return triangles[nextHalfEdge(h)]; }
+};
+
+// Computes `twins` from `triangles` (used once, for the base mesh; refinements
+// keep the twins up to date locally).
+void buildTwins(MeshState& mesh);
+
+}  // namespace pwmesh::codec

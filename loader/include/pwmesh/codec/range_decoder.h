@@ -1,0 +1,88 @@
+// Adaptive binary range decoder (LZMA-style carry-less decoding of a carry-
+// propagating encoder). Bytes past the end of the input read as zero and are
+// counted, so a truncated level is detected instead of read out of bounds.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "pwmesh/codec/entropy_models.h"
+
+namespace pwmesh::codec {
+
+class RangeDecoder {
+ public:
+  RangeDecoder(const uint8_t* data, size_t size) : data_(data), end_(data + size) {
+    for (int i = 0; i < 5; ++i) code_ = (code_ << 8) | nextByte();
+  }
+
+  // Decodes one bit with an adaptive probability and updates it.
+  int codeBit(BitModel& m, int /*unused*/ = 0) {
+    const uint32_t bound = (range_ >> kProbBits) * m.p;
+    int bit;
+    if (code_ < bound) {
+      range_ = bound;
+      m.p = static_cast<uint16_t>(m.p + ((kProbOne - m.p) >> kAdaptShift));
+      bit = 0;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      m.p = static_cast<uint16_t>(m.p - (m.p >> kAdaptShift));
+      bit = 1;
+    }
+    normalize();
+    return bit;
+  }
+
+  // Decodes `count` (<= 24) equiprobable bits, most significant first.
+  uint32_t codeDirect(int count, uint32_t /*unused*/ = 0) {
+    uint32_t value = 0;
+    for (int i = 0; i < count; ++i) {
+      range_ >>= 1;
+      uint32_t bit = code_ >= range_ ? 1u : 0u;
+      code_ -= range_ & (0u - bit);
+      value = (value << 1) | bit;
+      normalize();
+    }
+    return value;
+  }
+
+  // Decodes a symbol of an adaptive frequency model.
+  int codeSymbol(FrequencyModel& m, int /*unused*/ = 0) {
+    const uint32_t r = range_ / m.total();
+    uint32_t target = code_ / r;
+    if (target >= m.total()) target = m.total() - 1;
+    const int s = m.find(target);
+    const uint32_t cum = m.cumulative(s);
+    code_ -= r * cum;
+    range_ = r * m.frequency(s);
+    m.update(s);
+    normalize();
+    return s;
+  }
+
+  // True when decoding had to read past the end: the level was truncated.
+  bool overran() const noexcept { return overrun_ > 0; }
+  static constexpr bool kIsEncoder = false;
+
+ private:
+  uint8_t nextByte() {
+    if (data_ < end_) return *data_++;
+    ++overrun_;
+    return 0;
+  }
+  void normalize() {
+    while (range_ < kTopValue) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | nextByte();
+    }
+  }
+
+  const uint8_t* data_;
+  const uint8_t* end_;
+  uint32_t range_ = 0xFFFFFFFFu;
+  uint32_t code_ = 0;
+  uint32_t overrun_ = 0;
+};
+
+}  // namespace pwmesh::codec

@@ -1,0 +1,385 @@
+// One refinement level: the inverse of one pass of irregular simplification.
+//
+// The coarse mesh's edges are visited in a canonical order. Each codable edge
+// carries one bit: split or not. A split edge a->b gets a new vertex c; the two
+// triangles on either side of the edge, together with the m coarse triangles
+// behind each of them (a zig-zag strip the encoder built when it removed c),
+// are replaced by the fan of triangles around c. A side with m = 1 is the
+// classic 1:2 face split; larger m are the edge flips that let a removed vertex
+// have any valence. Then each new vertex gets its position: a prediction from
+// its ring plus a wavelet detail coefficient.
+//
+// This header is a template over the coder so that the encoder (which runs the
+// same code with an oracle that knows the answers) and the decoder can never
+// disagree. Appendix A of the extension spec describes the same steps.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pwmesh/codec/entropy_models.h"
+#include "pwmesh/codec/format.h"
+#include "pwmesh/codec/integer_coder.h"
+#include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/status.h"
+
+namespace pwmesh::codec {
+
+constexpr int kSplitLengthBuckets = 5;
+constexpr int kSplitContexts = 2 * 2 * kSplitLengthBuckets;  // boundary x near-a-hole x length
+constexpr int kCoefficientScaleBuckets = 16;
+constexpr int kCoefficientAxisContexts = 7;  // x; y by |x| class; z by max(|x|,|y|) class
+constexpr int kPredictorCount = 4;
+// Weight of the ring centroid against the split edge's midpoint, in quarters.
+constexpr int kPredictorCentroidQuarters[kPredictorCount] = {0, 2, 3, 4};
+
+// Adaptive models of the refinement levels. They persist from level to level,
+// so decoding level k needs levels 0..k-1 first (as it must anyway).
+struct RefinementModels {
+  BitModel split[kSplitContexts];
+  FrequencyModel firstSide[2] = {FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
+  FrequencyModel secondSide[4] = {FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices),
+                                  FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
+  IntegerModel coefficient[kCoefficientScaleBuckets * kCoefficientAxisContexts];
+};
+
+// One new vertex found while reading a level.
+struct SplitRecord {
+  uint32_t firstHalfEdge;   // a->b, in the triangle where the edge was visited
+  int32_t secondHalfEdge;   // b->a, or kBoundary
+  uint32_t sideBegin[2];    // offsets into RefinementScratch::polygon for each side
+  uint8_t sideCount[2];     // m of each side (0 for the missing side of a boundary edge)
+};
+
+// Buffers reused from level to level so that refinement allocates only when the mesh grows.
+struct RefinementScratch {
+  std::vector<SplitRecord> splits;
+  std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
+  std::vector<uint32_t> holeFaces;     // per side: the m coarse triangles it replaces, in walk order
+  std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
+  std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
+  std::vector<uint8_t> consumed;       // per coarse triangle: replaced in this level
+  std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
+  std::vector<int32_t> polygonIndex;   // per vertex: its index in the side being walked
+  std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge
+  std::vector<int32_t> newPositions;   // 3 per new vertex
+  uint32_t stamp = 0;
+};
+
+// What the encoder knows and the decoder reads. The decoder uses NoOracle.
+struct NoOracle {
+  struct Split {
+    bool split = false;
+    int firstSide = 0, secondSide = 0;
+  };
+  Split splitAt(const MeshState&, uint32_t /*halfEdge*/) { return {}; }
+  int predictor() { return 0; }
+  int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
+};
+
+namespace detail {
+
+inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
+  int64_t s = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int64_t d = int64_t(m.positions[3 * a + k]) - m.positions[3 * b + k];
+    s += d * d;
+  }
+  return s;
+}
+
+// Context of a split bit: is the edge on the boundary, does a neighbouring
+// triangle already belong to a hole, and how long is the edge against the
+// other edges of its triangles (the encoder prefers to split long diagonals).
+inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed, uint32_t h, int32_t twin) {
+  const uint32_t a = m.from(h), b = m.to(h);
+  int64_t others = 0;
+  int count = 0;
+  bool nearHole = false;
+  auto addTriangle = [&](uint32_t e) {
+    const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
+    others += squaredLength(m, m.from(n), m.to(n)) + squaredLength(m, m.from(p), m.to(p));
+    count += 2;
+    for (uint32_t x : {n, p}) {
+      const int32_t t = m.twins[x];
+      if (t >= 0 && consumed[static_cast<uint32_t>(t) / 3]) nearHole = true;
+    }
+  };
+  addTriangle(h);
+  if (twin >= 0) addTriangle(static_cast<uint32_t>(twin));
+  const int64_t self = squaredLength(m, a, b) * count * 10;  // compare against 10x the mean
+  int bucket;
+  if (self < others * 7) bucket = 0;
+  else if (self < others * 10) bucket = 1;
+  else if (self < others * 14) bucket = 2;
+  else if (self < others * 20) bucket = 3;
+  else bucket = 4;
+  return ((twin < 0 ? 1 : 0) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
+}
+
+// The half-edge of triangle `t` running u->w, or -1.
+inline int32_t findHalfEdge(const MeshState& m, uint32_t t, uint32_t u, uint32_t w) {
+  for (uint32_t h = 3 * t; h < 3 * t + 3; ++h)
+    if (m.from(h) == u && m.to(h) == w) return static_cast<int32_t>(h);
+  return -1;
+}
+
+// Walks the zig-zag strip of m triangles behind half-edge `start` (a->b), as
+// the encoder built it: P(m+1) = a, P0 = b, and the strip alternates between
+// the two ends. Fills the polygon, the hole triangles and the outer edges.
+inline bool walkSide(const MeshState& mesh, RefinementScratch& s, uint32_t start, int m) {
+  const size_t base = s.polygon.size();
+  s.polygon.resize(base + static_cast<size_t>(m) + 2);
+  uint32_t* P = s.polygon.data() + base;
+  P[m + 1] = mesh.from(start);
+  P[0] = mesh.to(start);
+  uint32_t current = start / 3;
+  P[m] = mesh.triangles[prevHalfEdge(start)];
+  const size_t facesBase = s.holeFaces.size();
+  s.holeFaces.push_back(current);
+  s.consumed[current] = 1;
+  int lo = 0, hi = m;
+  for (int step = 1; step < m; ++step) {
+    const int32_t h = findHalfEdge(mesh, current, P[lo], P[hi]);
+    if (h < 0) return false;
+    const int32_t t = mesh.twins[static_cast<uint32_t>(h)];
+    if (t < 0) return false;
+    const uint32_t next = static_cast<uint32_t>(t) / 3;
+    if (s.consumed[next]) return false;
+    const uint32_t third = mesh.triangles[prevHalfEdge(static_cast<uint32_t>(t))];
+    if (step % 2 == 1) P[++lo] = third;
+    else P[--hi] = third;
+    s.holeFaces.push_back(next);
+    s.consumed[next] = 1;
+    current = next;
+  }
+  // Every polygon vertex is distinct (a and b are checked by the caller's stamp).
+  for (int i = 1; i <= m; ++i) {
+    if (s.vertexStamp[P[i]] == s.stamp) return false;
+    s.vertexStamp[P[i]] = s.stamp;
+  }
+  // Find the old half-edge of each polygon edge P(t)->P(t+1) among the hole triangles.
+  for (int i = 0; i <= m + 1; ++i) s.polygonIndex[P[i]] = i;
+  const size_t outerBase = s.outerEdges.size();
+  s.outerEdges.resize(outerBase + static_cast<size_t>(m) + 1, UINT32_MAX);
+  for (size_t f = facesBase; f < s.holeFaces.size(); ++f) {
+    for (uint32_t h = 3 * s.holeFaces[f]; h < 3 * s.holeFaces[f] + 3; ++h) {
+      const int32_t i = s.polygonIndex[mesh.from(h)];
+      const int32_t j = s.polygonIndex[mesh.to(h)];
+      if (j == i + 1) {
+        uint32_t& slot = s.outerEdges[outerBase + static_cast<size_t>(i)];
+        if (slot != UINT32_MAX) return false;
+        slot = h;
+      }
+    }
+  }
+  for (size_t i = outerBase; i < s.outerEdges.size(); ++i) {
+    if (s.outerEdges[i] == UINT32_MAX) return false;
+    s.outerTwins.push_back(mesh.twins[s.outerEdges[i]]);
+  }
+  for (int i = 0; i <= m + 1; ++i) s.polygonIndex[P[i]] = -1;
+  return true;
+}
+
+inline int coefficientClass(int32_t v) {
+  const uint32_t a = v < 0 ? static_cast<uint32_t>(-int64_t(v)) : static_cast<uint32_t>(v);
+  return a == 0 ? 0 : (a < 4 ? 1 : 2);
+}
+
+}  // namespace detail
+
+// Reads (or, for the encoder, writes) one refinement level and applies it to
+// `mesh`. On failure `mesh` is unchanged: the topology is only touched once
+// every symbol of the level has been read and checked.
+template <class Coder, class Oracle>
+Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
+                   const QuantGrid& grid, const LevelEntry& expected) {
+  const uint32_t V0 = mesh.vertexCount();
+  const uint32_t F0 = mesh.triangleCount();
+  auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
+
+  s.splits.clear();
+  s.polygon.clear();
+  s.holeFaces.clear();
+  s.outerEdges.clear();
+  s.outerTwins.clear();
+  s.consumed.assign(F0, 0);
+  if (s.vertexStamp.size() < V0) s.vertexStamp.resize(V0, 0);
+  s.polygonIndex.assign(V0, -1);  // also clears what a failed walk left behind
+
+  // 1. Connectivity: split bits and side sizes, walking each hole right away so
+  //    that edges inside or beside it are known not to be split.
+  const uint32_t halfEdges = 3 * F0;
+  uint32_t addedTriangles = 0;
+  for (uint32_t h = 0; h < halfEdges; ++h) {
+    const int32_t twin = mesh.twins[h];
+    if (twin == kNonManifold) continue;
+    if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
+    if (s.consumed[h / 3] || (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3])) continue;
+    const int context = detail::splitContext(mesh, s.consumed, h, twin);
+    const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
+    if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
+
+    SplitRecord r{};
+    r.firstHalfEdge = h;
+    r.secondHalfEdge = twin;
+    const int first = 1 + coder.codeSymbol(models.firstSide[twin < 0 ? 0 : 1], answer.firstSide - 1);
+    int second = 0;
+    if (twin >= 0) second = 1 + coder.codeSymbol(models.secondSide[std::min(first, 4) - 1], answer.secondSide - 1);
+    if (first > kMaxSideVertices || second > kMaxSideVertices) return corrupt("side size out of range");
+
+    ++s.stamp;
+    if (s.stamp == 0) {  // wrapped: clear the stamps once every 4 billion splits
+      std::fill(s.vertexStamp.begin(), s.vertexStamp.end(), 0);
+      s.stamp = 1;
+    }
+    s.vertexStamp[mesh.from(h)] = s.stamp;
+    s.vertexStamp[mesh.to(h)] = s.stamp;
+    r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
+    r.sideCount[0] = static_cast<uint8_t>(first);
+    if (!detail::walkSide(mesh, s, h, first)) return corrupt("a split edge's strip does not match the mesh");
+    r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
+    r.sideCount[1] = static_cast<uint8_t>(second);
+    if (twin >= 0 && !detail::walkSide(mesh, s, static_cast<uint32_t>(twin), second))
+      return corrupt("a split edge's strip does not match the mesh");
+    addedTriangles += twin >= 0 ? 2 : 1;
+    s.splits.push_back(r);
+  }
+  const uint32_t added = static_cast<uint32_t>(s.splits.size());
+  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount)
+    return corrupt("level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
+                   " triangles, but its table entry says otherwise");
+
+  // Every polygon edge whose twin lies in another hole must be on that hole's polygon too.
+  s.oldToNew.assign(halfEdges, -1);
+  for (uint32_t h : s.outerEdges) s.oldToNew[h] = -2;  // mark: is an outer edge
+  for (int32_t t : s.outerTwins)
+    if (t >= 0 && s.consumed[static_cast<uint32_t>(t) / 3] && s.oldToNew[static_cast<uint32_t>(t)] != -2)
+      return corrupt("holes of one level overlap");
+
+  // 2. Geometry: a prediction from the ring plus a coded detail coefficient.
+  const int predictor = static_cast<int>(coder.codeDirect(2, static_cast<uint32_t>(Coder::kIsEncoder ? oracle.predictor() : 0)));
+  const int64_t quarters = kPredictorCentroidQuarters[predictor];
+  const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
+  s.newPositions.resize(3 * size_t(added));
+  bool ok = true;
+  for (uint32_t i = 0; i < added; ++i) {
+    const SplitRecord& r = s.splits[i];
+    const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
+    int64_t sum[3] = {0, 0, 0};
+    int64_t ring = 0;
+    int64_t span = 0;
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
+      for (int t = 1; t <= r.sideCount[side]; ++t, ++ring)
+        for (int k = 0; k < 3; ++k) sum[k] += mesh.positions[3 * P[t] + k];
+    }
+    ring += 2;
+    int32_t prediction[3];
+    for (int k = 0; k < 3; ++k) {
+      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
+      sum[k] += pa + pb;
+      span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
+      // round(((4-q)/4) * (pa+pb)/2 + (q/4) * sum/ring), all terms non-negative
+      prediction[k] = static_cast<int32_t>(((4 - quarters) * (pa + pb) * ring + 2 * quarters * sum[k] + 4 * ring) / (8 * ring));
+    }
+    const int scale = std::min(bitLength(static_cast<uint32_t>(span)), kCoefficientScaleBuckets - 1);
+    IntegerModel* models3 = &models.coefficient[scale * kCoefficientAxisContexts];
+    int32_t d[3];
+    d[0] = codeInteger(coder, models3[0], Coder::kIsEncoder ? oracle.coefficient(i, 0, prediction[0]) : 0, ok);
+    d[1] = codeInteger(coder, models3[1 + detail::coefficientClass(d[0])],
+                       Coder::kIsEncoder ? oracle.coefficient(i, 1, prediction[1]) : 0, ok);
+    const int c01 = std::max(detail::coefficientClass(d[0]), detail::coefficientClass(d[1]));
+    d[2] = codeInteger(coder, models3[4 + c01], Coder::kIsEncoder ? oracle.coefficient(i, 2, prediction[2]) : 0, ok);
+    for (int k = 0; k < 3; ++k) {
+      const int64_t v = int64_t(prediction[k]) + d[k];
+      if (!ok || v < 0 || v > maxValue) return corrupt("a vertex falls outside the quantization grid");
+      s.newPositions[3 * size_t(i) + k] = static_cast<int32_t>(v);
+    }
+  }
+  if constexpr (!Coder::kIsEncoder) {
+    if (coder.overran()) return Status(StatusCode::Truncated, "level ends before its last symbol");
+  }
+
+  // 3. Topology: replace each hole by the fan around its new vertex. The first m
+  //    fan triangles of a side reuse the hole's slots; the last is appended.
+  const uint32_t F1 = F0 + addedTriangles;
+  mesh.triangles.resize(3 * size_t(F1));
+  mesh.twins.resize(3 * size_t(F1));
+  uint32_t appended = F0;
+  size_t holeCursor = 0, outerCursor = 0;
+  // Fan slots of every side, kept to link the twins once all fans are written.
+  std::vector<uint32_t>& fanSlots = s.holeFaces;  // reused in place: slot t < m is holeFaces[t]
+  std::vector<uint32_t> lastSlots(2 * size_t(added));
+  for (uint32_t i = 0; i < added; ++i) {
+    const SplitRecord& r = s.splits[i];
+    const uint32_t c = V0 + i;
+    for (int side = 0; side < 2; ++side) {
+      const int m = r.sideCount[side];
+      if (m == 0) continue;
+      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
+      const uint32_t last = appended++;
+      lastSlots[2 * size_t(i) + side] = last;
+      for (int t = 0; t <= m; ++t) {
+        const uint32_t slot = t < m ? fanSlots[holeCursor + size_t(t)] : last;
+        uint32_t* tri = &mesh.triangles[3 * size_t(slot)];
+        tri[0] = c;
+        tri[1] = P[t];
+        tri[2] = P[t + 1];
+        s.oldToNew[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
+      }
+      holeCursor += size_t(m);
+      outerCursor += size_t(m) + 1;
+    }
+  }
+  holeCursor = 0;
+  outerCursor = 0;
+  for (uint32_t i = 0; i < added; ++i) {
+    const SplitRecord& r = s.splits[i];
+    uint32_t firstSlot[2] = {0, 0}, lastSlot[2] = {0, 0};
+    for (int side = 0; side < 2; ++side) {
+      const int m = r.sideCount[side];
+      if (m == 0) continue;
+      auto slotOf = [&](int t) { return t < m ? fanSlots[holeCursor + size_t(t)] : lastSlots[2 * size_t(i) + side]; };
+      for (int t = 0; t <= m; ++t) {
+        const uint32_t slot = slotOf(t);
+        // Fan-internal edges: (P(t+1) -> c) in fan triangle t, (c -> P(t+1)) in t+1.
+        if (t < m) {
+          const uint32_t nextSlot = slotOf(t + 1);
+          mesh.twins[3 * slot + 2] = static_cast<int32_t>(3 * nextSlot);
+          mesh.twins[3 * nextSlot] = static_cast<int32_t>(3 * slot + 2);
+        }
+        // Outer edge P(t) -> P(t+1): its old twin, or the new half-edge that replaced it.
+        const int32_t old = s.outerTwins[outerCursor + size_t(t)];
+        const uint32_t self = 3 * slot + 1;
+        if (old >= 0 && s.consumed[static_cast<uint32_t>(old) / 3]) {
+          mesh.twins[self] = s.oldToNew[static_cast<uint32_t>(old)];
+        } else {
+          mesh.twins[self] = old;
+          if (old >= 0) mesh.twins[static_cast<uint32_t>(old)] = static_cast<int32_t>(self);
+        }
+      }
+      firstSlot[side] = slotOf(0);
+      lastSlot[side] = slotOf(m);
+      holeCursor += size_t(m);
+      outerCursor += size_t(m) + 1;
+    }
+    // Across the split edge: c->b (first fan, t=0) with b->c (second fan, last),
+    // and a->c (first fan, last) with c->a (second fan, t=0).
+    if (r.sideCount[1] > 0) {
+      mesh.twins[3 * firstSlot[0]] = static_cast<int32_t>(3 * lastSlot[1] + 2);
+      mesh.twins[3 * lastSlot[1] + 2] = static_cast<int32_t>(3 * firstSlot[0]);
+      mesh.twins[3 * lastSlot[0] + 2] = static_cast<int32_t>(3 * firstSlot[1]);
+      mesh.twins[3 * firstSlot[1]] = static_cast<int32_t>(3 * lastSlot[0] + 2);
+    } else {
+      mesh.twins[3 * firstSlot[0]] = kBoundary;
+      mesh.twins[3 * lastSlot[0] + 2] = kBoundary;
+    }
+  }
+  mesh.positions.insert(mesh.positions.end(), s.newPositions.begin(), s.newPositions.end());
+  return Status::ok();
+}
+
+}  // namespace pwmesh::codec

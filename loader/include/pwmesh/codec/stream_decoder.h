@@ -1,0 +1,47 @@
+// Decodes a pwmesh stream level by level. Every byte is untrusted: counts are
+// checked against limits before allocation, and a failed level leaves the
+// mesh of the previous level intact.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "pwmesh/codec/base_mesh_coder.h"
+#include "pwmesh/codec/format.h"
+#include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/codec/refinement.h"
+#include "pwmesh/status.h"
+
+namespace pwmesh::codec {
+
+class StreamDecoder {
+ public:
+  explicit StreamDecoder(DecodeLimits limits = {}) : limits_(limits) {}
+
+  // Level 0: the header and the base mesh, from exactly level 0's bytes (or more).
+  Status decodeBase(const uint8_t* data, size_t size);
+  // The next level, from exactly that level's bytes.
+  Status decodeNext(const uint8_t* data, size_t size);
+  // Levels 0..lastLevel from a whole stream in memory (all levels by default).
+  Status decodeStream(const uint8_t* data, size_t size, uint32_t lastLevel = UINT32_MAX);
+
+  const StreamHeader& header() const { return header_; }
+  uint32_t levelsDecoded() const { return levelsDecoded_; }
+  uint32_t levelCount() const { return static_cast<uint32_t>(header_.levels.size()); }
+  // Byte offset of a level within the stream.
+  uint64_t levelOffset(uint32_t level) const;
+  const MeshState& mesh() const { return mesh_; }
+  std::vector<float> positionsAsFloat() const;
+
+ private:
+  DecodeLimits limits_;
+  StreamHeader header_;
+  uint32_t levelsDecoded_ = 0;
+  MeshState mesh_;
+  BaseMeshModels baseModels_;
+  RefinementModels models_;
+  RefinementScratch scratch_;
+};
+
+}  // namespace pwmesh::codec

@@ -1,0 +1,73 @@
+#include "pwmesh/codec/stream_decoder.h"
+
+#include <string>
+
+#include "pwmesh/codec/range_decoder.h"
+
+namespace pwmesh::codec {
+
+Status StreamDecoder::decodeBase(const uint8_t* data, size_t size) {
+  if (levelsDecoded_ != 0) return Status(StatusCode::InvalidArgument, "the base level was already decoded");
+  Result<StreamHeader> header = readStreamHeader(data, size, limits_);
+  if (!header) return header.status();
+  const LevelEntry& base = header->levels[0];
+  if (size < base.byteLength)
+    return Status(StatusCode::Truncated, "level 0 needs " + std::to_string(base.byteLength) + " bytes, got " + std::to_string(size));
+  const size_t headerBytes = header->byteSize();
+  RangeDecoder coder(data + headerBytes, base.byteLength - headerBytes);
+  NoBaseOracle oracle;
+  MeshState mesh;
+  BaseMeshModels models;
+  PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, base, header->grid).withContext("level 0"));
+  header_ = std::move(*header);
+  mesh_ = std::move(mesh);
+  baseModels_ = models;
+  levelsDecoded_ = 1;
+  return Status::ok();
+}
+
+Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
+  if (levelsDecoded_ == 0) return Status(StatusCode::InvalidArgument, "decode the base level first");
+  if (levelsDecoded_ >= header_.levels.size()) return Status(StatusCode::InvalidArgument, "every level is already decoded");
+  const uint32_t level = levelsDecoded_;
+  const LevelEntry& entry = header_.levels[level];
+  if (size < entry.byteLength)
+    return Status(StatusCode::Truncated, "level " + std::to_string(level) + " needs " + std::to_string(entry.byteLength) +
+                                             " bytes, got " + std::to_string(size));
+  RangeDecoder coder(data, entry.byteLength);
+  NoOracle oracle;
+  // Refinement checks everything before it touches the mesh; the models are
+  // restored on failure so a retry with good bytes decodes the same.
+  RefinementModels saved = models_;
+  Status status = refineLevel(coder, oracle, models_, scratch_, mesh_, header_.grid, entry);
+  if (!status) {
+    models_ = saved;
+    return status.withContext("level " + std::to_string(level));
+  }
+  ++levelsDecoded_;
+  return Status::ok();
+}
+
+uint64_t StreamDecoder::levelOffset(uint32_t level) const {
+  uint64_t offset = 0;
+  for (uint32_t i = 0; i < level && i < header_.levels.size(); ++i) offset += header_.levels[i].byteLength;
+  return offset;
+}
+
+Status StreamDecoder::decodeStream(const uint8_t* data, size_t size, uint32_t lastLevel) {
+  if (levelsDecoded_ == 0) PWMESH_RETURN_IF_ERROR(decodeBase(data, size));
+  while (levelsDecoded_ < header_.levels.size() && levelsDecoded_ <= lastLevel) {
+    const uint64_t offset = levelOffset(levelsDecoded_);
+    if (offset > size) return Status(StatusCode::Truncated, "stream ends before level " + std::to_string(levelsDecoded_));
+    PWMESH_RETURN_IF_ERROR(decodeNext(data + offset, size - static_cast<size_t>(offset)));
+  }
+  return Status::ok();
+}
+
+std::vector<float> StreamDecoder::positionsAsFloat() const {
+  std::vector<float> out(mesh_.positions.size());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = header_.grid.dequantize(static_cast<int>(i % 3), mesh_.positions[i]);
+  return out;
+}
+
+}  // namespace pwmesh::codec

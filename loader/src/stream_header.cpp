@@ -1,0 +1,97 @@
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "pwmesh/codec/format.h"
+
+namespace pwmesh::codec {
+namespace {
+
+void putU32(std::vector<uint8_t>& out, uint32_t v) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+void putF32(std::vector<uint8_t>& out, float f) {
+  uint32_t v;
+  std::memcpy(&v, &f, 4);
+  putU32(out, v);
+}
+uint32_t getU32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+float getF32(const uint8_t* p) {
+  uint32_t v = getU32(p);
+  float f;
+  std::memcpy(&f, &v, 4);
+  return f;
+}
+Status corrupt(const std::string& what) { return Status(StatusCode::Corrupt, "stream header: " + what); }
+
+}  // namespace
+
+std::vector<uint8_t> writeStreamHeader(const StreamHeader& h) {
+  std::vector<uint8_t> out(kMagic, kMagic + 4);
+  out.push_back(h.versionMajor);
+  out.push_back(h.versionMinor);
+  out.push_back(static_cast<uint8_t>(h.grid.bits));
+  out.push_back(h.flags);
+  for (float o : h.grid.origin) putF32(out, o);
+  putF32(out, h.grid.range);
+  putU32(out, static_cast<uint32_t>(h.levels.size()));
+  for (const LevelEntry& e : h.levels) {
+    putU32(out, e.vertexCount);
+    putU32(out, e.triangleCount);
+    putU32(out, e.byteLength);
+  }
+  return out;
+}
+
+Result<StreamHeader> readStreamHeader(const uint8_t* data, size_t size, const DecodeLimits& limits) {
+  if (size < kHeaderFixedBytes) return Status(StatusCode::Truncated, "stream header: only " + std::to_string(size) + " bytes");
+  if (std::memcmp(data, kMagic, 4) != 0) return corrupt("bad magic (not a pwmesh stream)");
+  StreamHeader h;
+  h.versionMajor = data[4];
+  h.versionMinor = data[5];
+  if (h.versionMajor != kVersionMajor)
+    return Status(StatusCode::UnsupportedVersion, "stream version " + std::to_string(h.versionMajor) + "." +
+                                                      std::to_string(h.versionMinor) + " is not supported (this decoder reads " +
+                                                      std::to_string(kVersionMajor) + ".x)");
+  h.grid.bits = data[6];
+  h.flags = data[7];
+  if (h.grid.bits < kMinQuantBits || h.grid.bits > kMaxQuantBits)
+    return corrupt("quantization bits " + std::to_string(h.grid.bits) + " outside 4..20");
+  for (int a = 0; a < 3; ++a) h.grid.origin[a] = getF32(data + 8 + 4 * a);
+  h.grid.range = getF32(data + 20);
+  if (!std::isfinite(h.grid.origin[0]) || !std::isfinite(h.grid.origin[1]) || !std::isfinite(h.grid.origin[2]) ||
+      !std::isfinite(h.grid.range) || !(h.grid.range > 0))
+    return corrupt("grid origin or range is not a finite positive number");
+  const uint32_t levelCount = getU32(data + 24);
+  if (levelCount == 0 || levelCount > kMaxLevels) return corrupt("level count " + std::to_string(levelCount) + " outside 1..64");
+  if (size < kHeaderFixedBytes + kLevelEntryBytes * levelCount)
+    return Status(StatusCode::Truncated, "stream header: level table needs " +
+                                             std::to_string(kHeaderFixedBytes + kLevelEntryBytes * levelCount) + " bytes");
+  h.levels.resize(levelCount);
+  const uint8_t* p = data + kHeaderFixedBytes;
+  for (uint32_t i = 0; i < levelCount; ++i, p += kLevelEntryBytes) {
+    LevelEntry& e = h.levels[i];
+    e.vertexCount = getU32(p);
+    e.triangleCount = getU32(p + 4);
+    e.byteLength = getU32(p + 8);
+    if (e.vertexCount > limits.maxVertices || e.triangleCount > limits.maxTriangles)
+      return Status(StatusCode::LimitExceeded, "level " + std::to_string(i) + " declares " + std::to_string(e.vertexCount) +
+                                                   " vertices and " + std::to_string(e.triangleCount) + " triangles, over the decoder's limits");
+    if (i == 0) {
+      if (e.byteLength < h.byteSize()) return corrupt("level 0 is shorter than the header");
+      continue;
+    }
+    // A refinement adds n vertices, each replacing one or two triangles by two or
+    // three (n..2n more triangles), and can split at most every edge (3 per triangle).
+    const LevelEntry& prev = h.levels[i - 1];
+    const uint64_t added = uint64_t(e.vertexCount) - prev.vertexCount;
+    if (e.vertexCount <= prev.vertexCount || added > 3ull * prev.triangleCount ||
+        e.triangleCount < prev.triangleCount + added || e.triangleCount > prev.triangleCount + 2 * added)
+      return corrupt("level " + std::to_string(i) + " counts are inconsistent with level " + std::to_string(i - 1));
+  }
+  return h;
+}
+
+}  // namespace pwmesh::codec

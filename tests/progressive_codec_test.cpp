@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/encoder.h"
+#include "pwmesh/lossless_check.h"
+#include "pwmesh/position_quantizer.h"
+#include "test_meshes.h"
+
+namespace pwmesh {
+namespace {
+
+using test::TestMesh;
+
+GridMesh sourceOnGrid(const TestMesh& m, const EncodedStream& s) {
+  GridMesh g;
+  g.positions = quantizePositions(m.positions.data(), m.vertexCount(), s.grid);
+  g.triangles = m.indices;
+  return g;
+}
+
+GridMesh decodedMesh(const codec::StreamDecoder& d) { return {d.mesh().positions, d.mesh().triangles}; }
+
+// Checks a level: indices in range and no edge shared by more than two triangles
+// unless the source already had such edges.
+void expectValidLevel(const codec::MeshState& m, bool sourceIsManifold) {
+  for (uint32_t v : m.triangles) ASSERT_LT(v, m.vertexCount());
+  if (!sourceIsManifold) return;
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  for (size_t f = 0; f < m.triangles.size(); f += 3)
+    for (int k = 0; k < 3; ++k) ++directed[{m.triangles[f + k], m.triangles[f + (k + 1) % 3]}];
+  for (const auto& [edge, count] : directed) EXPECT_EQ(count, 1) << "directed edge used twice";
+}
+
+void roundTrip(const TestMesh& mesh, const EncodeOptions& options, bool manifold, const char* name) {
+  SCOPED_TRACE(name);
+  Result<EncodedStream> encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options);
+  ASSERT_TRUE(encoded.isOk()) << encoded.status().message();
+  const EncodedStream& s = *encoded;
+  ASSERT_GE(s.levels.size(), 1u);
+  EXPECT_EQ(s.levels.back().vertices, mesh.vertexCount());
+
+  codec::StreamDecoder decoder;
+  ASSERT_TRUE(decoder.decodeBase(s.bytes.data(), s.bytes.size()).isOk());
+  expectValidLevel(decoder.mesh(), manifold);
+  for (uint32_t level = 1; level < decoder.levelCount(); ++level) {
+    const uint64_t offset = decoder.levelOffset(level);
+    Status st = decoder.decodeNext(s.bytes.data() + offset, s.bytes.size() - offset);
+    ASSERT_TRUE(st.isOk()) << st.message();
+    EXPECT_EQ(decoder.mesh().vertexCount(), s.levels[level].vertices);
+    EXPECT_EQ(decoder.mesh().triangleCount(), s.levels[level].triangles);
+    expectValidLevel(decoder.mesh(), manifold);
+  }
+  Status same = checkSameOnGrid(sourceOnGrid(mesh, s), decodedMesh(decoder));
+  EXPECT_TRUE(same.isOk()) << same.message();
+}
+
+TEST(ProgressiveCodec, LosslessOnGeneratedMeshes) {
+  EncodeOptions options;
+  roundTrip(test::makeGrid(24), options, true, "open grid");
+  roundTrip(test::makeTorus(40, 24), options, true, "torus");
+  roundTrip(test::makeSphere(20, 32), options, true, "sphere");
+  TestMesh several = test::makeTorus(20, 12);
+  several.append(test::makeGrid(10));
+  several.append(test::makeSphere(8, 12));
+  roundTrip(several, options, true, "several components");
+  roundTrip(test::makeNonManifoldBook(3, 8), options, false, "non-manifold book");
+}
+
+TEST(ProgressiveCodec, SimplifiesIntoSeveralLevels) {
+  TestMesh torus = test::makeTorus(64, 32);
+  auto s = encodeMesh(torus.positions.data(), torus.vertexCount(), torus.indices.data(), torus.triangleCount());
+  ASSERT_TRUE(s.isOk());
+  EXPECT_GE(s->levels.size(), 5u);
+  EXPECT_LT(s->levels.front().vertices, torus.vertexCount() / 8);
+}
+
+TEST(ProgressiveCodec, WgcStaysLossless) {
+  EncodeOptions options;
+  options.wgc = true;
+  roundTrip(test::makeTorus(40, 24), options, true, "torus wgc");
+  roundTrip(test::makeGrid(20), options, true, "grid wgc");
+}
+
+TEST(ProgressiveCodec, IsolatedAndDegenerate) {
+  TestMesh m = test::makeGrid(12);
+  m.positions.insert(m.positions.end(), {5, 5, 5, 6, 6, 6});  // two isolated vertices
+  m.indices.insert(m.indices.end(), {0, 0, 1});                // a degenerate triangle
+  auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+  ASSERT_TRUE(s.isOk());
+  EXPECT_EQ(s->droppedDegenerateTriangles, 1u);
+  codec::StreamDecoder d;
+  ASSERT_TRUE(d.decodeStream(s->bytes.data(), s->bytes.size()).isOk());
+  Status same = checkSameOnGrid(sourceOnGrid(m, *s), decodedMesh(d));
+  EXPECT_TRUE(same.isOk()) << same.message();
+}
+
+TEST(ProgressiveCodec, Deterministic) {
+  TestMesh m = test::makeSphere(24, 40);
+  auto a = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+  auto b = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+  ASSERT_TRUE(a.isOk() && b.isOk());
+  EXPECT_EQ(a->bytes, b->bytes);
+}
+
+TEST(ProgressiveCodec, TruncatedStreamsFailCleanly) {
+  TestMesh m = test::makeTorus(24, 16);
+  auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+  ASSERT_TRUE(s.isOk());
+  const std::vector<uint8_t>& bytes = s->bytes;
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    codec::StreamDecoder d;
+    Status st = d.decodeStream(bytes.data(), n);
+    ASSERT_FALSE(st.isOk()) << "prefix of " << n << " bytes decoded completely";
+    // Whatever was decoded is a valid mesh.
+    for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
+  }
+}
+
+TEST(ProgressiveCodec, CorruptBytesNeverCrash) {
+  TestMesh m = test::makeTorus(24, 16);
+  auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+  ASSERT_TRUE(s.isOk());
+  uint32_t seed = 12345;
+  int failures = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<uint8_t> bytes = s->bytes;
+    seed = seed * 1664525u + 1013904223u;
+    const size_t at = codec::kHeaderFixedBytes + seed % (bytes.size() - codec::kHeaderFixedBytes);
+    bytes[at] ^= static_cast<uint8_t>(1u << (seed >> 29));
+    codec::StreamDecoder d;
+    if (!d.decodeStream(bytes.data(), bytes.size()).isOk()) ++failures;
+    for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
+  }
+  EXPECT_GT(failures, 0);
+}
+
+}  // namespace
+}  // namespace pwmesh
