@@ -27,10 +27,11 @@
 
 namespace pwmesh::codec {
 
-constexpr int kSplitLengthBuckets = 5;
-constexpr int kSplitContexts = 2 * 2 * kSplitLengthBuckets;  // boundary x near-a-hole x length
+constexpr int kSplitLengthBuckets = 10;
+constexpr int kSplitContexts = 3 * 2 * 2 * kSplitLengthBuckets;  // longest-edge class x boundary x near-a-hole x length
+constexpr int kApexClasses = 5;
 constexpr int kCoefficientScaleBuckets = 16;
-constexpr int kCoefficientAxisContexts = 7;  // x; y by |x| class; z by max(|x|,|y|) class
+constexpr int kCoefficientAxisContexts = 9;  // the axis's share of the normal x the earlier axes' magnitude
 constexpr int kPredictorCount = 4;
 // Weight of the ring centroid against the split edge's midpoint, in quarters.
 constexpr int kPredictorCentroidQuarters[kPredictorCount] = {0, 2, 3, 4};
@@ -39,6 +40,7 @@ constexpr int kPredictorCentroidQuarters[kPredictorCount] = {0, 2, 3, 4};
 // so decoding level k needs levels 0..k-1 first (as it must anyway).
 struct RefinementModels {
   BitModel split[kSplitContexts];
+  // Side sizes: the first by boundary or not, the second by the first's size.
   FrequencyModel firstSide[2] = {FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
   FrequencyModel secondSide[4] = {FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices),
                                   FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
@@ -90,11 +92,17 @@ inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
   return s;
 }
 
+// Whether an edge is strictly the longest of the triangle on its left: split
+// edges usually are, since they span the vertex that was removed.
+inline bool isLongestIn(const MeshState& m, uint32_t h, int64_t self) {
+  const uint32_t n = nextHalfEdge(h), p = prevHalfEdge(h);
+  return self > squaredLength(m, m.from(n), m.to(n)) && self > squaredLength(m, m.from(p), m.to(p));
+}
+
 // Context of a split bit: is the edge on the boundary, does a neighbouring
 // triangle already belong to a hole, and how long is the edge against the
-// other edges of its triangles (the encoder prefers to split long diagonals).
-inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed, uint32_t h, int32_t twin) {
-  const uint32_t a = m.from(h), b = m.to(h);
+// other edges of its triangles.
+inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed, uint32_t h, int32_t twin, int64_t self) {
   int64_t others = 0;
   int count = 0;
   bool nearHole = false;
@@ -109,13 +117,11 @@ inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed
   };
   addTriangle(h);
   if (twin >= 0) addTriangle(static_cast<uint32_t>(twin));
-  const int64_t self = squaredLength(m, a, b) * count * 10;  // compare against 10x the mean
-  int bucket;
-  if (self < others * 7) bucket = 0;
-  else if (self < others * 10) bucket = 1;
-  else if (self < others * 14) bucket = 2;
-  else if (self < others * 20) bucket = 3;
-  else bucket = 4;
+  // self / mean(others), in tenths, against thresholds 0.8, 1.0, ..., 2.7.
+  static constexpr int kTenths[kSplitLengthBuckets - 1] = {8, 10, 12, 14, 16, 18, 20, 23, 27};
+  const int64_t scaled = self * count * 10;
+  int bucket = 0;
+  while (bucket < kSplitLengthBuckets - 1 && scaled >= others * kTenths[bucket]) ++bucket;
   return ((twin < 0 ? 1 : 0) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
 }
 
@@ -218,7 +224,10 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     if (twin == kNonManifold) continue;
     if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
     if (s.consumed[h / 3] || (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3])) continue;
-    const int context = detail::splitContext(mesh, s.consumed, h, twin);
+    const int64_t self = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
+    const int longest = (detail::isLongestIn(mesh, h, self) ? 1 : 0) +
+                        (twin < 0 || detail::isLongestIn(mesh, static_cast<uint32_t>(twin), self) ? 1 : 0);
+    const int context = longest * (kSplitContexts / 3) + detail::splitContext(mesh, s.consumed, h, twin, self);
     const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
     if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
 
@@ -286,13 +295,30 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       prediction[k] = static_cast<int32_t>(((4 - quarters) * (pa + pb) * ring + 2 * quarters * sum[k] + 4 * ring) / (8 * ring));
     }
     const int scale = std::min(bitLength(static_cast<uint32_t>(span)), kCoefficientScaleBuckets - 1);
-    IntegerModel* models3 = &models.coefficient[scale * kCoefficientAxisContexts];
+    // The detail mostly lies along the surface normal, estimated from the
+    // split edge and the two apexes: its axis shares select the models and its
+    // sign (the surface is oriented) hints at the detail's sign.
+    const uint32_t x = s.polygon[r.sideBegin[0] + r.sideCount[0]];
+    int64_t across[3], edge[3];
+    for (int k = 0; k < 3; ++k) {
+      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
+      edge[k] = pb - pa;
+      across[k] = r.sideCount[1] ? px - mesh.positions[3 * s.polygon[r.sideBegin[1] + r.sideCount[1]] + k] : 2 * px - pa - pb;
+    }
+    const int64_t normal[3] = {edge[1] * across[2] - edge[2] * across[1], edge[2] * across[0] - edge[0] * across[2],
+                               edge[0] * across[1] - edge[1] * across[0]};
+    const __int128 n2 = static_cast<__int128>(normal[0]) * normal[0] + static_cast<__int128>(normal[1]) * normal[1] +
+                        static_cast<__int128>(normal[2]) * normal[2];
+    IntegerModel* scaleModels = &models.coefficient[scale * kCoefficientAxisContexts];
     int32_t d[3];
-    d[0] = codeInteger(coder, models3[0], Coder::kIsEncoder ? oracle.coefficient(i, 0, prediction[0]) : 0, ok);
-    d[1] = codeInteger(coder, models3[1 + detail::coefficientClass(d[0])],
-                       Coder::kIsEncoder ? oracle.coefficient(i, 1, prediction[1]) : 0, ok);
-    const int c01 = std::max(detail::coefficientClass(d[0]), detail::coefficientClass(d[1]));
-    d[2] = codeInteger(coder, models3[4 + c01], Coder::kIsEncoder ? oracle.coefficient(i, 2, prediction[2]) : 0, ok);
+    int earlier = 0;
+    for (int k = 0; k < 3; ++k) {
+      const __int128 nk2 = static_cast<__int128>(normal[k]) * normal[k];
+      const int share = 2 * nk2 > n2 ? 2 : (8 * nk2 > n2 ? 1 : 0);
+      const int hint = share == 0 ? 0 : (normal[k] > 0 ? 1 : -1);
+      d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], Coder::kIsEncoder ? oracle.coefficient(i, k, prediction[k]) : 0, ok, hint);
+      earlier = std::max(earlier, detail::coefficientClass(d[k]));
+    }
     for (int k = 0; k < 3; ++k) {
       const int64_t v = int64_t(prediction[k]) + d[k];
       if (!ok || v < 0 || v > maxValue) return corrupt("a vertex falls outside the quantization grid");
