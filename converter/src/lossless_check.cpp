@@ -63,3 +63,50 @@ Status checkSameOnGrid(const GridMesh& source, const GridMesh& decoded) {
 }
 
 }  // namespace pwmesh
+
+namespace pwmesh {
+namespace {
+
+using Corner = std::vector<int32_t>;
+using CornerTriangle = std::array<Corner, 3>;
+
+Corner cornerOf(const WedgeGridMesh& m, uint32_t w) {
+  Corner c(3 + size_t(m.stride));
+  const uint32_t v = m.wedgeVertex[w];
+  for (int k = 0; k < 3; ++k) c[size_t(k)] = m.positions[3 * size_t(v) + size_t(k)];
+  for (int k = 0; k < m.stride; ++k) c[3 + size_t(k)] = m.wedgeValues[size_t(w) * size_t(m.stride) + size_t(k)];
+  return c;
+}
+
+std::vector<CornerTriangle> cornerTriangles(const WedgeGridMesh& m, bool skipDegenerate) {
+  std::vector<CornerTriangle> out;
+  for (size_t f = 0; f + 2 < m.triangles.size(); f += 3) {
+    const uint32_t a = m.triangles[f], b = m.triangles[f + 1], c = m.triangles[f + 2];
+    const uint32_t va = m.wedgeVertex[a], vb = m.wedgeVertex[b], vc = m.wedgeVertex[c];
+    if (skipDegenerate && (va == vb || vb == vc || va == vc)) continue;
+    Corner x = cornerOf(m, a), y = cornerOf(m, b), z = cornerOf(m, c);
+    if (y < x && y < z) out.push_back({y, z, x});
+    else if (z < x && z < y) out.push_back({z, x, y});
+    else out.push_back({x, y, z});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+Status checkSameWithAttributes(const WedgeGridMesh& source, const WedgeGridMesh& decoded) {
+  if (source.stride != decoded.stride) return Status(StatusCode::Corrupt, "the attribute layouts differ");
+  for (uint32_t w : decoded.triangles)
+    if (w >= decoded.wedgeVertex.size()) return Status(StatusCode::Corrupt, "decoded triangle uses wedge out of range");
+  for (uint32_t v : decoded.wedgeVertex)
+    if (3 * size_t(v) + 2 >= decoded.positions.size()) return Status(StatusCode::Corrupt, "decoded wedge names a vertex out of range");
+  const auto a = cornerTriangles(source, true), b = cornerTriangles(decoded, false);
+  if (a.size() != b.size())
+    return Status(StatusCode::Corrupt, "decoded mesh has " + std::to_string(b.size()) + " triangles, the source has " + std::to_string(a.size()));
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return Status(StatusCode::Corrupt, "a source triangle's corners (position and attributes) are not decoded as such");
+  return Status::ok();
+}
+
+}  // namespace pwmesh

@@ -29,12 +29,15 @@ struct Ring {
   uint32_t v[kMaxRing + 1];
   int size = 0;
   bool boundary = false;
+  // With wedges, for fan triangle t = (c, v[t], v[t+1]): the wedges at its three corners.
+  uint32_t centre[kMaxRing], from[kMaxRing], to[kMaxRing];
 };
 
 class Simplifier {
  public:
-  Simplifier(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles, const SimplifierOptions& options)
-      : pos_(positions), tris_(triangles), options_(options) {}
+  Simplifier(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles, std::vector<uint32_t>& wedges,
+             const SimplifierOptions& options)
+      : pos_(positions), tris_(triangles), wedges_(wedges), hasWedges_(!wedges.empty()), options_(options) {}
 
   std::vector<RemovedVertex> run();
 
@@ -56,7 +59,10 @@ class Simplifier {
 
   const std::vector<int32_t>& pos_;
   std::vector<uint32_t>& tris_;
+  std::vector<uint32_t>& wedges_;
+  bool hasWedges_;
   SimplifierOptions options_;
+  std::vector<uint32_t> newWedges_;
   uint32_t vertexCount_ = 0;
   std::vector<uint32_t> firstFace_, faceList_;  // vertex -> incident triangles (CSR)
   std::vector<uint64_t> edges_;                 // sorted undirected edges of the fine mesh
@@ -73,11 +79,18 @@ bool Simplifier::ringOf(uint32_t v, Ring& ring) const {
   const int faces = int(end - begin);
   if (faces < 2 || faces > kMaxRing) return false;
   uint32_t from[kMaxRing], to[kMaxRing];
+  uint32_t wc[kMaxRing], wf[kMaxRing], wt[kMaxRing];
   for (int j = 0; j < faces; ++j) {
-    const uint32_t* t = &tris_[3 * size_t(faceList_[begin + uint32_t(j)])];
+    const size_t f = faceList_[begin + uint32_t(j)];
+    const uint32_t* t = &tris_[3 * f];
     const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
     from[j] = t[(k + 1) % 3];
     to[j] = t[(k + 2) % 3];
+    if (hasWedges_) {
+      wc[j] = wedges_[3 * f + size_t(k)];
+      wf[j] = wedges_[3 * f + size_t((k + 1) % 3)];
+      wt[j] = wedges_[3 * f + size_t((k + 2) % 3)];
+    }
   }
   // Each ring vertex may start and end at most one fan triangle.
   int start = -1, starts = 0;
@@ -98,6 +111,11 @@ bool Simplifier::ringOf(uint32_t v, Ring& ring) const {
   int j = ring.boundary ? start : 0;
   ring.size = 0;
   for (int step = 0; step < faces; ++step) {
+    if (hasWedges_) {
+      ring.centre[step] = wc[j];
+      ring.from[step] = wf[j];
+      ring.to[step] = wt[j];
+    }
     ring.v[ring.size++] = from[j];
     int next = -1;
     for (int i = 0; i < faces; ++i)
@@ -173,13 +191,33 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
     const double e2 = dot(e, e);
     return e2 > 0 ? dot(w, w) / e2 : 1e30;
   };
+  // Seams: the ring vertices t where the wedges change from fan triangle t-1 to t.
+  int seams[kMaxRing];
+  int seamCount = 0;
+  if (hasWedges_) {
+    const int first = ring.boundary ? 1 : 0, last = ring.boundary ? k - 2 : k - 1;
+    for (int t = first; t <= last; ++t) {
+      const int prev = (t + k - 1) % k;
+      if (ring.centre[prev] != ring.centre[t] || ring.to[prev] != ring.from[t]) seams[seamCount++] = t;
+    }
+  }
   if (ring.boundary) {
-    if (k < 3 || k - 2 > codec::kMaxSideVertices) return 0;
+    if (seamCount > 0 || k < 3 || k - 2 > codec::kMaxSideVertices) return 0;
     if (!passesWgc(v, ring.v[0], ring.v[k - 1])) return 0;
     out[n++] = {score(ring.v[0], ring.v[k - 1]), 0, k - 1};
     return n;
   }
   if (k < 4) return 0;
+  if (seamCount == 2) {
+    // One seam through the vertex: it must become the split edge, and the
+    // decoder must see it there (the wedges at p1 or p2 differ across it).
+    const int i = seams[0], j = seams[1], s = j - i;
+    const bool visible = ring.to[(i + k - 1) % k] != ring.from[i] || ring.to[(j + k - 1) % k] != ring.from[j];
+    if (!visible || s - 1 < 1 || k - s - 1 < 1 || s - 1 > codec::kMaxSideVertices || k - s - 1 > codec::kMaxSideVertices) return 0;
+    out[n++] = {score(ring.v[i], ring.v[j]), i, s};
+    return n;
+  }
+  if (seamCount != 0) return 0;
   // Split after s ring vertices; for odd k the other rounding is the same edge seen from p2.
   const int s = k / 2;
   if (s - 1 > codec::kMaxSideVertices || k - s - 1 > codec::kMaxSideVertices) return 0;
@@ -198,16 +236,29 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
 bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   const int k = ring.size;
   uint32_t sideX[kMaxRing + 1], sideY[kMaxRing + 1];
+  uint32_t wedgeX[kMaxRing + 1], wedgeY[kMaxRing + 1];  // each polygon vertex's wedge on that side
   int nx = 0, ny = 0;
+  // Ring position t on a side whose fan triangles run from `begin` to `end - 1`.
+  auto wedgeAt = [&](int t, int end) { return t == end ? ring.to[(end + k - 1) % k] : ring.from[t % k]; };
   if (ring.boundary) {
-    for (int t = 0; t < k; ++t) sideX[nx++] = ring.v[t];
+    for (int t = 0; t < k; ++t) {
+      if (hasWedges_) wedgeX[nx] = t == k - 1 ? ring.to[k - 2] : ring.from[t];
+      sideX[nx++] = ring.v[t];
+    }
   } else {
-    for (int t = 0; t <= option.s; ++t) sideX[nx++] = ring.v[(option.i + t) % k];
-    for (int t = option.s; t <= k; ++t) sideY[ny++] = ring.v[(option.i + t) % k];
+    for (int t = 0; t <= option.s; ++t) {
+      if (hasWedges_) wedgeX[nx] = wedgeAt(option.i + t, option.i + option.s);
+      sideX[nx++] = ring.v[(option.i + t) % k];
+    }
+    for (int t = option.s; t <= k; ++t) {
+      if (hasWedges_) wedgeY[ny] = wedgeAt(option.i + t, option.i + k);
+      sideY[ny++] = ring.v[(option.i + t) % k];
+    }
   }
   const size_t before = newTriangles_.size();
-  zigzagTriangulate(sideX, nx - 2, newTriangles_);
-  if (ny) zigzagTriangulate(sideY, ny - 2, newTriangles_);
+  const size_t wedgesBefore = newWedges_.size();
+  zigzagTriangulate(sideX, hasWedges_ ? wedgeX : nullptr, nx - 2, newTriangles_, hasWedges_ ? &newWedges_ : nullptr);
+  if (ny) zigzagTriangulate(sideY, hasWedges_ ? wedgeY : nullptr, ny - 2, newTriangles_, hasWedges_ ? &newWedges_ : nullptr);
   // Every new edge (the split edge and the strip diagonals) must not exist yet.
   uint64_t created[2 * kMaxRing];
   int nc = 0;
@@ -233,6 +284,7 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   for (int q = 0; q < nc; ++q) {
     if (edgeExists(created[q])) {
       newTriangles_.resize(before);
+      newWedges_.resize(wedgesBefore);
       return false;
     }
   }
@@ -248,6 +300,10 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   r.sideX = static_cast<uint8_t>(nx - 2);
   r.sideY = static_cast<uint8_t>(ny ? ny - 2 : 0);
   r.ringSize = k;
+  if (hasWedges_) {
+    r.wedgeX = ring.centre[ring.boundary ? 0 : option.i];
+    r.wedgeY = ring.boundary ? r.wedgeX : ring.centre[(option.i + option.s) % k];
+  }
   for (int t = 0; t < k; ++t)
     for (int a = 0; a < 3; ++a) r.ringSum[a] += pos_[3 * size_t(ring.v[t]) + size_t(a)];
   removed_.push_back(r);
@@ -301,33 +357,36 @@ std::vector<RemovedVertex> Simplifier::run() {
       if (tryRemove(cand.v, ring, opts[j])) break;
   }
 
-  std::vector<uint32_t> coarse;
+  std::vector<uint32_t> coarse, coarseWedges;
   coarse.reserve(tris_.size());
   for (size_t f = 0; f < F; ++f)
-    if (!deadFace_[f]) coarse.insert(coarse.end(), &tris_[3 * f], &tris_[3 * f] + 3);
+    if (!deadFace_[f]) {
+      coarse.insert(coarse.end(), &tris_[3 * f], &tris_[3 * f] + 3);
+      if (hasWedges_) coarseWedges.insert(coarseWedges.end(), &wedges_[3 * f], &wedges_[3 * f] + 3);
+    }
   coarse.insert(coarse.end(), newTriangles_.begin(), newTriangles_.end());
+  coarseWedges.insert(coarseWedges.end(), newWedges_.begin(), newWedges_.end());
   tris_.swap(coarse);
+  if (hasWedges_) wedges_.swap(coarseWedges);
   return std::move(removed_);
 }
 
 }  // namespace
 
-void zigzagTriangulate(const uint32_t* P, int m, std::vector<uint32_t>& out) {
+void zigzagTriangulate(const uint32_t* P, const uint32_t* W, int m, std::vector<uint32_t>& out, std::vector<uint32_t>* wedgesOut) {
   int lo = 0, hi = m + 1;
   for (int step = 0; step < m; ++step) {
-    if (step % 2 == 0) {
-      out.insert(out.end(), {P[lo], P[hi - 1], P[hi]});
-      --hi;
-    } else {
-      out.insert(out.end(), {P[lo], P[lo + 1], P[hi]});
-      ++lo;
-    }
+    const int a = lo, b = step % 2 == 0 ? hi - 1 : lo + 1, c = hi;
+    out.insert(out.end(), {P[a], P[b], P[c]});
+    if (W && wedgesOut) wedgesOut->insert(wedgesOut->end(), {W[a], W[b], W[c]});
+    if (step % 2 == 0) --hi;
+    else ++lo;
   }
 }
 
 std::vector<RemovedVertex> simplifyOnce(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles,
-                                        const SimplifierOptions& options) {
-  Simplifier s(positions, triangles, options);
+                                        std::vector<uint32_t>& cornerWedges, const SimplifierOptions& options) {
+  Simplifier s(positions, triangles, cornerWedges, options);
   return s.run();
 }
 

@@ -20,6 +20,7 @@ struct RemovedVertex {
   uint8_t sideY = 0;        // the same on the other side; 0 for a boundary vertex
   int64_t ringSum[3] = {0, 0, 0};  // sum of the ring's positions, for choosing a predictor
   int ringSize = 0;
+  uint32_t wedgeX = 0, wedgeY = 0;  // the vertex's wedge on each side (equal unless a seam runs p1-c-p2)
 };
 
 struct SimplifierOptions {
@@ -29,12 +30,17 @@ struct SimplifierOptions {
 };
 
 // Removes one independent set of vertices. `triangles` (3 per triangle, over
-// `positions`' vertices) becomes the coarse mesh. Deterministic.
+// `positions`' vertices) becomes the coarse mesh, and `cornerWedges` (the
+// wedge of every triangle corner, or empty without attributes) with it.
+// With wedges, a vertex is removed only if no seam crosses its ring, or one
+// seam runs straight through it (and then along its split edge), so that
+// every level stays crack-free. Deterministic.
 std::vector<RemovedVertex> simplifyOnce(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles,
-                                        const SimplifierOptions& options);
+                                        std::vector<uint32_t>& cornerWedges, const SimplifierOptions& options);
 
 // The zig-zag triangulation of polygon P[0..m+1] (counter-clockwise), whose
-// first triangle holds the closing edge P[m+1] -> P[0]. Appends m triangles.
-void zigzagTriangulate(const uint32_t* P, int m, std::vector<uint32_t>& out);
+// first triangle holds the closing edge P[m+1] -> P[0]. Appends m triangles,
+// and their corner wedges from W (parallel to P) when W is not null.
+void zigzagTriangulate(const uint32_t* P, const uint32_t* W, int m, std::vector<uint32_t>& out, std::vector<uint32_t>* wedgesOut);
 
 }  // namespace pwmesh

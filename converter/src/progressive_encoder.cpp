@@ -4,12 +4,14 @@
 #include <cmath>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "mesh_simplifier.h"
 #include "pwmesh/codec/base_mesh_coder.h"
 #include "pwmesh/codec/range_encoder.h"
 #include "pwmesh/codec/refinement.h"
 #include "pwmesh/encoder.h"
+#include "pwmesh/attribute_quantizer.h"
 #include "pwmesh/position_quantizer.h"
 
 namespace pwmesh {
@@ -23,11 +25,25 @@ uint64_t edgeKey(uint32_t a, uint32_t b) {
 }
 
 struct BaseOracle {
-  const std::vector<uint32_t>& triangles;  // decoder numbering
-  const std::vector<int32_t>& grid;        // source numbering
+  const std::vector<uint32_t>& triangles;      // decoder vertex numbering
+  const std::vector<uint32_t>& cornerWedges;   // source wedge numbering, parallel to triangles
+  const std::vector<int32_t>& grid;            // source vertex numbering
   const std::vector<uint32_t>& decodedToSource;
+  const std::vector<uint32_t>& isolatedWedge;  // per source vertex: its wedge when no triangle uses it
+  const std::vector<int32_t>& wedgeValues;     // source wedges
+  int stride;
+  std::vector<int64_t>& wedgeToDecoded;        // source wedge -> decoder wedge
+  std::vector<uint32_t>& decodedWedgeToSource;
+
   uint32_t corner(uint32_t f, int k) { return triangles[3 * size_t(f) + size_t(k)]; }
   int32_t position(uint32_t v, int axis) { return grid[3 * size_t(decodedToSource[v]) + size_t(axis)]; }
+  int64_t cornerWedge(uint32_t f, int k) { return wedgeToDecoded[cornerWedges[3 * size_t(f) + size_t(k)]]; }
+  void wedgeCreated(uint32_t f, int k, uint32_t v, uint32_t w) {
+    const uint32_t source = f == UINT32_MAX ? isolatedWedge[decodedToSource[v]] : cornerWedges[3 * size_t(f) + size_t(k)];
+    wedgeToDecoded[source] = w;
+    decodedWedgeToSource.push_back(source);
+  }
+  int32_t wedgeValue(uint32_t w, int c) { return wedgeValues[size_t(decodedWedgeToSource[w]) * size_t(stride) + size_t(c)]; }
 };
 
 struct LevelOracle {
@@ -37,9 +53,12 @@ struct LevelOracle {
   const std::vector<uint32_t>& decodedToSource;
   const std::vector<int32_t>& grid;
   const codec::RangeEncoder& coder;
+  const std::vector<int32_t>& wedgeValues;  // source wedges
+  int stride;
   int chosenPredictor = 0;
   double connectivityBits = 0;
-  std::vector<uint32_t> order;  // removed[] index of each split, in decoder order
+  std::vector<uint32_t> order;       // removed[] index of each split, in decoder order
+  std::vector<uint8_t> firstIsX;     // per split: the decoder's first side is side X
 
   Split splitAt(const codec::MeshState& mesh, uint32_t h) {
     const uint32_t a = decodedToSource[mesh.from(h)], b = decodedToSource[mesh.to(h)];
@@ -47,9 +66,18 @@ struct LevelOracle {
     if (it == byEdge.end()) return {};
     const RemovedVertex& r = removed[it->second];
     order.push_back(it->second);
-    if (r.sideY == 0) return {true, r.sideX, 0};
     // Side X lies left of p2->p1; the decoder's first side lies left of a->b.
-    return a == r.p2 ? Split{true, r.sideX, r.sideY} : Split{true, r.sideY, r.sideX};
+    const bool x = r.sideY == 0 || a == r.p2;
+    firstIsX.push_back(x ? 1 : 0);
+    if (r.sideY == 0) return {true, r.sideX, 0};
+    return x ? Split{true, r.sideX, r.sideY} : Split{true, r.sideY, r.sideX};
+  }
+  uint32_t wedgeOf(uint32_t i, int side) const {
+    const RemovedVertex& r = removed[order[i]];
+    return (side == 0) == (firstIsX[i] != 0) ? r.wedgeX : r.wedgeY;
+  }
+  int32_t wedgeValue(uint32_t i, int side, int c, int32_t prediction) {
+    return wedgeValues[size_t(wedgeOf(i, side)) * size_t(stride) + size_t(c)] - prediction;
   }
   int predictor() {
     connectivityBits = coder.cost();
@@ -87,7 +115,7 @@ int choosePredictor(const std::vector<RemovedVertex>& removed, const std::vector
 
 // Orders the base triangles breadth-first over shared edges, so that the
 // vertices a triangle refers to were introduced recently.
-std::vector<uint32_t> breadthFirstOrder(const std::vector<uint32_t>& triangles) {
+std::vector<uint32_t> breadthFirstOrder(const std::vector<uint32_t>& triangles) {  // returns triangle indices
   codec::MeshState m;
   m.triangles = triangles;
   codec::buildTwins(m);
@@ -113,89 +141,179 @@ std::vector<uint32_t> breadthFirstOrder(const std::vector<uint32_t>& triangles) 
       }
     }
   }
-  std::vector<uint32_t> out;
-  out.reserve(triangles.size());
-  for (uint32_t f : order) out.insert(out.end(), &triangles[3 * size_t(f)], &triangles[3 * size_t(f)] + 3);
-  return out;
+  return order;
 }
 
 }  // namespace
 
 Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, const uint32_t* indices, uint32_t triangleCount,
-                                 const EncodeOptions& options) {
+                                 const EncodeOptions& options, const std::vector<AttributeInput>& attributes) {
   if (options.quantBits < codec::kMinQuantBits || options.quantBits > codec::kMaxQuantBits)
     return Status(StatusCode::InvalidArgument, "quantization bits must be in 4..20, got " + std::to_string(options.quantBits));
   if (options.maxLevels < 1 || options.maxLevels > codec::kMaxLevels)
     return Status(StatusCode::InvalidArgument, "levels must be in 1..64");
+  if (attributes.size() > codec::kMaxAttributes) return Status(StatusCode::InvalidArgument, "more than 32 attributes");
   if (vertexCount == 0) return Status(StatusCode::InvalidArgument, "the mesh has no vertices");
   for (size_t i = 0; i < 3 * size_t(vertexCount); ++i)
     if (!std::isfinite(positions[i]))
       return Status(StatusCode::InvalidArgument, "vertex " + std::to_string(i / 3) + " has a coordinate that is not finite");
+  for (uint32_t f = 0; f < triangleCount; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (indices[3 * size_t(f) + size_t(k)] >= vertexCount)
+        return Status(StatusCode::InvalidArgument, "triangle " + std::to_string(f) + " uses vertex " +
+                                                       std::to_string(indices[3 * size_t(f) + size_t(k)]) + ", but only " +
+                                                       std::to_string(vertexCount) + " vertices exist");
 
   EncodedStream out;
-  out.grid = computeQuantGrid(positions, vertexCount, options.quantBits);
-  const std::vector<int32_t> grid = quantizePositions(positions, vertexCount, out.grid);
+  const bool withWedges = !attributes.empty();
+
+  // Geometry vertices, and with attributes the wedges: quantized attribute
+  // tuples per welded position, deduplicated.
+  std::vector<float> geometry;
+  std::vector<uint32_t> sourceToGeometry(vertexCount), sourceToWedge;
+  std::vector<int32_t> wedgeValues;
+  std::vector<uint32_t> wedgeVertex, wedgeSource;
+  int stride = 0;
+  if (!withWedges) {
+    geometry.assign(positions, positions + 3 * size_t(vertexCount));
+    for (uint32_t v = 0; v < vertexCount; ++v) sourceToGeometry[v] = v;
+  } else {
+    for (AttributeInput a : attributes) {
+      if (a.descriptor.components < 1 || a.descriptor.components > 4 || !a.values)
+        return Status(StatusCode::InvalidArgument, "attribute " + a.descriptor.name + " is malformed");
+      stride += a.descriptor.codedComponents();
+    }
+    std::vector<int32_t> coded(size_t(vertexCount) * size_t(stride));
+    int offset = 0;
+    for (const AttributeInput& a : attributes) {
+      codec::AttributeDescriptor d = a.descriptor;
+      for (size_t i = 0; i < size_t(vertexCount) * d.components; ++i)
+        if (!std::isfinite(a.values[i])) return Status(StatusCode::InvalidArgument, "attribute " + d.name + " has a value that is not finite");
+      quantizeAttribute(d, a.values, vertexCount, coded.data() + offset, stride);
+      offset += d.codedComponents();
+      out.attributes.push_back(d);
+    }
+    std::unordered_map<std::string, uint32_t> byPosition, byWedge;
+    sourceToWedge.resize(vertexCount);
+    for (uint32_t v = 0; v < vertexCount; ++v) {
+      const std::string pkey(reinterpret_cast<const char*>(positions + 3 * size_t(v)), 3 * sizeof(float));
+      auto [pit, newPosition] = byPosition.emplace(pkey, static_cast<uint32_t>(geometry.size() / 3));
+      if (newPosition) geometry.insert(geometry.end(), positions + 3 * size_t(v), positions + 3 * size_t(v) + 3);
+      sourceToGeometry[v] = pit->second;
+      std::string wkey(reinterpret_cast<const char*>(&pit->second), sizeof(uint32_t));
+      wkey.append(reinterpret_cast<const char*>(coded.data() + size_t(v) * size_t(stride)), size_t(stride) * sizeof(int32_t));
+      auto [wit, newWedge] = byWedge.emplace(wkey, static_cast<uint32_t>(wedgeVertex.size()));
+      if (newWedge) {
+        wedgeVertex.push_back(pit->second);
+        wedgeSource.push_back(v);
+        wedgeValues.insert(wedgeValues.end(), coded.begin() + ptrdiff_t(size_t(v) * size_t(stride)),
+                           coded.begin() + ptrdiff_t(size_t(v + 1) * size_t(stride)));
+      }
+      sourceToWedge[v] = wit->second;
+    }
+  }
+  const uint32_t geometryCount = static_cast<uint32_t>(geometry.size() / 3);
+  out.grid = computeQuantGrid(geometry.data(), geometryCount, options.quantBits);
+  const std::vector<int32_t> grid = quantizePositions(geometry.data(), geometryCount, out.grid);
 
   // Triangles that repeat a vertex carry no surface; they are dropped and counted.
-  std::vector<uint32_t> triangles;
+  std::vector<uint32_t> triangles, cornerWedges;
   triangles.reserve(3 * size_t(triangleCount));
   for (uint32_t f = 0; f < triangleCount; ++f) {
     const uint32_t* t = indices + 3 * size_t(f);
-    for (int k = 0; k < 3; ++k)
-      if (t[k] >= vertexCount)
-        return Status(StatusCode::InvalidArgument, "triangle " + std::to_string(f) + " uses vertex " + std::to_string(t[k]) +
-                                                       ", but only " + std::to_string(vertexCount) + " vertices exist");
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+    const uint32_t a = sourceToGeometry[t[0]], b = sourceToGeometry[t[1]], c = sourceToGeometry[t[2]];
+    if (a == b || b == c || a == c) {
       ++out.droppedDegenerateTriangles;
       continue;
     }
-    triangles.insert(triangles.end(), t, t + 3);
+    triangles.insert(triangles.end(), {a, b, c});
+    if (withWedges) cornerWedges.insert(cornerWedges.end(), {sourceToWedge[t[0]], sourceToWedge[t[1]], sourceToWedge[t[2]]});
+  }
+  // Each isolated vertex keeps one wedge; wedges of used vertices that no corner uses are dropped.
+  std::vector<uint32_t> isolatedWedge;
+  if (withWedges) {
+    std::vector<uint8_t> used(wedgeVertex.size(), 0), vertexUsed(geometryCount, 0);
+    for (uint32_t w : cornerWedges) used[w] = 1;
+    for (uint32_t v : triangles) vertexUsed[v] = 1;
+    isolatedWedge.assign(geometryCount, UINT32_MAX);
+    for (uint32_t w = 0; w < wedgeVertex.size(); ++w) {
+      const uint32_t v = wedgeVertex[w];
+      if (!vertexUsed[v] && isolatedWedge[v] == UINT32_MAX) isolatedWedge[v] = w;
+      else if (!used[w]) ++out.droppedUnusedVertices;
+    }
   }
 
   // Analysis, fine to coarse.
   SimplifierOptions simplifier;
   simplifier.wgc = options.wgc;
   std::vector<std::vector<RemovedVertex>> passes;
-  uint32_t remaining = vertexCount;
+  uint32_t remaining = geometryCount;
   while (passes.size() + 1 < options.maxLevels && (options.baseVertices == 0 || remaining > options.baseVertices)) {
-    std::vector<uint32_t> coarse = triangles;
-    std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, simplifier);
+    std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges;
+    std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
     if (removed.size() < kMinRemovedPerLevel) break;
     remaining -= static_cast<uint32_t>(removed.size());
     triangles.swap(coarse);
+    cornerWedges.swap(coarseWedges);
     passes.push_back(std::move(removed));
   }
 
   // Base mesh: decoder numbering by first use, then the isolated vertices.
-  std::vector<uint8_t> removedFlag(vertexCount, 0);
+  std::vector<uint8_t> removedFlag(geometryCount, 0);
   for (const auto& pass : passes)
     for (const RemovedVertex& r : pass) removedFlag[r.vertex] = 1;
-  std::vector<uint32_t> baseTriangles = breadthFirstOrder(triangles);
-  std::vector<int64_t> sourceToDecoded(vertexCount, -1);
-  out.decodedToSource.reserve(vertexCount);
-  for (uint32_t& v : baseTriangles) {
-    if (sourceToDecoded[v] < 0) {
-      sourceToDecoded[v] = int64_t(out.decodedToSource.size());
-      out.decodedToSource.push_back(v);
-    }
-    v = static_cast<uint32_t>(sourceToDecoded[v]);
+  std::vector<uint32_t> order = breadthFirstOrder(triangles);
+  std::vector<uint32_t> baseTriangles, baseWedges;
+  baseTriangles.reserve(triangles.size());
+  for (uint32_t f : order) {
+    baseTriangles.insert(baseTriangles.end(), &triangles[3 * size_t(f)], &triangles[3 * size_t(f)] + 3);
+    if (withWedges) baseWedges.insert(baseWedges.end(), &cornerWedges[3 * size_t(f)], &cornerWedges[3 * size_t(f)] + 3);
   }
-  for (uint32_t v = 0; v < vertexCount; ++v)
-    if (!removedFlag[v] && sourceToDecoded[v] < 0) out.decodedToSource.push_back(v);
+  std::vector<int64_t> geometryToDecoded(geometryCount, -1);
+  std::vector<uint32_t> decodedToGeometry;
+  decodedToGeometry.reserve(geometryCount);
+  for (uint32_t& v : baseTriangles) {
+    if (geometryToDecoded[v] < 0) {
+      geometryToDecoded[v] = int64_t(decodedToGeometry.size());
+      decodedToGeometry.push_back(v);
+    }
+    v = static_cast<uint32_t>(geometryToDecoded[v]);
+  }
+  for (uint32_t v = 0; v < geometryCount; ++v)
+    if (!removedFlag[v] && geometryToDecoded[v] < 0) decodedToGeometry.push_back(v);
 
   codec::StreamHeader header;
   header.grid = out.grid;
+  header.attributes = out.attributes;
   header.levels.resize(passes.size() + 1);
-  header.levels[0].vertexCount = static_cast<uint32_t>(out.decodedToSource.size());
+  header.levels[0].vertexCount = static_cast<uint32_t>(decodedToGeometry.size());
   header.levels[0].triangleCount = static_cast<uint32_t>(baseTriangles.size() / 3);
+  const std::vector<int32_t> maxima = codec::attributeMaxima(header);
+  std::vector<int64_t> wedgeToDecoded(wedgeVertex.size(), -1);
+  std::vector<uint32_t> decodedWedgeToSource;
+  if (withWedges) {
+    std::vector<uint8_t> counted(wedgeVertex.size(), 0);
+    uint32_t baseWedgeCount = 0;
+    for (uint32_t w : baseWedges)
+      if (!counted[w]) {
+        counted[w] = 1;
+        ++baseWedgeCount;
+      }
+    for (uint32_t v : decodedToGeometry)
+      if (isolatedWedge.size() > v && isolatedWedge[v] != UINT32_MAX) ++baseWedgeCount;
+    header.levels[0].wedgeCount = baseWedgeCount;
+  } else {
+    header.levels[0].wedgeCount = header.levels[0].vertexCount;
+  }
 
   codec::MeshState mesh;
   std::vector<std::vector<uint8_t>> payloads;
   {
     codec::RangeEncoder coder;
-    BaseOracle oracle{baseTriangles, grid, out.decodedToSource};
+    BaseOracle oracle{baseTriangles, baseWedges, grid, decodedToGeometry, isolatedWedge, wedgeValues, stride,
+                      wedgeToDecoded, decodedWedgeToSource};
     codec::BaseMeshModels models;
-    PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, header.levels[0], out.grid));
+    PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, header.levels[0], out.grid, maxima));
     EncodedLevel level;
     level.vertices = mesh.vertexCount();
     level.triangles = mesh.triangleCount();
@@ -212,18 +330,28 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
     byEdge.reserve(removed.size() * 2);
     for (uint32_t i = 0; i < removed.size(); ++i) byEdge[edgeKey(removed[i].p1, removed[i].p2)] = i;
     codec::RangeEncoder coder;
-    LevelOracle oracle{byEdge, removed, out.decodedToSource, grid, coder, 0, 0, {}};
+    LevelOracle oracle{byEdge, removed, decodedToGeometry, grid, coder, wedgeValues, stride, 0, 0, {}, {}};
     oracle.chosenPredictor = choosePredictor(removed, grid);
     codec::LevelEntry& entry = header.levels[passes.size() - p];
     entry.vertexCount = mesh.vertexCount() + static_cast<uint32_t>(removed.size());
-    uint32_t addedTriangles = 0;
-    for (const RemovedVertex& r : removed) addedTriangles += r.sideY ? 2 : 1;
+    uint32_t addedTriangles = 0, addedWedges = 0;
+    for (const RemovedVertex& r : removed) {
+      addedTriangles += r.sideY ? 2 : 1;
+      addedWedges += withWedges && r.wedgeX != r.wedgeY ? 2 : 1;
+    }
     entry.triangleCount = mesh.triangleCount() + addedTriangles;
-    Status status = codec::refineLevel(coder, oracle, models, scratch, mesh, out.grid, entry);
+    entry.wedgeCount = mesh.wedgeCount() + addedWedges;
+    Status status = codec::refineLevel(coder, oracle, models, scratch, mesh, out.grid, entry, maxima);
     if (!status) return Status(StatusCode::Internal, "encoder could not replay its own analysis: " + status.message());
     if (oracle.order.size() != removed.size())
       return Status(StatusCode::Internal, "encoder lost vertices between analysis and coding");
-    for (uint32_t idx : oracle.order) out.decodedToSource.push_back(removed[idx].vertex);
+    for (uint32_t i = 0; i < oracle.order.size(); ++i) {
+      decodedToGeometry.push_back(removed[oracle.order[i]].vertex);
+      if (withWedges) {
+        decodedWedgeToSource.push_back(oracle.wedgeOf(i, 0));
+        if (oracle.wedgeOf(i, 0) != oracle.wedgeOf(i, 1)) decodedWedgeToSource.push_back(oracle.wedgeOf(i, 1));
+      }
+    }
     EncodedLevel level;
     level.vertices = mesh.vertexCount();
     level.triangles = mesh.triangleCount();
@@ -233,6 +361,12 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
     out.levels.push_back(level);
   }
 
+  if (withWedges) {
+    out.decodedToSource.reserve(decodedWedgeToSource.size());
+    for (uint32_t w : decodedWedgeToSource) out.decodedToSource.push_back(wedgeSource[w]);
+  } else {
+    out.decodedToSource = decodedToGeometry;
+  }
   header.levels[0].byteLength = static_cast<uint32_t>(header.byteSize() + payloads[0].size());
   for (size_t i = 1; i < payloads.size(); ++i) header.levels[i].byteLength = static_cast<uint32_t>(payloads[i].size());
   out.bytes = codec::writeStreamHeader(header);

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "pwmesh/codec/attribute_coding.h"
 #include "pwmesh/codec/range_decoder.h"
 
 namespace pwmesh::codec {
@@ -18,7 +19,9 @@ Status StreamDecoder::decodeBase(const uint8_t* data, size_t size) {
   NoBaseOracle oracle;
   MeshState mesh;
   BaseMeshModels models;
-  PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, base, header->grid).withContext("level 0"));
+  const std::vector<int32_t> maxima = attributeMaxima(*header);
+  PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, base, header->grid, maxima).withContext("level 0"));
+  attributeMaxima_ = maxima;
   header_ = std::move(*header);
   mesh_ = std::move(mesh);
   baseModels_ = models;
@@ -39,7 +42,7 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
   // Refinement checks everything before it touches the mesh; the models are
   // restored on failure so a retry with good bytes decodes the same.
   RefinementModels saved = models_;
-  Status status = refineLevel(coder, oracle, models_, scratch_, mesh_, header_.grid, entry);
+  Status status = refineLevel(coder, oracle, models_, scratch_, mesh_, header_.grid, entry, attributeMaxima_);
   if (!status) {
     models_ = saved;
     return status.withContext("level " + std::to_string(level));
@@ -62,6 +65,17 @@ Status StreamDecoder::decodeStream(const uint8_t* data, size_t size, uint32_t la
     PWMESH_RETURN_IF_ERROR(decodeNext(data + offset, size - static_cast<size_t>(offset)));
   }
   return Status::ok();
+}
+
+std::vector<float> StreamDecoder::attributeAsFloat(size_t index) const {
+  if (index >= header_.attributes.size() || !mesh_.hasWedges()) return {};
+  int offset = 0;
+  for (size_t i = 0; i < index; ++i) offset += header_.attributes[i].codedComponents();
+  const AttributeDescriptor& a = header_.attributes[index];
+  const size_t wedges = mesh_.wedgeCount();
+  std::vector<float> out(wedges * a.components);
+  dequantizeAttribute(a, mesh_.wedgeValues.data() + offset, mesh_.attributeStride, wedges, out.data());
+  return out;
 }
 
 std::vector<float> StreamDecoder::positionsAsFloat() const {

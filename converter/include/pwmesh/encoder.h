@@ -27,12 +27,28 @@ struct EncodedLevel {
 struct EncodedStream {
   std::vector<uint8_t> bytes;
   codec::QuantGrid grid;
+  std::vector<codec::AttributeDescriptor> attributes;
   std::vector<EncodedLevel> levels;       // level 0 is the base mesh, the last is the full mesh
-  std::vector<uint32_t> decodedToSource;  // vertex i of the decoded mesh is source vertex decodedToSource[i]
-  uint32_t droppedDegenerateTriangles = 0;
+  // Without attributes: decoded vertex i is source vertex decodedToSource[i].
+  // With attributes: decoded wedge i is (one of the identical) source vertices decodedToSource[i].
+  std::vector<uint32_t> decodedToSource;
+  uint32_t droppedDegenerateTriangles = 0;  // a repeated vertex (after welding, with attributes)
+  uint32_t droppedUnusedVertices = 0;       // attribute variants no triangle uses
 };
 
+// One vertex attribute to carry through the levels. The descriptor's name,
+// kind, components, bits, normalized and componentType are the caller's; the
+// quantization range is computed from the values.
+struct AttributeInput {
+  codec::AttributeDescriptor descriptor;
+  const float* values = nullptr;  // descriptor.components per source vertex
+};
+
+// Encodes a triangle mesh. Without attributes, vertices are coded as given.
+// With attributes, source vertices are glTF vertices: those at bit-identical
+// positions are welded into one geometry vertex whose attribute variants
+// (wedges) ride along, so that seams cannot crack at any level.
 Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, const uint32_t* indices, uint32_t triangleCount,
-                                 const EncodeOptions& options = {});
+                                 const EncodeOptions& options = {}, const std::vector<AttributeInput>& attributes = {});
 
 }  // namespace pwmesh

@@ -21,3 +21,21 @@ struct GridMesh {
 Status checkSameOnGrid(const GridMesh& source, const GridMesh& decoded);
 
 }  // namespace pwmesh
+
+namespace pwmesh {
+
+// A mesh whose triangles index wedges (vertices as glTF sees them): each
+// wedge has a position vertex and `stride` coded attribute integers.
+struct WedgeGridMesh {
+  std::vector<int32_t> positions;   // 3 per position vertex
+  std::vector<uint32_t> triangles;  // 3 wedge indices per triangle
+  std::vector<uint32_t> wedgeVertex;
+  std::vector<int32_t> wedgeValues;
+  int stride = 0;
+};
+
+// The same oriented triangles, corner by corner (grid position and attribute
+// integers). Source triangles whose corners share a position are ignored.
+Status checkSameWithAttributes(const WedgeGridMesh& source, const WedgeGridMesh& decoded);
+
+}  // namespace pwmesh

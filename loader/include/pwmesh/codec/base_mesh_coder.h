@@ -5,11 +5,17 @@
 // (distance from the newest one). A vertex's position is coded when it is
 // first used, predicted from the corners of its triangle already known.
 // Vertices no triangle uses (isolated points) follow, delta-coded.
+//
+// With attributes, each corner also names its wedge: a new vertex brings a new
+// wedge; a used vertex either brings another one (a seam) or reuses one of its
+// wedges, counted back from its newest. A new wedge's integers are predicted
+// from the wedge coded before it.
 // A template over the coder, like refinement.h, so both sides share one definition.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pwmesh/codec/entropy_models.h"
 #include "pwmesh/codec/format.h"
@@ -23,20 +29,41 @@ struct BaseMeshModels {
   BitModel newVertex[3];
   IntegerModel reference;
   IntegerModel coordinate[2][3];  // [first corner of a triangle or not][axis]
+  BitModel newWedge;
+  IntegerModel wedgeReference;
+  std::vector<IntegerModel> attribute;  // one per coded attribute integer
 };
 
 // The decoder's oracle; the encoder supplies the real answers.
 struct NoBaseOracle {
   uint32_t corner(uint32_t /*triangle*/, int /*k*/) { return 0; }
   int32_t position(uint32_t /*vertex*/, int /*axis*/) { return 0; }
+  // The decoder wedge this corner uses, or -1 when the corner brings a new one.
+  int64_t cornerWedge(uint32_t /*triangle*/, int /*k*/) { return -1; }
+  // Called when wedge `wedge` of vertex `vertex` is created at corner k of a
+  // triangle (triangle = UINT32_MAX for an isolated vertex), before its values.
+  void wedgeCreated(uint32_t /*triangle*/, int /*k*/, uint32_t /*vertex*/, uint32_t /*wedge*/) {}
+  int32_t wedgeValue(uint32_t /*wedge*/, int /*component*/) { return 0; }
 };
 
 template <class Coder, class Oracle>
 Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshState& mesh, const LevelEntry& level,
-                    const QuantGrid& grid) {
-  const uint32_t V = level.vertexCount, F = level.triangleCount;
+                    const QuantGrid& grid, const std::vector<int32_t>& attributeMaxima) {
+  const uint32_t V = level.vertexCount, F = level.triangleCount, W = level.wedgeCount;
+  const int stride = static_cast<int>(attributeMaxima.size());
   mesh.positions.assign(3 * size_t(V), 0);
   mesh.triangles.assign(3 * size_t(F), 0);
+  mesh.attributeStride = stride;
+  if (stride > 0) {
+    mesh.cornerWedges.assign(3 * size_t(F), 0);
+    mesh.wedgeVertex.clear();
+    mesh.wedgeVertex.reserve(W);
+    mesh.wedgeValues.clear();
+    mesh.wedgeValues.reserve(size_t(W) * size_t(stride));
+    models.attribute.resize(size_t(stride));
+  }
+  std::vector<int64_t> newestWedge(stride > 0 ? V : 0, -1);  // per vertex: its newest wedge
+  std::vector<int64_t> olderWedge;                           // per wedge: the same vertex's previous wedge
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
   bool ok = true;
   uint32_t next = 0;
@@ -54,15 +81,36 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
   auto previousOrCentre = [&](uint32_t v, int64_t* prediction) {
     for (int k = 0; k < 3; ++k) prediction[k] = v > 0 ? mesh.positions[3 * size_t(v - 1) + k] : maxValue / 2;
   };
+  // Creates a wedge of vertex v and codes its integers against the previous wedge's.
+  auto newWedge = [&](uint32_t v, uint32_t f, int k) -> int64_t {
+    const uint32_t w = static_cast<uint32_t>(mesh.wedgeVertex.size());
+    if (w >= W) return -1;
+    if constexpr (Coder::kIsEncoder) oracle.wedgeCreated(f, k, v, w);
+    mesh.wedgeVertex.push_back(v);
+    olderWedge.push_back(newestWedge[v]);
+    newestWedge[v] = w;
+    for (int c = 0; c < stride; ++c) {
+      const int32_t prediction = w > 0 ? mesh.wedgeValues[size_t(w - 1) * size_t(stride) + size_t(c)] : 0;
+      const int32_t d = codeInteger(coder, models.attribute[size_t(c)], Coder::kIsEncoder ? oracle.wedgeValue(w, c) - prediction : 0, ok);
+      const int64_t value = int64_t(prediction) + d;
+      if (!ok || value < (attributeMaxima[size_t(c)] < 0 ? INT32_MIN : 0) ||
+          (attributeMaxima[size_t(c)] >= 0 && value > attributeMaxima[size_t(c)]))
+        return -1;
+      mesh.wedgeValues.push_back(static_cast<int32_t>(value));
+    }
+    return w;
+  };
 
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t* tri = &mesh.triangles[3 * size_t(f)];
     for (int k = 0; k < 3; ++k) {
       const uint32_t want = Coder::kIsEncoder ? oracle.corner(f, k) : 0;
       uint32_t v;
+      bool fresh = false;
       if (coder.codeBit(models.newVertex[k], want == next ? 1 : 0)) {
         if (next >= V) return Status(StatusCode::Corrupt, "base mesh uses more vertices than it declares");
         v = next++;
+        fresh = true;
         int64_t prediction[3];
         if (k == 0) {
           previousOrCentre(v, prediction);
@@ -80,16 +128,36 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
         v = next - 1 - static_cast<uint32_t>(back);
       }
       tri[k] = v;
+      if (stride == 0) continue;
+      // The corner's wedge.
+      const int64_t wantWedge = Coder::kIsEncoder ? oracle.cornerWedge(f, k) : -1;
+      int64_t w;
+      if (fresh || coder.codeBit(models.newWedge, wantWedge < 0 ? 1 : 0)) {
+        w = newWedge(v, f, k);
+        if (w < 0) return Status(StatusCode::Corrupt, "base wedge out of range");
+      } else {
+        int32_t steps = 0;
+        if constexpr (Coder::kIsEncoder) {
+          for (int64_t x = newestWedge[v]; x >= 0 && x != wantWedge; x = olderWedge[size_t(x)]) ++steps;
+        }
+        steps = codeInteger(coder, models.wedgeReference, steps, ok);
+        w = newestWedge[v];
+        for (int32_t i = 0; ok && i < steps && w >= 0; ++i) w = olderWedge[size_t(w)];
+        if (!ok || steps < 0 || w < 0) return Status(StatusCode::Corrupt, "base corner refers to a wedge its vertex does not have");
+      }
+      mesh.cornerWedges[3 * size_t(f) + size_t(k)] = static_cast<uint32_t>(w);
     }
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
       return Status(StatusCode::Corrupt, "base triangle " + std::to_string(f) + " repeats a vertex");
   }
-  // Isolated vertices.
+  // Isolated vertices, each with one wedge.
   for (uint32_t v = next; v < V; ++v) {
     int64_t prediction[3];
     previousOrCentre(v, prediction);
     if (!codePosition(v, prediction, 0)) return Status(StatusCode::Corrupt, "base vertex outside the grid");
+    if (stride > 0 && newWedge(v, UINT32_MAX, 0) < 0) return Status(StatusCode::Corrupt, "base wedge out of range");
   }
+  if (stride > 0 && mesh.wedgeVertex.size() != W) return Status(StatusCode::Corrupt, "base mesh does not have the wedges it declares");
   if constexpr (!Coder::kIsEncoder) {
     if (coder.overran()) return Status(StatusCode::Truncated, "base mesh ends before its last symbol");
   }

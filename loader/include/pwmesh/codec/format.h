@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "pwmesh/status.h"
@@ -23,9 +24,39 @@ constexpr int kMaxQuantBits = 20;
 constexpr uint32_t kMaxLevels = 64;
 constexpr int kMaxSideVertices = 15;  // ring vertices on one side of a split edge
 
+constexpr uint32_t kMaxAttributes = 32;
+constexpr size_t kMaxAttributeNameBytes = 64;
+
 // Fixed-size part of the header: magic, version, quant bits, flags, origin, range, level count.
 constexpr size_t kHeaderFixedBytes = 4 + 1 + 1 + 1 + 1 + 4 * 3 + 4 + 4;
-constexpr size_t kLevelEntryBytes = 12;  // vertexCount, triangleCount, byteLength
+constexpr size_t kLevelEntryBytes = 16;  // vertexCount, wedgeCount, triangleCount, byteLength
+
+// How an attribute's values are turned into the integers the codec codes.
+enum class AttributeKind : uint8_t {
+  Quantized = 0,   // a uniform grid: value = minimum[c] + q * range / (2^bits - 1), one range for all components
+  Octahedral = 1,  // a unit vector (NORMAL, or TANGENT's xyz with its w sign as a third integer 0/1)
+  Integer = 2,     // exact integers (JOINTS_n, integer custom attributes)
+};
+
+// One vertex attribute carried through every level. Values live on wedges:
+// a wedge is a vertex as glTF sees it (a position with one set of attribute
+// values); a position on a UV seam or a hard edge has several wedges.
+struct AttributeDescriptor {
+  std::string name;            // glTF semantic: NORMAL, TEXCOORD_0, COLOR_0, _CUSTOM, ...
+  AttributeKind kind = AttributeKind::Quantized;
+  uint8_t components = 0;      // components of the decoded value, 1..4
+  uint8_t bits = 12;           // bits per coded integer (Quantized, Octahedral)
+  bool normalized = false;     // the output accessor's normalized flag
+  uint16_t componentType = 5126;  // the output accessor's glTF componentType
+  float minimum[4] = {0, 0, 0, 0};
+  float range = 1;             // Quantized only
+
+  // Integers coded per wedge: Octahedral NORMAL gives 2, TANGENT 3; others `components`.
+  int codedComponents() const {
+    if (kind == AttributeKind::Octahedral) return components == 4 ? 3 : 2;
+    return components;
+  }
+};
 
 // The uniform grid positions are quantized on. The same convention as Draco's
 // position quantization: one cube for all axes, round to nearest.
@@ -41,6 +72,7 @@ struct QuantGrid {
 
 struct LevelEntry {
   uint32_t vertexCount = 0;    // vertices of the mesh after this level
+  uint32_t wedgeCount = 0;     // wedges after this level (equal to vertexCount without attributes)
   uint32_t triangleCount = 0;  // triangles of the mesh after this level
   uint32_t byteLength = 0;     // bytes of this level's range (level 0 includes the header)
 };
@@ -51,8 +83,15 @@ struct StreamHeader {
   uint8_t flags = 0;
   QuantGrid grid;
   std::vector<LevelEntry> levels;
+  std::vector<AttributeDescriptor> attributes;
 
-  size_t byteSize() const { return kHeaderFixedBytes + kLevelEntryBytes * levels.size(); }
+  // Integers per wedge over all attributes.
+  int attributeStride() const {
+    int n = 0;
+    for (const AttributeDescriptor& a : attributes) n += a.codedComponents();
+    return n;
+  }
+  size_t byteSize() const;
 };
 
 // Limits a decoder enforces before allocating anything.
@@ -60,6 +99,10 @@ struct DecodeLimits {
   uint32_t maxVertices = 1u << 26;
   uint32_t maxTriangles = 1u << 27;
 };
+
+// Bounds of the coded attribute integers, per integer of a wedge: values must
+// lie in [0, maximum]; a maximum of -1 means any value (exact integers).
+std::vector<int32_t> attributeMaxima(const StreamHeader& header);
 
 std::vector<uint8_t> writeStreamHeader(const StreamHeader& header);
 // Parses and checks the header at the start of level 0. Needs only its bytes.

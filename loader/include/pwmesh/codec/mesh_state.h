@@ -19,6 +19,15 @@ struct MeshState {
   std::vector<uint32_t> triangles; // 3 vertex indices per triangle
   std::vector<int32_t> twins;      // per half-edge: the opposite half-edge, kBoundary or kNonManifold
 
+  // Attributes, when the stream has any: every triangle corner names a wedge,
+  // and every wedge a vertex and its attribute integers.
+  int attributeStride = 0;             // integers per wedge; 0 when there are no attributes
+  std::vector<uint32_t> cornerWedges;  // 3 per triangle
+  std::vector<uint32_t> wedgeVertex;   // per wedge
+  std::vector<int32_t> wedgeValues;    // attributeStride per wedge
+
+  bool hasWedges() const { return attributeStride > 0; }
+  uint32_t wedgeCount() const { return hasWedges() ? static_cast<uint32_t>(wedgeVertex.size()) : vertexCount(); }
   uint32_t vertexCount() const { return static_cast<uint32_t>(positions.size() / 3); }
   uint32_t triangleCount() const { return static_cast<uint32_t>(triangles.size() / 3); }
   uint32_t from(uint32_t h) const { return triangles[h]; }

@@ -32,6 +32,7 @@ constexpr int kSplitContexts = 3 * 2 * 2 * kSplitLengthBuckets;  // longest-edge
 constexpr int kApexClasses = 5;
 constexpr int kCoefficientScaleBuckets = 16;
 constexpr int kCoefficientAxisContexts = 9;  // the axis's share of the normal x the earlier axes' magnitude
+constexpr int kAttributeScaleBuckets = 8;
 constexpr int kPredictorCount = 4;
 // Weight of the ring centroid against the split edge's midpoint, in quarters.
 constexpr int kPredictorCentroidQuarters[kPredictorCount] = {0, 2, 3, 4};
@@ -45,6 +46,7 @@ struct RefinementModels {
   FrequencyModel secondSide[4] = {FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices),
                                   FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
   IntegerModel coefficient[kCoefficientScaleBuckets * kCoefficientAxisContexts];
+  std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
 };
 
 // One new vertex found while reading a level.
@@ -53,12 +55,14 @@ struct SplitRecord {
   int32_t secondHalfEdge;   // b->a, or kBoundary
   uint32_t sideBegin[2];    // offsets into RefinementScratch::polygon for each side
   uint8_t sideCount[2];     // m of each side (0 for the missing side of a boundary edge)
+  uint32_t wedge[2];        // the new vertex's wedge on each side (the same one unless a seam runs a-c-b)
 };
 
 // Buffers reused from level to level so that refinement allocates only when the mesh grows.
 struct RefinementScratch {
   std::vector<SplitRecord> splits;
   std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
+  std::vector<uint32_t> polygonWedges; // parallel to polygon: each vertex's wedge on that side
   std::vector<uint32_t> holeFaces;     // per side: the m coarse triangles it replaces, in walk order
   std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
   std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
@@ -67,6 +71,7 @@ struct RefinementScratch {
   std::vector<int32_t> polygonIndex;   // per vertex: its index in the side being walked
   std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge
   std::vector<int32_t> newPositions;   // 3 per new vertex
+  std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   uint32_t stamp = 0;
 };
 
@@ -79,6 +84,7 @@ struct NoOracle {
   Split splitAt(const MeshState&, uint32_t /*halfEdge*/) { return {}; }
   int predictor() { return 0; }
   int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
+  int32_t wedgeValue(uint32_t /*split*/, int /*side*/, int /*component*/, int32_t /*prediction*/) { return 0; }
 };
 
 namespace detail {
@@ -185,6 +191,13 @@ inline bool walkSide(const MeshState& mesh, RefinementScratch& s, uint32_t start
     if (s.outerEdges[i] == UINT32_MAX) return false;
     s.outerTwins.push_back(mesh.twins[s.outerEdges[i]]);
   }
+  if (mesh.hasWedges()) {
+    // Each polygon vertex's wedge on this side, read off any hole corner at it.
+    s.polygonWedges.resize(s.polygon.size());
+    for (size_t f = facesBase; f < s.holeFaces.size(); ++f)
+      for (uint32_t c = 3 * s.holeFaces[f]; c < 3 * s.holeFaces[f] + 3; ++c)
+        s.polygonWedges[base + size_t(s.polygonIndex[mesh.triangles[c]])] = mesh.cornerWedges[c];
+  }
   for (int i = 0; i <= m + 1; ++i) s.polygonIndex[P[i]] = -1;
   return true;
 }
@@ -201,13 +214,14 @@ inline int coefficientClass(int32_t v) {
 // every symbol of the level has been read and checked.
 template <class Coder, class Oracle>
 Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
-                   const QuantGrid& grid, const LevelEntry& expected) {
+                   const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima) {
   const uint32_t V0 = mesh.vertexCount();
   const uint32_t F0 = mesh.triangleCount();
   auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
 
   s.splits.clear();
   s.polygon.clear();
+  s.polygonWedges.clear();
   s.holeFaces.clear();
   s.outerEdges.clear();
   s.outerTwins.clear();
@@ -218,7 +232,8 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   // 1. Connectivity: split bits and side sizes, walking each hole right away so
   //    that edges inside or beside it are known not to be split.
   const uint32_t halfEdges = 3 * F0;
-  uint32_t addedTriangles = 0;
+  const uint32_t W0 = mesh.wedgeCount();
+  uint32_t addedTriangles = 0, addedWedges = 0;
   for (uint32_t h = 0; h < halfEdges; ++h) {
     const int32_t twin = mesh.twins[h];
     if (twin == kNonManifold) continue;
@@ -254,10 +269,21 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     if (twin >= 0 && !detail::walkSide(mesh, s, static_cast<uint32_t>(twin), second))
       return corrupt("a split edge's strip does not match the mesh");
     addedTriangles += twin >= 0 ? 2 : 1;
+    if (mesh.hasWedges()) {
+      // A seam runs a-c-b when the coarse edge a-b already is one: the corners
+      // at a or b differ between its two sides. c then has a wedge per side.
+      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin[0];
+      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin[1];
+      const bool seam = twin >= 0 && (wf[first + 1] != wg[0] || wf[0] != wg[second + 1]);
+      r.wedge[0] = W0 + addedWedges++;
+      r.wedge[1] = seam ? W0 + addedWedges++ : r.wedge[0];
+    }
     s.splits.push_back(r);
   }
   const uint32_t added = static_cast<uint32_t>(s.splits.size());
-  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount)
+  if (!mesh.hasWedges()) addedWedges = added;
+  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount ||
+      uint64_t(W0) + addedWedges != expected.wedgeCount)
     return corrupt("level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
                    " triangles, but its table entry says otherwise");
 
@@ -273,6 +299,9 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   const int64_t quarters = kPredictorCentroidQuarters[predictor];
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
   s.newPositions.resize(3 * size_t(added));
+  s.newWedgeValues.clear();
+  const int stride = mesh.attributeStride;
+  if (models.attribute.size() < size_t(stride) * kAttributeScaleBuckets) models.attribute.resize(size_t(stride) * kAttributeScaleBuckets);
   bool ok = true;
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
@@ -324,6 +353,27 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       if (!ok || v < 0 || v > maxValue) return corrupt("a vertex falls outside the quantization grid");
       s.newPositions[3 * size_t(i) + k] = static_cast<int32_t>(v);
     }
+    // Attributes of the new wedges, predicted from the parents' wedges on the same side.
+    for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
+      if (side == 1 && r.wedge[1] == r.wedge[0]) break;
+      const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
+      const int m = r.sideCount[side];
+      const uint32_t wa = pw[side == 0 ? m + 1 : 0], wb = pw[side == 0 ? 0 : m + 1];
+      for (int c = 0; c < stride; ++c) {
+        const int64_t va = mesh.wedgeValues[size_t(wa) * size_t(stride) + size_t(c)];
+        const int64_t vb = mesh.wedgeValues[size_t(wb) * size_t(stride) + size_t(c)];
+        const int64_t both = va + vb;
+        const int32_t pred = static_cast<int32_t>(both >= 0 ? both / 2 : -((-both + 1) / 2));  // floor((va + vb) / 2)
+        const int bucket = std::min(bitLength(static_cast<uint32_t>(va > vb ? va - vb : vb - va)), kAttributeScaleBuckets - 1);
+        const int32_t delta = codeInteger(coder, models.attribute[size_t(c) * kAttributeScaleBuckets + size_t(bucket)],
+                                          Coder::kIsEncoder ? oracle.wedgeValue(i, side, c, pred) : 0, ok);
+        const int64_t value = int64_t(pred) + delta;
+        const int32_t bound = attributeMaxima[size_t(c)];
+        if (!ok || (bound >= 0 && (value < 0 || value > bound)) || value < INT32_MIN || value > INT32_MAX)
+          return corrupt("an attribute value falls outside its range");
+        s.newWedgeValues.push_back(static_cast<int32_t>(value));
+      }
+    }
   }
   if constexpr (!Coder::kIsEncoder) {
     if (coder.overran()) return Status(StatusCode::Truncated, "level ends before its last symbol");
@@ -334,6 +384,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   const uint32_t F1 = F0 + addedTriangles;
   mesh.triangles.resize(3 * size_t(F1));
   mesh.twins.resize(3 * size_t(F1));
+  if (mesh.hasWedges()) mesh.cornerWedges.resize(3 * size_t(F1));
   uint32_t appended = F0;
   size_t holeCursor = 0, outerCursor = 0;
   // Fan slots of every side, kept to link the twins once all fans are written.
@@ -354,6 +405,13 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
         tri[0] = c;
         tri[1] = P[t];
         tri[2] = P[t + 1];
+        if (mesh.hasWedges()) {
+          const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
+          uint32_t* cw = &mesh.cornerWedges[3 * size_t(slot)];
+          cw[0] = r.wedge[side];
+          cw[1] = pw[t];
+          cw[2] = pw[t + 1];
+        }
         s.oldToNew[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
       }
       holeCursor += size_t(m);
@@ -405,6 +463,13 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     }
   }
   mesh.positions.insert(mesh.positions.end(), s.newPositions.begin(), s.newPositions.end());
+  if (mesh.hasWedges()) {
+    for (uint32_t i = 0; i < added; ++i) {
+      mesh.wedgeVertex.push_back(V0 + i);
+      if (s.splits[i].wedge[1] != s.splits[i].wedge[0]) mesh.wedgeVertex.push_back(V0 + i);
+    }
+    mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
+  }
   return Status::ok();
 }
 

@@ -33,10 +33,14 @@ class StreamDecoder {
   uint64_t levelOffset(uint32_t level) const;
   const MeshState& mesh() const { return mesh_; }
   std::vector<float> positionsAsFloat() const;
+  // Attribute `index` of every wedge as floats (dequantized, decoded from
+  // octahedral, or the exact integers), `components` per wedge.
+  std::vector<float> attributeAsFloat(size_t index) const;
 
  private:
   DecodeLimits limits_;
   StreamHeader header_;
+  std::vector<int32_t> attributeMaxima_;
   uint32_t levelsDecoded_ = 0;
   MeshState mesh_;
   BaseMeshModels baseModels_;
