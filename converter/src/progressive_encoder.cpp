@@ -367,9 +367,8 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
   } else {
     out.decodedToSource = decodedToGeometry;
   }
-  header.levels[0].byteLength = static_cast<uint32_t>(header.byteSize() + payloads[0].size());
   for (size_t i = 1; i < payloads.size(); ++i) header.levels[i].byteLength = static_cast<uint32_t>(payloads[i].size());
-  out.bytes = codec::writeStreamHeader(header);
+  out.bytes = codec::writeStreamHeader(header, payloads[0].size());
   for (size_t i = 0; i < payloads.size(); ++i) {
     out.bytes.insert(out.bytes.end(), payloads[i].begin(), payloads[i].end());
     out.levels[i].bytes = header.levels[i].byteLength;

@@ -14,7 +14,7 @@ Status StreamDecoder::decodeBase(const uint8_t* data, size_t size) {
   const LevelEntry& base = header->levels[0];
   if (size < base.byteLength)
     return Status(StatusCode::Truncated, "level 0 needs " + std::to_string(base.byteLength) + " bytes, got " + std::to_string(size));
-  const size_t headerBytes = header->byteSize();
+  const size_t headerBytes = header->headerBytes;
   RangeDecoder coder(data + headerBytes, base.byteLength - headerBytes);
   NoBaseOracle oracle;
   MeshState mesh;

@@ -15,6 +15,14 @@ void putF32(std::vector<uint8_t>& out, float f) {
   std::memcpy(&v, &f, 4);
   putU32(out, v);
 }
+// Unsigned LEB128: 7 bits a byte, low bits first, high bit set on all but the last.
+void putVarint(std::vector<uint8_t>& out, uint64_t v) {
+  while (v >= 0x80) {
+    out.push_back(static_cast<uint8_t>(v | 0x80));
+    v >>= 7;
+  }
+  out.push_back(static_cast<uint8_t>(v));
+}
 uint32_t getU32(const uint8_t* p) {
   return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
 }
@@ -25,29 +33,31 @@ float getF32(const uint8_t* p) {
   return f;
 }
 Status corrupt(const std::string& what) { return Status(StatusCode::Corrupt, "stream header: " + what); }
+Status truncated(const std::string& what) { return Status(StatusCode::Truncated, "stream header: " + what); }
 
-}  // namespace
-
-std::vector<int32_t> attributeMaxima(const StreamHeader& header) {
-  std::vector<int32_t> out;
-  for (const AttributeDescriptor& a : header.attributes) {
-    const int32_t gridMax = a.kind == AttributeKind::Integer ? -1 : static_cast<int32_t>((1u << a.bits) - 1u);
-    for (int c = 0; c < a.codedComponents(); ++c)
-      out.push_back(a.kind == AttributeKind::Octahedral && c == 2 ? 1 : gridMax);  // tangent w sign is 0 or 1
+// Reads bytes from [p, end), refusing to pass end.
+struct Cursor {
+  const uint8_t* p;
+  const uint8_t* end;
+  bool need(size_t n) const { return size_t(end - p) >= n; }
+  // A varint of at most 5 bytes that fits 32 bits.
+  bool varint(uint32_t& out) {
+    uint64_t v = 0;
+    for (int shift = 0; shift < 35; shift += 7) {
+      if (p >= end) return false;
+      const uint8_t b = *p++;
+      v |= uint64_t(b & 0x7F) << shift;
+      if (!(b & 0x80)) {
+        if (v > UINT32_MAX) return false;
+        out = static_cast<uint32_t>(v);
+        return true;
+      }
+    }
+    return false;
   }
-  return out;
-}
+};
 
-size_t StreamHeader::byteSize() const {
-  size_t n = kHeaderFixedBytes + kLevelEntryBytes * levels.size() + 1;
-  for (const AttributeDescriptor& a : attributes) {
-    n += 1 + a.name.size() + 1 + 1 + 1 + 1 + 2;
-    if (a.kind == AttributeKind::Quantized) n += 4 * (size_t(a.components) + 1);
-  }
-  return n;
-}
-
-std::vector<uint8_t> writeStreamHeader(const StreamHeader& h) {
+std::vector<uint8_t> serialize(const StreamHeader& h, size_t basePayload) {
   std::vector<uint8_t> out(kMagic, kMagic + 4);
   out.push_back(h.versionMajor);
   out.push_back(h.versionMinor);
@@ -55,13 +65,7 @@ std::vector<uint8_t> writeStreamHeader(const StreamHeader& h) {
   out.push_back(h.flags);
   for (float o : h.grid.origin) putF32(out, o);
   putF32(out, h.grid.range);
-  putU32(out, static_cast<uint32_t>(h.levels.size()));
-  for (const LevelEntry& e : h.levels) {
-    putU32(out, e.vertexCount);
-    putU32(out, e.wedgeCount);
-    putU32(out, e.triangleCount);
-    putU32(out, e.byteLength);
-  }
+  out.push_back(static_cast<uint8_t>(h.levels.size()));
   out.push_back(static_cast<uint8_t>(h.attributes.size()));
   for (const AttributeDescriptor& a : h.attributes) {
     out.push_back(static_cast<uint8_t>(a.name.size()));
@@ -77,11 +81,48 @@ std::vector<uint8_t> writeStreamHeader(const StreamHeader& h) {
       putF32(out, a.range);
     }
   }
+  // Level table: level 0 in full, later levels as growth over the previous one.
+  const bool wedges = !h.attributes.empty();
+  for (size_t i = 0; i < h.levels.size(); ++i) {
+    const LevelEntry& e = h.levels[i];
+    if (i == 0) {
+      putVarint(out, e.vertexCount);
+      putVarint(out, e.triangleCount);
+      if (wedges) putVarint(out, e.wedgeCount - e.vertexCount);
+      putVarint(out, basePayload);
+    } else {
+      const LevelEntry& p = h.levels[i - 1];
+      const uint32_t added = e.vertexCount - p.vertexCount;
+      putVarint(out, added);
+      putVarint(out, e.triangleCount - p.triangleCount - added);
+      if (wedges) putVarint(out, e.wedgeCount - p.wedgeCount - added);
+      putVarint(out, e.byteLength);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<int32_t> attributeMaxima(const StreamHeader& header) {
+  std::vector<int32_t> out;
+  for (const AttributeDescriptor& a : header.attributes) {
+    const int32_t gridMax = a.kind == AttributeKind::Integer ? -1 : static_cast<int32_t>((1u << a.bits) - 1u);
+    for (int c = 0; c < a.codedComponents(); ++c)
+      out.push_back(a.kind == AttributeKind::Octahedral && c == 2 ? 1 : gridMax);  // tangent w sign is 0 or 1
+  }
+  return out;
+}
+
+std::vector<uint8_t> writeStreamHeader(StreamHeader& h, size_t basePayloadBytes) {
+  std::vector<uint8_t> out = serialize(h, basePayloadBytes);
+  h.headerBytes = out.size();
+  h.levels[0].byteLength = static_cast<uint32_t>(out.size() + basePayloadBytes);
   return out;
 }
 
 Result<StreamHeader> readStreamHeader(const uint8_t* data, size_t size, const DecodeLimits& limits) {
-  if (size < kHeaderFixedBytes) return Status(StatusCode::Truncated, "stream header: only " + std::to_string(size) + " bytes");
+  if (size < kHeaderFixedBytes) return truncated("only " + std::to_string(size) + " bytes");
   if (std::memcmp(data, kMagic, 4) != 0) return corrupt("bad magic (not a pwmesh stream)");
   StreamHeader h;
   h.versionMajor = data[4];
@@ -92,81 +133,83 @@ Result<StreamHeader> readStreamHeader(const uint8_t* data, size_t size, const De
                                                       std::to_string(kVersionMajor) + ".x)");
   h.grid.bits = data[6];
   h.flags = data[7];
-  if (h.grid.bits < kMinQuantBits || h.grid.bits > kMaxQuantBits)
-    return corrupt("quantization bits " + std::to_string(h.grid.bits) + " outside 4..20");
+  if (h.grid.bits < kMinQuantBits || h.grid.bits > kMaxQuantBits) return corrupt("quantization bits " + std::to_string(h.grid.bits) + " outside 4..20");
   for (int a = 0; a < 3; ++a) h.grid.origin[a] = getF32(data + 8 + 4 * a);
   h.grid.range = getF32(data + 20);
   if (!std::isfinite(h.grid.origin[0]) || !std::isfinite(h.grid.origin[1]) || !std::isfinite(h.grid.origin[2]) ||
       !std::isfinite(h.grid.range) || !(h.grid.range > 0))
     return corrupt("grid origin or range is not a finite positive number");
-  const uint32_t levelCount = getU32(data + 24);
+  const uint32_t levelCount = data[24];
   if (levelCount == 0 || levelCount > kMaxLevels) return corrupt("level count " + std::to_string(levelCount) + " outside 1..64");
-  if (size < kHeaderFixedBytes + kLevelEntryBytes * levelCount)
-    return Status(StatusCode::Truncated, "stream header: level table needs " +
-                                             std::to_string(kHeaderFixedBytes + kLevelEntryBytes * levelCount) + " bytes");
-  h.levels.resize(levelCount);
-  const uint8_t* p = data + kHeaderFixedBytes;
-  for (uint32_t i = 0; i < levelCount; ++i, p += kLevelEntryBytes) {
-    LevelEntry& e = h.levels[i];
-    e.vertexCount = getU32(p);
-    e.wedgeCount = getU32(p + 4);
-    e.triangleCount = getU32(p + 8);
-    e.byteLength = getU32(p + 12);
-    if (e.vertexCount > limits.maxVertices || e.wedgeCount > limits.maxVertices || e.triangleCount > limits.maxTriangles)
-      return Status(StatusCode::LimitExceeded, "level " + std::to_string(i) + " declares " + std::to_string(e.vertexCount) +
-                                                   " vertices and " + std::to_string(e.triangleCount) + " triangles, over the decoder's limits");
-    if (e.wedgeCount < e.vertexCount) return corrupt("level " + std::to_string(i) + " has fewer wedges than vertices");
-    if (i == 0) continue;
-    // A refinement adds n vertices, each replacing one or two triangles by two or
-    // three (n..2n more triangles) and bringing one or two wedges.
-    const LevelEntry& prev = h.levels[i - 1];
-    const uint64_t added = uint64_t(e.vertexCount) - prev.vertexCount;
-    if (e.vertexCount <= prev.vertexCount || added > 3ull * prev.triangleCount ||
-        e.triangleCount < prev.triangleCount + added || e.triangleCount > prev.triangleCount + 2 * added ||
-        e.wedgeCount < prev.wedgeCount + added || e.wedgeCount > prev.wedgeCount + 2 * added)
-      return corrupt("level " + std::to_string(i) + " counts are inconsistent with level " + std::to_string(i - 1));
-  }
-  // Attribute descriptors.
-  const uint8_t* end = data + size;
-  auto need = [&](size_t n) { return size_t(end - p) >= n; };
-  if (!need(1)) return Status(StatusCode::Truncated, "stream header: attribute table is cut off");
-  const uint32_t attributeCount = *p++;
+
+  Cursor c{data + kHeaderFixedBytes, data + size};
+  if (!c.need(1)) return truncated("attribute table is cut off");
+  const uint32_t attributeCount = *c.p++;
   if (attributeCount > kMaxAttributes) return corrupt("more than 32 attributes");
   for (uint32_t i = 0; i < attributeCount; ++i) {
     AttributeDescriptor a;
-    if (!need(1)) return Status(StatusCode::Truncated, "stream header: attribute table is cut off");
-    const size_t nameLength = *p++;
+    if (!c.need(1)) return truncated("attribute table is cut off");
+    const size_t nameLength = *c.p++;
     if (nameLength == 0 || nameLength > kMaxAttributeNameBytes) return corrupt("attribute name length out of range");
-    if (!need(nameLength + 6)) return Status(StatusCode::Truncated, "stream header: attribute table is cut off");
-    a.name.assign(reinterpret_cast<const char*>(p), nameLength);
-    p += nameLength;
-    const uint8_t kind = *p++;
-    a.components = *p++;
-    a.bits = *p++;
-    a.normalized = *p++ != 0;
-    a.componentType = static_cast<uint16_t>(p[0] | (p[1] << 8));
-    p += 2;
+    if (!c.need(nameLength + 6)) return truncated("attribute table is cut off");
+    a.name.assign(reinterpret_cast<const char*>(c.p), nameLength);
+    c.p += nameLength;
+    const uint8_t kind = *c.p++;
+    a.components = *c.p++;
+    a.bits = *c.p++;
+    a.normalized = *c.p++ != 0;
+    a.componentType = static_cast<uint16_t>(c.p[0] | (c.p[1] << 8));
+    c.p += 2;
     if (kind > 2) return corrupt("unknown attribute kind " + std::to_string(kind));
     a.kind = static_cast<AttributeKind>(kind);
     if (a.components < 1 || a.components > 4) return corrupt("attribute " + a.name + " has " + std::to_string(a.components) + " components");
     if (a.kind == AttributeKind::Octahedral && a.components < 3) return corrupt("octahedral attribute " + a.name + " needs 3 or 4 components");
     if (a.kind != AttributeKind::Integer && (a.bits < 2 || a.bits > 24)) return corrupt("attribute " + a.name + " has " + std::to_string(a.bits) + " bits");
     if (a.kind == AttributeKind::Quantized) {
-      if (!need(4 * (size_t(a.components) + 1))) return Status(StatusCode::Truncated, "stream header: attribute table is cut off");
-      for (int c = 0; c < a.components; ++c, p += 4) a.minimum[c] = getF32(p);
-      a.range = getF32(p);
-      p += 4;
+      if (!c.need(4 * (size_t(a.components) + 1))) return truncated("attribute table is cut off");
+      for (int k = 0; k < a.components; ++k, c.p += 4) a.minimum[k] = getF32(c.p);
+      a.range = getF32(c.p);
+      c.p += 4;
       bool finite = std::isfinite(a.range) && a.range > 0;
-      for (int c = 0; c < a.components; ++c) finite = finite && std::isfinite(a.minimum[c]);
+      for (int k = 0; k < a.components; ++k) finite = finite && std::isfinite(a.minimum[k]);
       if (!finite) return corrupt("attribute " + a.name + " has a non-finite quantization range");
     }
     h.attributes.push_back(std::move(a));
   }
-  if (h.attributes.empty()) {
-    for (const LevelEntry& e : h.levels)
-      if (e.wedgeCount != e.vertexCount) return corrupt("wedges without attributes");
+
+  const bool wedges = !h.attributes.empty();
+  h.levels.resize(levelCount);
+  uint32_t basePayload = 0;
+  for (uint32_t i = 0; i < levelCount; ++i) {
+    LevelEntry& e = h.levels[i];
+    uint32_t a = 0, b = 0, w = 0, bytes = 0;
+    if (!c.varint(a) || !c.varint(b) || (wedges && !c.varint(w)) || !c.varint(bytes)) return truncated("level table is cut off or malformed");
+    if (i == 0) {
+      e.vertexCount = a;
+      e.triangleCount = b;
+      e.wedgeCount = uint64_t(a) + w > UINT32_MAX ? UINT32_MAX : a + w;
+      basePayload = bytes;
+    } else {
+      // A refinement adds n vertices, each replacing one or two triangles by two
+      // or three (n..2n more triangles) and bringing one or two wedges.
+      const LevelEntry& p = h.levels[i - 1];
+      if (a == 0 || b > a || w > a || a > 3ull * p.triangleCount)
+        return corrupt("level " + std::to_string(i) + " counts are inconsistent with level " + std::to_string(i - 1));
+      const uint64_t v = uint64_t(p.vertexCount) + a, t = uint64_t(p.triangleCount) + a + b, wc = uint64_t(p.wedgeCount) + a + w;
+      if (v > UINT32_MAX || t > UINT32_MAX || wc > UINT32_MAX) return corrupt("level counts overflow");
+      e.vertexCount = static_cast<uint32_t>(v);
+      e.triangleCount = static_cast<uint32_t>(t);
+      e.wedgeCount = static_cast<uint32_t>(wc);
+      e.byteLength = bytes;
+    }
+    if (!wedges) e.wedgeCount = e.vertexCount;
+    if (e.vertexCount > limits.maxVertices || e.wedgeCount > limits.maxVertices || e.triangleCount > limits.maxTriangles)
+      return Status(StatusCode::LimitExceeded, "level " + std::to_string(i) + " declares " + std::to_string(e.vertexCount) +
+                                                   " vertices and " + std::to_string(e.triangleCount) + " triangles, over the decoder's limits");
   }
-  if (h.levels[0].byteLength < h.byteSize()) return corrupt("level 0 is shorter than the header");
+  h.headerBytes = size_t(c.p - data);
+  if (uint64_t(h.headerBytes) + basePayload > UINT32_MAX) return corrupt("level 0 is too long");
+  h.levels[0].byteLength = static_cast<uint32_t>(h.headerBytes + basePayload);
   return h;
 }
 

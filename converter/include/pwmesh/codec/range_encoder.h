@@ -29,12 +29,14 @@ class RangeEncoder {
   }
 
   uint32_t codeDirect(int count, uint32_t value) {
-    for (int i = count - 1; i >= 0; --i) {
-      range_ >>= 1;
-      if ((value >> i) & 1u) low_ += range_;
+    cost_ += count;
+    for (int left = count; left > 0;) {
+      const int n = left > 16 ? 16 : left;
+      left -= n;
+      range_ >>= n;
+      low_ += static_cast<uint64_t>((value >> left) & ((1u << n) - 1u)) * range_;
       normalize();
     }
-    cost_ += count;
     return value;
   }
 
@@ -51,6 +53,9 @@ class RangeEncoder {
   // Flushes the coder; the returned bytes are what RangeDecoder reads.
   std::vector<uint8_t> finish() {
     for (int i = 0; i < 5; ++i) shiftLow();
+    // The first byte is always zero (the coder's interval never carries past
+    // it), so it is not stored; the decoder starts from the second.
+    out_.erase(out_.begin());
     return std::move(out_);
   }
 

@@ -28,8 +28,8 @@ constexpr uint32_t kMaxAttributes = 32;
 constexpr size_t kMaxAttributeNameBytes = 64;
 
 // Fixed-size part of the header: magic, version, quant bits, flags, origin, range, level count.
-constexpr size_t kHeaderFixedBytes = 4 + 1 + 1 + 1 + 1 + 4 * 3 + 4 + 4;
-constexpr size_t kLevelEntryBytes = 16;  // vertexCount, wedgeCount, triangleCount, byteLength
+// The attribute table and the level table (variable-length integers) follow.
+constexpr size_t kHeaderFixedBytes = 4 + 1 + 1 + 1 + 1 + 4 * 3 + 4 + 1;
 
 // How an attribute's values are turned into the integers the codec codes.
 enum class AttributeKind : uint8_t {
@@ -84,6 +84,7 @@ struct StreamHeader {
   QuantGrid grid;
   std::vector<LevelEntry> levels;
   std::vector<AttributeDescriptor> attributes;
+  size_t headerBytes = 0;  // bytes the header takes at the start of level 0 (set by read and write)
 
   // Integers per wedge over all attributes.
   int attributeStride() const {
@@ -91,7 +92,6 @@ struct StreamHeader {
     for (const AttributeDescriptor& a : attributes) n += a.codedComponents();
     return n;
   }
-  size_t byteSize() const;
 };
 
 // Limits a decoder enforces before allocating anything.
@@ -104,7 +104,10 @@ struct DecodeLimits {
 // lie in [0, maximum]; a maximum of -1 means any value (exact integers).
 std::vector<int32_t> attributeMaxima(const StreamHeader& header);
 
-std::vector<uint8_t> writeStreamHeader(const StreamHeader& header);
+// Serializes the header for a base mesh of `basePayloadBytes` range-coded
+// bytes, and sets header.headerBytes and header.levels[0].byteLength (header
+// plus payload). The other levels' byteLength must be set already.
+std::vector<uint8_t> writeStreamHeader(StreamHeader& header, size_t basePayloadBytes);
 // Parses and checks the header at the start of level 0. Needs only its bytes.
 Result<StreamHeader> readStreamHeader(const uint8_t* data, size_t size, const DecodeLimits& limits = {});
 

@@ -13,7 +13,8 @@ namespace pwmesh::codec {
 class RangeDecoder {
  public:
   RangeDecoder(const uint8_t* data, size_t size) : data_(data), end_(data + size) {
-    for (int i = 0; i < 5; ++i) code_ = (code_ << 8) | nextByte();
+    // The encoder drops its first byte, which is always zero.
+    for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | nextByte();
   }
 
   // Decodes one bit with an adaptive probability and updates it.
@@ -34,15 +35,19 @@ class RangeDecoder {
     return bit;
   }
 
-  // Decodes `count` (<= 24) equiprobable bits, most significant first.
+  // Decodes `count` (<= 24) equiprobable bits, most significant first, in
+  // blocks of at most 16 (one division per block).
   uint32_t codeDirect(int count, uint32_t /*unused*/ = 0) {
     uint32_t value = 0;
-    for (int i = 0; i < count; ++i) {
-      range_ >>= 1;
-      uint32_t bit = code_ >= range_ ? 1u : 0u;
-      code_ -= range_ & (0u - bit);
-      value = (value << 1) | bit;
+    while (count > 0) {
+      const int n = count > 16 ? 16 : count;
+      range_ >>= n;
+      uint32_t block = code_ / range_;
+      if (block >> n) block = (1u << n) - 1;  // only a corrupt stream gets here
+      code_ -= block * range_;
+      value = (value << n) | block;
       normalize();
+      count -= n;
     }
     return value;
   }

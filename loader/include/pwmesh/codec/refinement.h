@@ -70,6 +70,7 @@ struct RefinementScratch {
   std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
   std::vector<int32_t> polygonIndex;   // per vertex: its index in the side being walked
   std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge
+  std::vector<int64_t> edgeLength;     // per half-edge: squared length, for the split contexts
   std::vector<int32_t> newPositions;   // 3 per new vertex
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   uint32_t stamp = 0;
@@ -98,24 +99,22 @@ inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
   return s;
 }
 
-// Whether an edge is strictly the longest of the triangle on its left: split
-// edges usually are, since they span the vertex that was removed.
-inline bool isLongestIn(const MeshState& m, uint32_t h, int64_t self) {
-  const uint32_t n = nextHalfEdge(h), p = prevHalfEdge(h);
-  return self > squaredLength(m, m.from(n), m.to(n)) && self > squaredLength(m, m.from(p), m.to(p));
-}
-
-// Context of a split bit: is the edge on the boundary, does a neighbouring
-// triangle already belong to a hole, and how long is the edge against the
-// other edges of its triangles.
-inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed, uint32_t h, int32_t twin, int64_t self) {
+// The split-bit context of half-edge h (and its twin): is the edge strictly
+// the longest of each triangle beside it (split edges usually are, since they
+// span the vertex that was removed), is it on the boundary, does a
+// neighbouring triangle already belong to a hole, and how long is it against
+// the other edges of its triangles. `length` holds every half-edge's squared length.
+inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed, const std::vector<int64_t>& length,
+                        uint32_t h, int32_t twin) {
+  const int64_t self = length[h];
   int64_t others = 0;
-  int count = 0;
+  int count = 0, longest = 0;
   bool nearHole = false;
   auto addTriangle = [&](uint32_t e) {
     const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
-    others += squaredLength(m, m.from(n), m.to(n)) + squaredLength(m, m.from(p), m.to(p));
+    others += length[n] + length[p];
     count += 2;
+    if (self > length[n] && self > length[p]) ++longest;
     for (uint32_t x : {n, p}) {
       const int32_t t = m.twins[x];
       if (t >= 0 && consumed[static_cast<uint32_t>(t) / 3]) nearHole = true;
@@ -123,12 +122,13 @@ inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed
   };
   addTriangle(h);
   if (twin >= 0) addTriangle(static_cast<uint32_t>(twin));
+  else ++longest;  // a boundary edge counts as longest on its missing side
   // self / mean(others), in tenths, against thresholds 0.8, 1.0, ..., 2.7.
   static constexpr int kTenths[kSplitLengthBuckets - 1] = {8, 10, 12, 14, 16, 18, 20, 23, 27};
   const int64_t scaled = self * count * 10;
   int bucket = 0;
   while (bucket < kSplitLengthBuckets - 1 && scaled >= others * kTenths[bucket]) ++bucket;
-  return ((twin < 0 ? 1 : 0) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
+  return ((longest * 2 + (twin < 0 ? 1 : 0)) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
 }
 
 // The half-edge of triangle `t` running u->w, or -1.
@@ -233,16 +233,15 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   //    that edges inside or beside it are known not to be split.
   const uint32_t halfEdges = 3 * F0;
   const uint32_t W0 = mesh.wedgeCount();
+  s.edgeLength.resize(halfEdges);
+  for (uint32_t h = 0; h < halfEdges; ++h) s.edgeLength[h] = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
   uint32_t addedTriangles = 0, addedWedges = 0;
   for (uint32_t h = 0; h < halfEdges; ++h) {
     const int32_t twin = mesh.twins[h];
     if (twin == kNonManifold) continue;
     if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
     if (s.consumed[h / 3] || (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3])) continue;
-    const int64_t self = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
-    const int longest = (detail::isLongestIn(mesh, h, self) ? 1 : 0) +
-                        (twin < 0 || detail::isLongestIn(mesh, static_cast<uint32_t>(twin), self) ? 1 : 0);
-    const int context = longest * (kSplitContexts / 3) + detail::splitContext(mesh, s.consumed, h, twin, self);
+    const int context = detail::splitContext(mesh, s.consumed, s.edgeLength, h, twin);
     const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
     if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
 
