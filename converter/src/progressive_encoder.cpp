@@ -1,11 +1,13 @@
 // The encoder: quantize, analyse (simplify pass by pass), then code the base
 // mesh and every level from coarse to fine by running the decoder's own code
 // (refinement.h, base_mesh_coder.h) with an oracle that knows the answers.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "adaptive_precision.h"
 #include "mesh_simplifier.h"
 #include "pwmesh/codec/base_mesh_coder.h"
 #include "pwmesh/codec/range_encoder.h"
@@ -44,6 +46,8 @@ struct BaseOracle {
     decodedWedgeToSource.push_back(source);
   }
   int32_t wedgeValue(uint32_t w, int c) { return wedgeValues[size_t(decodedWedgeToSource[w]) * size_t(stride) + size_t(c)]; }
+  const std::vector<uint8_t>& shifts;  // per source vertex; empty in uniform mode
+  int shift(uint32_t v) { return shifts.empty() ? 0 : shifts[decodedToSource[v]]; }
 };
 
 struct LevelOracle {
@@ -83,8 +87,11 @@ struct LevelOracle {
     connectivityBits = coder.cost();
     return chosenPredictor;
   }
+  const std::vector<uint8_t>& shifts;  // per source vertex; empty in uniform mode
+  int shift(uint32_t i) { return shifts.empty() ? 0 : shifts[removed[order[i]].vertex]; }
+  // `prediction` has already dropped the vertex's shift bits.
   int32_t coefficient(uint32_t i, int axis, int32_t prediction) {
-    return grid[3 * size_t(removed[order[i]].vertex) + size_t(axis)] - prediction;
+    return (grid[3 * size_t(removed[order[i]].vertex) + size_t(axis)] >> shift(i)) - prediction;
   }
 };
 
@@ -214,7 +221,17 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
   }
   const uint32_t geometryCount = static_cast<uint32_t>(geometry.size() / 3);
   out.grid = computeQuantGrid(geometry.data(), geometryCount, options.quantBits);
-  const std::vector<int32_t> grid = quantizePositions(geometry.data(), geometryCount, out.grid);
+  std::vector<int32_t> grid = quantizePositions(geometry.data(), geometryCount, out.grid);
+  // Adaptive precision: every vertex is coded (and analysed) at the centre of its coarse cell.
+  std::vector<uint8_t> shifts;
+  if (options.adaptive) {
+    shifts = adaptivePrecisionShifts(grid, options.quantBits, options.threshold);
+    for (size_t i = 0; i < grid.size(); ++i) {
+      grid[i] = reconstructAtShift(grid[i], shifts[i / 3]);
+      if (shifts[i / 3]) out.maxErrorGridUnits = std::max(out.maxErrorGridUnits, double(1 << (shifts[i / 3] - 1)));
+    }
+    out.maxError = out.maxErrorGridUnits * double(out.grid.delta());
+  }
 
   // Triangles that repeat a vertex carry no surface; they are dropped and counted.
   std::vector<uint32_t> triangles, cornerWedges;
@@ -284,6 +301,7 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
 
   codec::StreamHeader header;
   header.grid = out.grid;
+  if (options.adaptive) header.flags |= codec::kFlagAdaptive;
   header.attributes = out.attributes;
   header.levels.resize(passes.size() + 1);
   header.levels[0].vertexCount = static_cast<uint32_t>(decodedToGeometry.size());
@@ -311,9 +329,9 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
   {
     codec::RangeEncoder coder;
     BaseOracle oracle{baseTriangles, baseWedges, grid, decodedToGeometry, isolatedWedge, wedgeValues, stride,
-                      wedgeToDecoded, decodedWedgeToSource};
+                      wedgeToDecoded, decodedWedgeToSource, shifts};
     codec::BaseMeshModels models;
-    PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, header.levels[0], out.grid, maxima));
+    PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, header.levels[0], out.grid, maxima, options.adaptive));
     EncodedLevel level;
     level.vertices = mesh.vertexCount();
     level.triangles = mesh.triangleCount();
@@ -330,7 +348,7 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
     byEdge.reserve(removed.size() * 2);
     for (uint32_t i = 0; i < removed.size(); ++i) byEdge[edgeKey(removed[i].p1, removed[i].p2)] = i;
     codec::RangeEncoder coder;
-    LevelOracle oracle{byEdge, removed, decodedToGeometry, grid, coder, wedgeValues, stride, 0, 0, {}, {}};
+    LevelOracle oracle{byEdge, removed, decodedToGeometry, grid, coder, wedgeValues, stride, 0, 0, {}, {}, shifts};
     oracle.chosenPredictor = choosePredictor(removed, grid);
     codec::LevelEntry& entry = header.levels[passes.size() - p];
     entry.vertexCount = mesh.vertexCount() + static_cast<uint32_t>(removed.size());
@@ -361,6 +379,8 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
     out.levels.push_back(level);
   }
 
+  if (options.adaptive)
+    for (uint32_t v : decodedToGeometry) out.precisionShifts.push_back(shifts[v]);
   if (withWedges) {
     out.decodedToSource.reserve(decodedWedgeToSource.size());
     for (uint32_t w : decodedWedgeToSource) out.decodedToSource.push_back(wedgeSource[w]);

@@ -20,7 +20,7 @@ Status StreamDecoder::decodeBase(const uint8_t* data, size_t size) {
   MeshState mesh;
   BaseMeshModels models;
   const std::vector<int32_t> maxima = attributeMaxima(*header);
-  PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, base, header->grid, maxima).withContext("level 0"));
+  PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, base, header->grid, maxima, (header->flags & kFlagAdaptive) != 0).withContext("level 0"));
   attributeMaxima_ = maxima;
   header_ = std::move(*header);
   mesh_ = std::move(mesh);

@@ -14,6 +14,10 @@ struct EncodeOptions {
   bool wgc = false;            // Wavelet Geometric Criterion: refuse merges that cut sharp features
   uint32_t baseVertices = 0;   // stop simplifying at or below this many vertices (0: as far as it goes)
   uint32_t maxLevels = codec::kMaxLevels;  // levels including the base, 2..64
+  // Adaptive precision: quantBits becomes the maximum precision Qm, and each
+  // vertex is sent with only the bits its nearest-neighbour distance needs.
+  bool adaptive = false;
+  int threshold = 200;  // squared quantized distance a vertex must keep to its neighbour
 };
 
 struct EncodedLevel {
@@ -34,6 +38,11 @@ struct EncodedStream {
   std::vector<uint32_t> decodedToSource;
   uint32_t droppedDegenerateTriangles = 0;  // a repeated vertex (after welding, with attributes)
   uint32_t droppedUnusedVertices = 0;       // attribute variants no triangle uses
+  // Adaptive mode: the largest position error the precision adds, per axis, in
+  // grid units (half the coarsest cell) and in mesh units. 0 in uniform mode.
+  double maxErrorGridUnits = 0;
+  double maxError = 0;
+  std::vector<uint8_t> precisionShifts;  // per decoded vertex, adaptive mode only
 };
 
 // One vertex attribute to carry through the levels. The descriptor's name,

@@ -13,6 +13,7 @@
 // A template over the coder, like refinement.h, so both sides share one definition.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,6 +33,7 @@ struct BaseMeshModels {
   BitModel newWedge;
   IntegerModel wedgeReference;
   std::vector<IntegerModel> attribute;  // one per coded attribute integer
+  std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
 };
 
 // The decoder's oracle; the encoder supplies the real answers.
@@ -44,15 +46,19 @@ struct NoBaseOracle {
   // triangle (triangle = UINT32_MAX for an isolated vertex), before its values.
   void wedgeCreated(uint32_t /*triangle*/, int /*k*/, uint32_t /*vertex*/, uint32_t /*wedge*/) {}
   int32_t wedgeValue(uint32_t /*wedge*/, int /*component*/) { return 0; }
+  int shift(uint32_t /*vertex*/) { return 0; }
 };
 
 template <class Coder, class Oracle>
 Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshState& mesh, const LevelEntry& level,
-                    const QuantGrid& grid, const std::vector<int32_t>& attributeMaxima) {
+                    const QuantGrid& grid, const std::vector<int32_t>& attributeMaxima, bool adaptive = false) {
   const uint32_t V = level.vertexCount, F = level.triangleCount, W = level.wedgeCount;
   const int stride = static_cast<int>(attributeMaxima.size());
   mesh.positions.assign(3 * size_t(V), 0);
   mesh.triangles.assign(3 * size_t(F), 0);
+  mesh.adaptive = adaptive;
+  mesh.precisionShift.assign(adaptive ? V : 0, 0);
+  const int maxShift = grid.bits - kMinAdaptiveBits;
   mesh.attributeStride = stride;
   if (stride > 0) {
     mesh.cornerWedges.assign(3 * size_t(F), 0);
@@ -68,13 +74,23 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
   bool ok = true;
   uint32_t next = 0;
 
+  // With adaptive precision the vertex is sent without its `shift` low bits
+  // and rebuilt at the centre of its cell, as in refinement.h.
   auto codePosition = [&](uint32_t v, const int64_t* prediction, int kind) -> bool {
+    int shift = 0;
+    if (adaptive) {
+      const int context = v > 0 ? std::min<int>(mesh.precisionShift[v - 1], kShiftContexts - 1) : 0;
+      shift = coder.codeSymbol(models.shift[size_t(context)], Coder::kIsEncoder ? oracle.shift(v) : 0);
+      if (shift > maxShift) return false;
+      mesh.precisionShift[v] = static_cast<uint8_t>(shift);
+    }
     for (int k = 0; k < 3; ++k) {
-      const int32_t p = static_cast<int32_t>(prediction[k]);
-      const int32_t d = codeInteger(coder, models.coordinate[kind][k], Coder::kIsEncoder ? oracle.position(v, k) - p : 0, ok);
+      const int32_t p = static_cast<int32_t>(prediction[k] >> shift);
+      const int32_t target = Coder::kIsEncoder ? (oracle.position(v, k) >> shift) : 0;
+      const int32_t d = codeInteger(coder, models.coordinate[kind][k], target - p, ok);
       const int64_t value = int64_t(p) + d;
-      if (!ok || value < 0 || value > maxValue) return false;
-      mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>(value);
+      if (!ok || value < 0 || value > (maxValue >> shift)) return false;
+      mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>((value << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
     }
     return true;
   };

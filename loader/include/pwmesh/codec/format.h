@@ -19,7 +19,10 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 constexpr uint8_t kVersionMajor = 1;  // a decoder refuses other majors
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
+constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision
 constexpr int kMinQuantBits = 4;
+constexpr int kMinAdaptiveBits = 4;    // a vertex keeps at least this many bits per coordinate
+constexpr int kShiftContexts = 8;
 constexpr int kMaxQuantBits = 20;
 constexpr uint32_t kMaxLevels = 64;
 constexpr int kMaxSideVertices = 15;  // ring vertices on one side of a split edge

@@ -26,6 +26,11 @@ struct MeshState {
   std::vector<uint32_t> wedgeVertex;   // per wedge
   std::vector<int32_t> wedgeValues;    // attributeStride per wedge
 
+  // Adaptive precision (stream flag kFlagAdaptive): per vertex, the number of
+  // low bits its position was not sent with. Empty in uniform mode.
+  bool adaptive = false;
+  std::vector<uint8_t> precisionShift;
+
   bool hasWedges() const { return attributeStride > 0; }
   uint32_t wedgeCount() const { return hasWedges() ? static_cast<uint32_t>(wedgeVertex.size()) : vertexCount(); }
   uint32_t vertexCount() const { return static_cast<uint32_t>(positions.size() / 3); }

@@ -47,6 +47,8 @@ struct RefinementModels {
                                   FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
   IntegerModel coefficient[kCoefficientScaleBuckets * kCoefficientAxisContexts];
   std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
+  // Adaptive precision: a new vertex's shift, by the smaller of its parents' shifts.
+  std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
 };
 
 // One new vertex found while reading a level.
@@ -73,6 +75,7 @@ struct RefinementScratch {
   std::vector<int64_t> edgeLength;     // per half-edge: squared length, for the split contexts
   std::vector<int32_t> newPositions;   // 3 per new vertex
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
+  std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
   uint32_t stamp = 0;
 };
 
@@ -86,6 +89,7 @@ struct NoOracle {
   int predictor() { return 0; }
   int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
   int32_t wedgeValue(uint32_t /*split*/, int /*side*/, int /*component*/, int32_t /*prediction*/) { return 0; }
+  int shift(uint32_t /*split*/) { return 0; }
 };
 
 namespace detail {
@@ -299,6 +303,8 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
   s.newPositions.resize(3 * size_t(added));
   s.newWedgeValues.clear();
+  s.newShifts.clear();
+  const int maxShift = grid.bits - kMinAdaptiveBits;
   const int stride = mesh.attributeStride;
   if (models.attribute.size() < size_t(stride) * kAttributeScaleBuckets) models.attribute.resize(size_t(stride) * kAttributeScaleBuckets);
   bool ok = true;
@@ -321,6 +327,17 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
       // round(((4-q)/4) * (pa+pb)/2 + (q/4) * sum/ring), all terms non-negative
       prediction[k] = static_cast<int32_t>(((4 - quarters) * (pa + pb) * ring + 2 * quarters * sum[k] + 4 * ring) / (8 * ring));
+    }
+    // Adaptive precision: the vertex is sent without its `shift` low bits and
+    // rebuilt at the centre of its cell; the prediction drops the same bits.
+    int shift = 0;
+    if (mesh.adaptive) {
+      const int context = std::min<int>(std::min(mesh.precisionShift[a], mesh.precisionShift[b]), kShiftContexts - 1);
+      shift = coder.codeSymbol(models.shift[size_t(context)], Coder::kIsEncoder ? oracle.shift(i) : 0);
+      if (shift > maxShift) return corrupt("a vertex's precision is below the minimum");
+      for (int k = 0; k < 3; ++k) prediction[k] >>= shift;
+      span >>= shift;
+      s.newShifts.push_back(static_cast<uint8_t>(shift));
     }
     const int scale = std::min(bitLength(static_cast<uint32_t>(span)), kCoefficientScaleBuckets - 1);
     // The detail mostly lies along the surface normal, estimated from the
@@ -349,8 +366,8 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     }
     for (int k = 0; k < 3; ++k) {
       const int64_t v = int64_t(prediction[k]) + d[k];
-      if (!ok || v < 0 || v > maxValue) return corrupt("a vertex falls outside the quantization grid");
-      s.newPositions[3 * size_t(i) + k] = static_cast<int32_t>(v);
+      if (!ok || v < 0 || v > (maxValue >> shift)) return corrupt("a vertex falls outside the quantization grid");
+      s.newPositions[3 * size_t(i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
     }
     // Attributes of the new wedges, predicted from the parents' wedges on the same side.
     for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
@@ -462,6 +479,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     }
   }
   mesh.positions.insert(mesh.positions.end(), s.newPositions.begin(), s.newPositions.end());
+  if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
   if (mesh.hasWedges()) {
     for (uint32_t i = 0; i < added; ++i) {
       mesh.wedgeVertex.push_back(V0 + i);

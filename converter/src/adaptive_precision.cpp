@@ -1,0 +1,95 @@
+#include "adaptive_precision.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <numeric>
+
+namespace pwmesh {
+namespace {
+
+// A k-d tree over the vertices for nearest-neighbour queries (the closest
+// other vertex; ties go to the lower index, so the result is deterministic).
+class PointTree {
+ public:
+  explicit PointTree(const std::vector<int32_t>& grid) : grid_(grid), order_(grid.size() / 3) {
+    std::iota(order_.begin(), order_.end(), 0u);
+    build(0, order_.size(), 0);
+  }
+
+  uint32_t nearest(uint32_t v) const {
+    Best best{UINT64_MAX, UINT32_MAX};
+    search(v, 0, order_.size(), 0, best);
+    return best.index;
+  }
+
+ private:
+  struct Best {
+    uint64_t d2;
+    uint32_t index;
+  };
+  int64_t coord(uint32_t v, int axis) const { return grid_[3 * size_t(v) + size_t(axis)]; }
+  void build(size_t lo, size_t hi, int axis) {
+    if (hi - lo <= 1) return;
+    const size_t mid = (lo + hi) / 2;
+    std::nth_element(order_.begin() + std::ptrdiff_t(lo), order_.begin() + std::ptrdiff_t(mid), order_.begin() + std::ptrdiff_t(hi),
+                     [&](uint32_t a, uint32_t b) { return coord(a, axis) != coord(b, axis) ? coord(a, axis) < coord(b, axis) : a < b; });
+    build(lo, mid, (axis + 1) % 3);
+    build(mid + 1, hi, (axis + 1) % 3);
+  }
+  void search(uint32_t v, size_t lo, size_t hi, int axis, Best& best) const {
+    if (lo >= hi) return;
+    const size_t mid = (lo + hi) / 2;
+    const uint32_t p = order_[mid];
+    if (p != v) {
+      uint64_t d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int64_t d = coord(p, k) - coord(v, k);
+        d2 += uint64_t(d * d);
+      }
+      if (d2 < best.d2 || (d2 == best.d2 && p < best.index)) best = {d2, p};
+    }
+    const int64_t diff = coord(v, axis) - coord(p, axis);
+    const int next = (axis + 1) % 3;
+    const bool leftFirst = diff <= 0;
+    if (leftFirst) search(v, lo, mid, next, best);
+    else search(v, mid + 1, hi, next, best);
+    if (uint64_t(diff * diff) <= best.d2) {
+      if (leftFirst) search(v, mid + 1, hi, next, best);
+      else search(v, lo, mid, next, best);
+    }
+  }
+
+  const std::vector<int32_t>& grid_;
+  std::vector<uint32_t> order_;
+};
+
+}  // namespace
+
+std::vector<uint8_t> adaptivePrecisionShifts(const std::vector<int32_t>& grid, int bits, int64_t threshold) {
+  const size_t n = grid.size() / 3;
+  std::vector<uint8_t> shifts(n, 0);
+  if (n < 2) return shifts;
+  const PointTree tree(grid);
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t u = tree.nearest(v);
+    int q = 4;
+    for (; q < bits; ++q) {
+      const int s = bits - q;
+      int64_t d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int64_t d = int64_t(grid[3 * size_t(v) + size_t(k)] >> s) - (grid[3 * size_t(u) + size_t(k)] >> s);
+        d2 += d * d;
+      }
+      if (d2 > threshold) break;
+    }
+    shifts[v] = static_cast<uint8_t>(bits - q);
+  }
+  return shifts;
+}
+
+int32_t reconstructAtShift(int32_t value, int shift) {
+  if (shift == 0) return value;
+  return ((value >> shift) << shift) + (1 << (shift - 1));
+}
+
+}  // namespace pwmesh
