@@ -96,6 +96,26 @@ TEST(ProgressiveCodec, IsolatedAndDegenerate) {
   EXPECT_TRUE(same.isOk()) << same.message();
 }
 
+TEST(ProgressiveCodec, AdaptivePrecisionStaysWithinItsBound) {
+  TestMesh m = test::makeTorus(48, 24);
+  EncodeOptions options;
+  options.adaptive = true;
+  auto adaptive = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  auto uniform = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+  ASSERT_TRUE(adaptive.isOk() && uniform.isOk());
+  EXPECT_GT(adaptive->maxErrorGridUnits, 0.0);
+  EXPECT_LT(adaptive->bytes.size(), uniform->bytes.size());
+  codec::StreamDecoder d;
+  ASSERT_TRUE(d.decodeStream(adaptive->bytes.data(), adaptive->bytes.size()).isOk());
+  ASSERT_TRUE(d.mesh().adaptive);
+  double maxError = 0;
+  Status within = checkWithinPrecision(sourceOnGrid(m, *adaptive), decodedMesh(d), d.mesh().precisionShift, maxError);
+  EXPECT_TRUE(within.isOk()) << within.message();
+  EXPECT_LE(maxError, adaptive->maxErrorGridUnits);
+  // The uniform stream is not within an adaptive check's bound by accident: it is exact.
+  EXPECT_FALSE(checkSameOnGrid(sourceOnGrid(m, *adaptive), decodedMesh(d)).isOk());
+}
+
 TEST(ProgressiveCodec, Deterministic) {
   TestMesh m = test::makeSphere(24, 40);
   auto a = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <map>
 
 namespace pwmesh {
 namespace {
@@ -107,6 +109,58 @@ Status checkSameWithAttributes(const WedgeGridMesh& source, const WedgeGridMesh&
   for (size_t i = 0; i < a.size(); ++i)
     if (a[i] != b[i]) return Status(StatusCode::Corrupt, "a source triangle's corners (position and attributes) are not decoded as such");
   return Status::ok();
+}
+
+}  // namespace pwmesh
+
+namespace pwmesh {
+
+Status checkWithinPrecision(const GridMesh& source, const GridMesh& decoded, const std::vector<uint8_t>& shifts, double& maxErrorGrid) {
+  maxErrorGrid = 0;
+  const size_t vs = source.positions.size() / 3, vd = decoded.positions.size() / 3;
+  if (vs != vd || shifts.size() != vd)
+    return Status(StatusCode::Corrupt, "decoded mesh has " + std::to_string(vd) + " vertices, the source has " + std::to_string(vs));
+  // Source vertices by coarse cell, for every shift in use.
+  std::map<std::pair<int, std::array<int32_t, 3>>, std::vector<uint32_t>> cells;
+  std::vector<uint8_t> used(33, 0);
+  for (uint8_t s : shifts) used[s] = 1;
+  for (int s = 0; s < 33; ++s) {
+    if (!used[size_t(s)]) continue;
+    for (uint32_t v = 0; v < vs; ++v) {
+      const Point p = pointOf(source, v);
+      cells[{s, {p[0] >> s, p[1] >> s, p[2] >> s}}].push_back(v);
+    }
+  }
+  std::vector<uint32_t> toSource(vd);
+  std::vector<uint8_t> taken(vs, 0);
+  for (uint32_t v = 0; v < vd; ++v) {
+    const int s = shifts[v];
+    const Point d = pointOf(decoded, v);
+    auto it = cells.find({s, {d[0] >> s, d[1] >> s, d[2] >> s}});
+    if (it == cells.end()) return Status(StatusCode::Corrupt, "decoded vertex " + describe(d) + " has no source vertex in its cell");
+    uint32_t match = UINT32_MAX;
+    for (uint32_t c : it->second)
+      if (!taken[c]) {
+        match = c;
+        break;
+      }
+    if (match == UINT32_MAX) return Status(StatusCode::Corrupt, "two decoded vertices claim the same source vertex");
+    taken[match] = 1;
+    toSource[v] = match;
+    const Point p = pointOf(source, match);
+    for (int k = 0; k < 3; ++k) {
+      const double e = std::abs(double(p[size_t(k)]) - d[size_t(k)]);
+      if (s > 0 && e > double(1 << (s - 1))) return Status(StatusCode::Corrupt, "decoded vertex lies outside its precision bound");
+      maxErrorGrid = std::max(maxErrorGrid, e);
+    }
+  }
+  GridMesh mapped;
+  mapped.positions = source.positions;
+  for (uint32_t t : decoded.triangles) {
+    if (t >= vd) return Status(StatusCode::Corrupt, "decoded triangle uses a vertex out of range");
+    mapped.triangles.push_back(toSource[t]);
+  }
+  return checkSameOnGrid(source, mapped);
 }
 
 }  // namespace pwmesh

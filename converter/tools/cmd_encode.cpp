@@ -17,6 +17,8 @@ struct EncodeArgs {
   int quant = 12;
   bool wgc = false;
   uint32_t baseVertices = 0;
+  bool adaptive = false;
+  int threshold = 200;
   bool json = false;
 };
 
@@ -31,6 +33,8 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
   options.quantBits = args.quant;
   options.wgc = args.wgc;
   options.baseVertices = args.baseVertices;
+  options.adaptive = args.adaptive;
+  options.threshold = args.threshold;
   Result<EncodedStream> encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), options);
   if (!encoded) return fail(ctx, args.input + ": " + encoded.status().message());
   Status written = writeStreamFile(args.output, encoded->bytes);
@@ -52,6 +56,11 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
     j["droppedDegenerateTriangles"] = s.droppedDegenerateTriangles;
     j["quant"] = args.quant;
     j["wgc"] = args.wgc;
+    j["adaptive"] = args.adaptive;
+    if (args.adaptive) {
+      j["threshold"] = args.threshold;
+      j["errorBound"] = s.maxError;  // per axis, mesh units, on top of the Q-bit grid
+    }
     j["levels"] = nlohmann::json::array();
     for (const EncodedLevel& l : s.levels)
       j["levels"].push_back({{"vertices", l.vertices}, {"triangles", l.triangles}, {"bytes", l.bytes}});
@@ -72,6 +81,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
     std::printf("%6zu %10u %10u %10llu %8.2f\n", i, s.levels[i].vertices, s.levels[i].triangles,
                 static_cast<unsigned long long>(cumulative), double(cumulative) * 8 / V);
   }
+  if (args.adaptive) std::printf("adaptive precision: error bound %.6g per axis (mesh units)\n", s.maxError);
   std::printf("total %zu bytes, %.2f bpv (connectivity %.2f, geometry %.2f)\n", s.bytes.size(), double(s.bytes.size()) * 8 / V,
               connectivity / V, geometry / V);
 }
@@ -86,6 +96,9 @@ void addEncodeCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--quant", args->quant, "position quantization bits (4-20)")->check(CLI::Range(4, 20));
   cmd->add_flag("--wgc", args->wgc, "Wavelet Geometric Criterion: keep sharp features in coarse levels");
   cmd->add_option("--base-vertices", args->baseVertices, "stop simplifying at this many vertices");
+  cmd->add_flag("--adaptive", args->adaptive, "per-vertex adaptive precision; --quant is then the maximum precision Qm");
+  cmd->add_option("--threshold", args->threshold, "adaptive: squared quantized nearest-neighbour distance to keep (default 200)")
+      ->check(CLI::Range(1, 1 << 30));
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->callback([args, &ctx]() { runEncode(*args, ctx); });
 }

@@ -38,6 +38,16 @@ void runVerify(const VerifyArgs& args, Context& ctx) {
     return fail(ctx, args.stream + ": its quantization grid is not the one of " + args.original, kExitMismatch);
   GridMesh source{quantizePositions(mesh.positions.data(), mesh.vertexCount(), grid), mesh.triangles};
   GridMesh decoded{decoder.mesh().positions, decoder.mesh().triangles};
+  if (decoder.mesh().adaptive) {
+    // Adaptive precision: every vertex within half a cell of its own precision.
+    double maxErrorGrid = 0;
+    Status within = checkWithinPrecision(source, decoded, decoder.mesh().precisionShift, maxErrorGrid);
+    if (!within) return fail(ctx, args.stream + ": differs from " + args.original + ": " + within.message(), kExitMismatch);
+    std::printf("%s is within its adaptive precision bound of %s: max error %.0f grid units (%.6g in mesh units), %u vertices, %u triangles\n",
+                args.stream.c_str(), args.original.c_str(), maxErrorGrid, maxErrorGrid * double(grid.delta()), decoder.mesh().vertexCount(),
+                decoder.mesh().triangleCount());
+    return;
+  }
   Status same = checkSameOnGrid(source, decoded);
   if (!same) return fail(ctx, args.stream + ": differs from " + args.original + ": " + same.message(), kExitMismatch);
   std::printf("%s matches %s on the %d-bit grid: %u vertices, %u triangles, %u levels\n", args.stream.c_str(), args.original.c_str(),

@@ -39,3 +39,13 @@ struct WedgeGridMesh {
 Status checkSameWithAttributes(const WedgeGridMesh& source, const WedgeGridMesh& decoded);
 
 }  // namespace pwmesh
+
+namespace pwmesh {
+
+// Adaptive streams: each decoded vertex stands for the source vertex in the
+// same coarse cell of its precision (`shifts`, per decoded vertex), lies
+// within half that cell of it on every axis, and the triangles match through
+// that correspondence. Reports the largest per-axis error in grid units.
+Status checkWithinPrecision(const GridMesh& source, const GridMesh& decoded, const std::vector<uint8_t>& shifts, double& maxErrorGrid);
+
+}  // namespace pwmesh

@@ -1,0 +1,69 @@
+// Golden streams: the bitstream is frozen. Encoding the same generated meshes
+// must give these exact bytes, and the frozen bytes must decode to the meshes.
+// After an intended format change, bump the version in format.h, then
+// regenerate with PWMESH_UPDATE_GOLDEN=1 and review the diff.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+
+#include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/encoder.h"
+#include "pwmesh/lossless_check.h"
+#include "pwmesh/position_quantizer.h"
+#include "test_meshes.h"
+#include "test_paths.h"
+
+namespace pwmesh {
+namespace {
+
+std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v1/" + name; }
+
+std::vector<uint8_t> readAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+void checkGolden(const std::string& name, const test::TestMesh& mesh, const EncodeOptions& options) {
+  SCOPED_TRACE(name);
+  auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options);
+  ASSERT_TRUE(encoded.isOk()) << encoded.status().message();
+  if (std::getenv("PWMESH_UPDATE_GOLDEN")) {
+    std::ofstream(goldenPath(name), std::ios::binary).write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
+  }
+  const std::vector<uint8_t> golden = readAll(goldenPath(name));
+  ASSERT_FALSE(golden.empty()) << "missing golden file " << goldenPath(name);
+  EXPECT_EQ(encoded->bytes, golden) << "the encoder no longer writes the frozen bitstream";
+
+  codec::StreamDecoder decoder;
+  ASSERT_TRUE(decoder.decodeStream(golden.data(), golden.size()).isOk());
+  EXPECT_EQ(decoder.header().versionMajor, 1);
+  GridMesh source{quantizePositions(mesh.positions.data(), mesh.vertexCount(), decoder.header().grid), mesh.indices};
+  Status same = checkSameOnGrid(source, {decoder.mesh().positions, decoder.mesh().triangles});
+  EXPECT_TRUE(same.isOk()) << same.message();
+}
+
+TEST(GoldenStream, UniformTorus) { checkGolden("torus_q12.pwm", test::makeTorus(24, 12), {}); }
+
+TEST(GoldenStream, OpenGridWgcQ10) {
+  EncodeOptions options;
+  options.quantBits = 10;
+  options.wgc = true;
+  checkGolden("grid_q10_wgc.pwm", test::makeGrid(16), options);
+}
+
+TEST(GoldenStream, AdaptiveSphere) {
+  EncodeOptions options;
+  options.adaptive = true;
+  test::TestMesh sphere = test::makeSphere(16, 24);
+  auto encoded = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), options);
+  ASSERT_TRUE(encoded.isOk());
+  if (std::getenv("PWMESH_UPDATE_GOLDEN"))
+    std::ofstream(goldenPath("sphere_adaptive.pwm"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
+  EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
+}
+
+}  // namespace
+}  // namespace pwmesh
