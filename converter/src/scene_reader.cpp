@@ -4,7 +4,6 @@
 namespace pwmesh {
 
 Result<Scene> readScene(const std::string& path) { return errorStatus(StatusCode::Unsupported, path + ": reader not implemented yet"); }
-Result<Scene> readPly(const std::string& path) { return readScene(path); }
 Result<Scene> readOff(const std::string& path) { return readScene(path); }
 
 }  // namespace pwmesh
