@@ -4,6 +4,5 @@
 namespace pwmesh {
 
 Result<Scene> readScene(const std::string& path) { return errorStatus(StatusCode::Unsupported, path + ": reader not implemented yet"); }
-Result<Scene> readOff(const std::string& path) { return readScene(path); }
 
 }  // namespace pwmesh
