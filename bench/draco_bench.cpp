@@ -1,0 +1,191 @@
+// Draco 1.5.5 decode and encode speed on the shared models at qp 12, cl 7 and
+// cl 10, through pwmesh's Draco baseline. Models that are absent are skipped.
+//   draco_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pwmesh/draco_baseline.h"
+
+namespace {
+
+using pwmesh::draco_baseline::DracoOptions;
+
+struct BenchMesh {
+  std::vector<float> positions;
+  std::vector<uint32_t> indices;
+  size_t vertexCount() const { return positions.size() / 3; }
+  size_t triangleCount() const { return indices.size() / 3; }
+};
+
+// Polygons become fans. Returns false on anything it does not understand.
+bool addPolygon(BenchMesh& mesh, const std::vector<long>& polygon) {
+  for (long v : polygon)
+    if (v < 0 || v >= static_cast<long>(mesh.vertexCount())) return false;
+  for (size_t i = 2; i < polygon.size(); ++i)
+    mesh.indices.insert(mesh.indices.end(), {static_cast<uint32_t>(polygon[0]), static_cast<uint32_t>(polygon[i - 1]),
+                                             static_cast<uint32_t>(polygon[i])});
+  return true;
+}
+
+// Just enough OFF for the shared models: the header, vertices and faces.
+bool readOff(std::istream& in, BenchMesh& mesh) {
+  std::string magic;
+  long vertices = 0, faces = 0, edges = 0;
+  if (!(in >> magic >> vertices >> faces >> edges) || magic != "OFF") return false;
+  if (vertices <= 0 || faces <= 0 || vertices > (1L << 28) || faces > (1L << 28)) return false;
+  for (long i = 0; i < 3 * vertices; ++i) {
+    float value;
+    if (!(in >> value)) return false;
+    mesh.positions.push_back(value);
+  }
+  for (long f = 0; f < faces; ++f) {
+    long corners = 0;
+    if (!(in >> corners) || corners < 3 || corners > 64) return false;
+    std::vector<long> polygon(static_cast<size_t>(corners));
+    for (long& v : polygon)
+      if (!(in >> v)) return false;
+    if (!addPolygon(mesh, polygon)) return false;
+  }
+  return true;
+}
+
+// Just enough OBJ: 'v' and 'f' records (f may carry /vt/vn, which are ignored).
+bool readObj(std::istream& in, BenchMesh& mesh) {
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream record(line);
+    std::string tag;
+    record >> tag;
+    if (tag == "v") {
+      float x, y, z;
+      if (!(record >> x >> y >> z)) return false;
+      mesh.positions.insert(mesh.positions.end(), {x, y, z});
+    } else if (tag == "f") {
+      std::vector<long> polygon;
+      std::string corner;
+      while (record >> corner) {
+        const long index = std::strtol(corner.c_str(), nullptr, 10);
+        polygon.push_back(index < 0 ? static_cast<long>(mesh.vertexCount()) + index : index - 1);
+      }
+      if (!addPolygon(mesh, polygon)) return false;
+    }
+  }
+  return mesh.triangleCount() > 0;
+}
+
+bool readModel(const std::string& path, BenchMesh& mesh) {
+  std::ifstream in(path);
+  if (!in) return false;
+  const bool off = std::filesystem::path(path).extension() == ".off";
+  return off ? readOff(in, mesh) : readObj(in, mesh);
+}
+
+std::string modelsDir() {
+  if (const char* env = std::getenv("PWMESH_SHARED_MODELS")) return env;
+  return std::string(PWMESH_SOURCE_DIR) + "/../shared/models";
+}
+
+DracoOptions options(int level) {
+  DracoOptions o;
+  o.quantPosition = 12;
+  o.compressionLevel = level;
+  return o;
+}
+
+void setCounters(benchmark::State& state, const BenchMesh& mesh, size_t bytes) {
+  state.counters["triangles/s"] =
+      benchmark::Counter(static_cast<double>(mesh.triangleCount()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["bytes"] = static_cast<double>(bytes);
+  state.counters["bpv"] = 8.0 * static_cast<double>(bytes) / static_cast<double>(mesh.vertexCount());
+}
+
+void decodeBench(benchmark::State& state, const BenchMesh* mesh, const std::vector<uint8_t>* encoded) {
+  for (auto _ : state) {
+    auto decoded = pwmesh::draco_baseline::decodeMesh(encoded->data(), encoded->size());
+    if (!decoded) {
+      state.SkipWithError(decoded.status().message().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(decoded->positions.data());
+  }
+  setCounters(state, *mesh, encoded->size());
+}
+
+void encodeBench(benchmark::State& state, const BenchMesh* mesh, int level) {
+  size_t bytes = 0;
+  for (auto _ : state) {
+    auto encoded = pwmesh::draco_baseline::encodeMesh(mesh->positions.data(), mesh->vertexCount(),
+                                                      mesh->indices.data(), mesh->triangleCount(), options(level));
+    if (!encoded) {
+      state.SkipWithError(encoded.status().message().c_str());
+      break;
+    }
+    bytes = encoded->size();
+    benchmark::DoNotOptimize(encoded->data());
+  }
+  setCounters(state, *mesh, bytes);
+}
+
+struct Model {
+  std::string name;
+  BenchMesh mesh;
+  std::vector<uint8_t> encoded[2];  // cl 7, cl 10
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+
+  const int levels[2] = {7, 10};
+  std::vector<Model> models;
+  models.reserve(4);
+  for (const char* file : {"feline.off", "armadillo.obj", "horse.off", "fandisk.obj"}) {
+    const std::string path = modelsDir() + "/" + file;
+    Model model;
+    model.name = std::filesystem::path(file).stem().string();
+    if (!std::filesystem::exists(path)) {
+      std::fprintf(stderr, "draco_bench: %s is absent, skipped\n", path.c_str());
+      continue;
+    }
+    if (!readModel(path, model.mesh)) {
+      std::fprintf(stderr, "draco_bench: %s could not be read, skipped\n", path.c_str());
+      continue;
+    }
+    bool ok = true;
+    for (int i = 0; i < 2 && ok; ++i) {
+      auto encoded = pwmesh::draco_baseline::encodeMesh(model.mesh.positions.data(), model.mesh.vertexCount(),
+                                                        model.mesh.indices.data(), model.mesh.triangleCount(),
+                                                        options(levels[i]));
+      if (!encoded) {
+        std::fprintf(stderr, "draco_bench: %s: %s, skipped\n", path.c_str(), encoded.status().message().c_str());
+        ok = false;
+      } else {
+        model.encoded[i] = std::move(*encoded);
+      }
+    }
+    if (ok) models.push_back(std::move(model));
+  }
+
+  // models no longer grows, so pointers into it stay valid while benchmarks run.
+  for (const Model& model : models)
+    for (int i = 0; i < 2; ++i) {
+      const std::string suffix = model.name + "/qp12/cl" + std::to_string(levels[i]);
+      benchmark::RegisterBenchmark(("DracoDecode/" + suffix).c_str(), decodeBench, &model.mesh, &model.encoded[i])
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("DracoEncode/" + suffix).c_str(), encodeBench, &model.mesh, levels[i])
+          ->Unit(benchmark::kMillisecond);
+    }
+
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
