@@ -18,63 +18,13 @@
 #include <vector>
 
 #include "pwmesh/draco_baseline.h"
+#include "test_meshes.h"
 #include "test_paths.h"
 
 namespace pwmesh::draco_baseline {
 namespace {
 
-struct TestMesh {
-  std::vector<float> positions;
-  std::vector<uint32_t> indices;
-  size_t vertexCount() const { return positions.size() / 3; }
-  size_t triangleCount() const { return indices.size() / 3; }
-};
-
-// A closed UV sphere: one vertex per pole, no repeated positions.
-TestMesh makeSphere(int rings, int segments) {
-  TestMesh m;
-  const double pi = std::acos(-1.0);
-  m.positions.insert(m.positions.end(), {0.0f, 0.0f, 1.0f});
-  for (int r = 1; r < rings; ++r) {
-    const double theta = pi * r / rings;
-    for (int s = 0; s < segments; ++s) {
-      const double phi = 2.0 * pi * s / segments;
-      m.positions.push_back(static_cast<float>(std::sin(theta) * std::cos(phi)));
-      m.positions.push_back(static_cast<float>(std::sin(theta) * std::sin(phi)));
-      m.positions.push_back(static_cast<float>(std::cos(theta)));
-    }
-  }
-  m.positions.insert(m.positions.end(), {0.0f, 0.0f, -1.0f});
-  const auto ring = [&](int r, int s) { return static_cast<uint32_t>(1 + (r - 1) * segments + (s % segments)); };
-  const auto south = static_cast<uint32_t>(m.vertexCount() - 1);
-  for (int s = 0; s < segments; ++s) {
-    m.indices.insert(m.indices.end(), {0, ring(1, s), ring(1, s + 1)});
-    for (int r = 1; r + 1 < rings; ++r) {
-      m.indices.insert(m.indices.end(), {ring(r, s), ring(r + 1, s), ring(r + 1, s + 1)});
-      m.indices.insert(m.indices.end(), {ring(r, s), ring(r + 1, s + 1), ring(r, s + 1)});
-    }
-    m.indices.insert(m.indices.end(), {ring(rings - 1, s), south, ring(rings - 1, s + 1)});
-  }
-  return m;
-}
-
-// An open, gently curved height field over an n x n grid (it has a boundary).
-TestMesh makeGrid(int n) {
-  TestMesh m;
-  for (int y = 0; y <= n; ++y)
-    for (int x = 0; x <= n; ++x) {
-      m.positions.push_back(static_cast<float>(x) / n * 3.0f - 1.5f);
-      m.positions.push_back(static_cast<float>(y) / n * 2.0f + 0.25f);
-      m.positions.push_back(0.1f * static_cast<float>(std::sin(0.3 * x) * std::cos(0.2 * y)));
-    }
-  const auto at = [n](int x, int y) { return static_cast<uint32_t>(y * (n + 1) + x); };
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      m.indices.insert(m.indices.end(), {at(x, y), at(x + 1, y), at(x + 1, y + 1)});
-      m.indices.insert(m.indices.end(), {at(x, y), at(x + 1, y + 1), at(x, y + 1)});
-    }
-  return m;
-}
+using test::TestMesh;
 
 // The same surface with one vertex repeated (a seam, as in glTF) and one far
 // vertex no triangle uses: Draco merges the first and still counts the second
@@ -82,7 +32,7 @@ TestMesh makeGrid(int n) {
 TestMesh withRepeatedAndUnusedVertex(TestMesh m) {
   const uint32_t copied = m.indices[1];
   m.positions.insert(m.positions.end(), {m.positions[3 * copied], m.positions[3 * copied + 1], m.positions[3 * copied + 2]});
-  m.indices[1] = static_cast<uint32_t>(m.vertexCount() - 1);
+  m.indices[1] = m.vertexCount() - 1;
   m.positions.insert(m.positions.end(), {4.0f, 4.0f, 4.0f});
   return m;
 }
@@ -251,7 +201,7 @@ TEST(DracoGrid, RejectsBadInput) {
 }
 
 TEST(DracoBaseline, SphereRoundTripsOnThePredictedGrid) {
-  const TestMesh sphere = makeSphere(24, 40);
+  const TestMesh sphere = test::makeSphere(24, 40);
   for (int bits : {8, 12, 16})
     for (int level : {0, 7, 10}) {
       SCOPED_TRACE("qp " + std::to_string(bits) + " cl " + std::to_string(level));
@@ -260,7 +210,7 @@ TEST(DracoBaseline, SphereRoundTripsOnThePredictedGrid) {
 }
 
 TEST(DracoBaseline, GridRoundTripsOnThePredictedGrid) {
-  const TestMesh grid = makeGrid(40);
+  const TestMesh grid = test::makeGrid(40);
   for (int bits : {10, 12})
     for (int level : {5, 7, 10}) {
       SCOPED_TRACE("qp " + std::to_string(bits) + " cl " + std::to_string(level));
@@ -268,8 +218,17 @@ TEST(DracoBaseline, GridRoundTripsOnThePredictedGrid) {
     }
 }
 
+TEST(DracoBaseline, TorusAndNonManifoldMeshesRoundTrip) {
+  // Draco splits non-manifold vertices; the triangles must survive that.
+  for (const TestMesh& mesh : {test::makeTorus(30, 12), test::makeNonManifoldBook(3, 6)})
+    for (int level : {0, 7, 10}) {
+      SCOPED_TRACE("cl " + std::to_string(level));
+      expectRoundTrip(mesh, mustEncode(mesh, options(12, level)), 12);
+    }
+}
+
 TEST(DracoBaseline, UnusedVerticesWidenTheGrid) {
-  const TestMesh mesh = withRepeatedAndUnusedVertex(makeSphere(12, 20));
+  const TestMesh mesh = withRepeatedAndUnusedVertex(test::makeSphere(12, 20));
   Result<DracoGrid> grid = positionGrid(mesh.positions.data(), mesh.vertexCount(), 12);
   ASSERT_TRUE(grid.isOk());
   EXPECT_EQ(grid->range, 5.0f);  // from -1 to the unused vertex at 4
@@ -280,12 +239,12 @@ TEST(DracoBaseline, UnusedVerticesWidenTheGrid) {
 }
 
 TEST(DracoBaseline, UnquantizedPositionsComeBackExactly) {
-  const TestMesh sphere = makeSphere(10, 16);
+  const TestMesh sphere = test::makeSphere(10, 16);
   expectRoundTrip(sphere, mustEncode(sphere, options(0, 10)), 0);
 }
 
 TEST(DracoBaseline, EncodingIsDeterministic) {
-  const TestMesh sphere = makeSphere(20, 30);
+  const TestMesh sphere = test::makeSphere(20, 30);
   EXPECT_EQ(mustEncode(sphere, options(12, 10)), mustEncode(sphere, options(12, 10)));
 }
 
@@ -306,7 +265,7 @@ TEST(DracoBaseline, FandiskRoundTripsOnThePredictedGrid) {
 // The claim the baseline rests on: the same bytes as draco_encoder -qp -cl.
 TEST(DracoBaseline, MatchesTheDracoEncoderCommandLine) {
   if (!std::ifstream("/usr/bin/draco_encoder")) GTEST_SKIP() << "draco_encoder is not installed";
-  const TestMesh sphere = withRepeatedAndUnusedVertex(makeSphere(24, 40));
+  const TestMesh sphere = withRepeatedAndUnusedVertex(test::makeSphere(24, 40));
   const std::string obj = test::tempPath("draco_baseline_sphere.obj");
   writeObj(sphere, obj);
   for (int level : {0, 3, 5, 7, 10}) {
@@ -335,7 +294,7 @@ Primitive primitiveFrom(const TestMesh& m) {
 }
 
 TEST(DracoBaseline, PositionsOnlyPrimitiveIsTheMesh) {
-  const TestMesh sphere = makeSphere(12, 20);
+  const TestMesh sphere = test::makeSphere(12, 20);
   Primitive primitive = primitiveFrom(sphere);
   primitive.attributes.push_back({"NORMAL", 3, ComponentType::Float, false, sphere.positions});
   Result<std::vector<uint8_t>> encoded = encodePrimitive(primitive, options(12, 10));  // positionsOnly by default
@@ -344,7 +303,7 @@ TEST(DracoBaseline, PositionsOnlyPrimitiveIsTheMesh) {
 }
 
 TEST(DracoBaseline, PrimitiveWithAttributesKeepsItsGeometry) {
-  const TestMesh sphere = makeSphere(16, 24);
+  const TestMesh sphere = test::makeSphere(16, 24);
   Primitive primitive = primitiveFrom(sphere);
   const size_t n = sphere.vertexCount();
   VertexAttribute texcoord{"TEXCOORD_0", 2, ComponentType::Float, false, {}};
@@ -365,7 +324,7 @@ TEST(DracoBaseline, PrimitiveWithAttributesKeepsItsGeometry) {
 }
 
 TEST(DracoBaseline, RejectsBadPrimitiveAttributes) {
-  const TestMesh sphere = makeSphere(6, 8);
+  const TestMesh sphere = test::makeSphere(6, 8);
   DracoOptions withAttributes = options(12, 10);
   withAttributes.positionsOnly = false;
   Primitive shortNormals = primitiveFrom(sphere);
@@ -378,7 +337,7 @@ TEST(DracoBaseline, RejectsBadPrimitiveAttributes) {
 }
 
 TEST(DracoBaseline, RejectsBadMeshes) {
-  const TestMesh sphere = makeSphere(6, 8);
+  const TestMesh sphere = test::makeSphere(6, 8);
   const auto encodeWith = [&](const TestMesh& m, const DracoOptions& o) {
     return encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), o).status().code();
   };
@@ -400,7 +359,7 @@ TEST(DracoBaseline, RejectsBadStreams) {
   EXPECT_FALSE(decodeMesh(nullptr, 0).isOk());
   const std::vector<uint8_t> garbage(64, 0x5a);
   EXPECT_FALSE(decodeMesh(garbage.data(), garbage.size()).isOk());
-  const TestMesh sphere = makeSphere(12, 20);
+  const TestMesh sphere = test::makeSphere(12, 20);
   const std::vector<uint8_t> encoded = mustEncode(sphere, options(12, 10));
   for (size_t keep : {size_t{4}, size_t{16}, encoded.size() / 2}) {
     SCOPED_TRACE("first " + std::to_string(keep) + " bytes");
