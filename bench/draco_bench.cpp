@@ -1,7 +1,9 @@
 // Draco 1.5.5 decode and encode speed on the shared models at qp 12, cl 7 and
 // cl 10, through pwmesh's Draco baseline. Models that are absent are skipped.
 //   draco_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Times are for a warm heap: see keepHeapWarm().
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -133,6 +135,16 @@ void encodeBench(benchmark::State& state, const BenchMesh* mesh, int level) {
   setCounters(state, *mesh, bytes);
 }
 
+// By default glibc gives large freed blocks back to the OS, so each decode
+// page-faults its buffers in again, and how often depends on what ran before:
+// the first benchmark of a run came out 2-3x slower than the same one
+// run later. Keeping freed memory in the heap measures the codec, the same
+// for every benchmark and in any order. Use it for pwmesh's benchmarks too.
+void keepHeapWarm() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest value glibc accepts
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
+
 struct Model {
   std::string name;
   BenchMesh mesh;
@@ -144,6 +156,7 @@ struct Model {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  keepHeapWarm();
 
   const int levels[2] = {7, 10};
   std::vector<Model> models;
