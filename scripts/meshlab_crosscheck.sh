@@ -82,6 +82,9 @@ PY
 status=0
 printf "%-12s %4s %-6s %9s %9s %12s %12s %8s %12s %12s %8s\n" \
   model bits dir "n mlab" "n pwmesh" "rms mlab" "rms pwmesh" "rms d%" "max mlab" "max pwmesh" "max d%"
+# One row per direction and one "sym" row (Hausdorff and pooled RMS); d% is
+# (pwmesh - MeshLab) / MeshLab. MeshLab prints 6 decimals, which limits d% for
+# small values.
 for model in "${models[@]}"; do
   src="$models_dir/$model"
   [ -f "$src" ] || { echo "crosscheck: $src not found" >&2; exit 1; }
@@ -91,9 +94,9 @@ for model in "${models[@]}"; do
     quant="$work/${name}_q$bits.ply"
     python3 "$repo/scripts/quantized_ply.py" "$src" "$bits" "$orig" "$quant" >/dev/null
     json="$("$pwmesh" distance "$orig" "$quant" --json)"
-    triangles=$(grep -a -m1 "^element face" "$orig" | awk '{print $3}')
-    # pwmesh's default area-sample count, so both tools sample alike.
-    samples=$(( 10 * triangles > 100000 ? 10 * triangles : 100000 ))
+    # MeshLab takes as many face samples as pwmesh's default gave, so both
+    # tools sample alike (B has A's triangles, so both directions agree).
+    samples="$(python3 -c 'import json, sys; print(json.loads(sys.argv[1])["aToB"]["areaSamples"])' "$json")"
     write_mlx 0 1 "$samples" "$work/ab.mlx"
     write_mlx 1 0 "$samples" "$work/ba.mlx"
     ab="$(run_meshlab "$orig" "$quant" "$work/ab.mlx" "$work/${name}_q${bits}_ab.log")"
@@ -114,6 +117,14 @@ for label, key, mlab in (("A->B", "aToB", ab), ("B->A", "bToA", ba)):
     if abs(drms) > float(rms_tol) or abs(dmax) > float(max_tol):
         ok = False
         print(f"crosscheck: {name} {bits} bits {label}: outside tolerance", file=sys.stderr)
+# The symmetric values as pwmesh defines them, computed from MeshLab's two
+# directions: Hausdorff = larger max, RMS pooled over both directions' samples.
+(n1, _, m1, _, r1), (n2, _, m2, _, r2) = (tuple(map(float, x.split())) for x in (ab, ba))
+rms = ((n1 * r1 * r1 + n2 * r2 * r2) / (n1 + n2)) ** 0.5
+mx = max(m1, m2)
+drms, dmax = (ours["rms"] - rms) / rms, (ours["hausdorff"] - mx) / mx
+print(f"{name:<12} {bits:>4} {'sym':<6} {int(n1 + n2):>9} {ours['samples']:>9} {rms:>12.6g} {ours['rms']:>12.6g} "
+      f"{100 * drms:>+8.2f} {mx:>12.6g} {ours['hausdorff']:>12.6g} {100 * dmax:>+8.2f}")
 sys.exit(0 if ok else 1)
 PY
   done
