@@ -56,15 +56,13 @@ TriangleBvh::TriangleBvh(const float* positions, const uint32_t* indices, size_t
   triangles_ = std::move(ordered);
 }
 
-uint32_t TriangleBvh::buildNode(std::vector<uint32_t>& order, std::vector<Box>& boxes,
-                                std::vector<Vec3d>& centroids, size_t begin, size_t end) {
+uint32_t TriangleBvh::buildNode(std::vector<uint32_t>& order, const std::vector<Box>& boxes,
+                                const std::vector<Vec3d>& centroids, size_t begin, size_t end) {
   const uint32_t index = static_cast<uint32_t>(nodes_.size());
   nodes_.push_back({});
   Box box = boxes[order[begin]];
-  Box centroidBox{{component(centroids[order[begin]], 0), component(centroids[order[begin]], 1),
-                   component(centroids[order[begin]], 2)},
-                  {component(centroids[order[begin]], 0), component(centroids[order[begin]], 1),
-                   component(centroids[order[begin]], 2)}};
+  const Vec3d& c0 = centroids[order[begin]];
+  Box centroidBox{{c0.x, c0.y, c0.z}, {c0.x, c0.y, c0.z}};
   for (size_t i = begin + 1; i < end; ++i) {
     for (int axis = 0; axis < 3; ++axis) {
       box.min[axis] = std::min(box.min[axis], boxes[order[i]].min[axis]);

@@ -48,7 +48,7 @@ class TriangleBvh {
     uint32_t original;  // index in the input
   };
 
-  uint32_t buildNode(std::vector<uint32_t>& order, std::vector<Box>& boxes, std::vector<Vec3d>& centroids,
+  uint32_t buildNode(std::vector<uint32_t>& order, const std::vector<Box>& boxes, const std::vector<Vec3d>& centroids,
                      size_t begin, size_t end);
 
   std::vector<Node> nodes_;
