@@ -2,6 +2,7 @@
 // (see pwmesh/surface_distance.h for exactly what is measured).
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
