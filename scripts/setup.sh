@@ -8,8 +8,11 @@ DEB_PACKAGES=(
   build-essential cmake pkg-config
   libtinygltf-dev libdraco-dev draco libglm-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libmeshoptimizer-dev
-  nodejs npm
 )
+# Node.js may come from elsewhere (the machine image ships its own node and npm,
+# which Debian's npm package conflicts with): only ask apt for it when missing.
+command -v node >/dev/null 2>&1 || DEB_PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || DEB_PACKAGES+=(npm)
 
 missing=()
 for p in "${DEB_PACKAGES[@]}"; do
