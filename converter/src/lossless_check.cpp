@@ -15,11 +15,10 @@ Point pointOf(const GridMesh& m, uint32_t v) {
   return {m.positions[3 * size_t(v)], m.positions[3 * size_t(v) + 1], m.positions[3 * size_t(v) + 2]};
 }
 
-// Rotates the triangle so its smallest point comes first: orientation is kept.
+// The smallest of the triangle's three rotations: orientation is kept, and
+// triangles with repeated grid points compare correctly too.
 Triangle canonical(Point a, Point b, Point c) {
-  if (b < a && b < c) return {b, c, a};
-  if (c < a && c < b) return {c, a, b};
-  return {a, b, c};
+  return std::min({Triangle{a, b, c}, Triangle{b, c, a}, Triangle{c, a, b}});
 }
 
 std::vector<Triangle> trianglesOf(const GridMesh& m, bool skipRepeated) {
@@ -87,9 +86,7 @@ std::vector<CornerTriangle> cornerTriangles(const WedgeGridMesh& m, bool skipDeg
     const uint32_t va = m.wedgeVertex[a], vb = m.wedgeVertex[b], vc = m.wedgeVertex[c];
     if (skipDegenerate && (va == vb || vb == vc || va == vc)) continue;
     Corner x = cornerOf(m, a), y = cornerOf(m, b), z = cornerOf(m, c);
-    if (y < x && y < z) out.push_back({y, z, x});
-    else if (z < x && z < y) out.push_back({z, x, y});
-    else out.push_back({x, y, z});
+    out.push_back(std::min({CornerTriangle{x, y, z}, CornerTriangle{y, z, x}, CornerTriangle{z, x, y}}));
   }
   std::sort(out.begin(), out.end());
   return out;
