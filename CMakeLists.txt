@@ -18,6 +18,7 @@ find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(draco CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
 
 # The loader is the decoder engines embed: no tinygltf, no Draco.
 add_subdirectory(loader)

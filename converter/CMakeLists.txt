@@ -15,7 +15,7 @@ pwmesh_target_defaults(pwmesh_converter)
 file(GLOB PWMESH_DRACO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/baseline/*.cpp)
 add_library(pwmesh_draco_baseline ${PWMESH_DRACO_SOURCES})
 target_include_directories(pwmesh_draco_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/baseline/include)
-target_link_libraries(pwmesh_draco_baseline PUBLIC pwmesh_converter PRIVATE TinyGLTF::TinyGLTF draco::draco)
+target_link_libraries(pwmesh_draco_baseline PUBLIC pwmesh_converter PRIVATE TinyGLTF::TinyGLTF draco::draco meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
 pwmesh_target_defaults(pwmesh_draco_baseline)
 
 file(GLOB PWMESH_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)

@@ -1,11 +1,164 @@
-// pwmesh compare — placeholder until its issue lands.
+// pwmesh compare IN | --all DIR: rate-distortion and speed against Draco, in one run.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
 #include "command.h"
+#include "pwmesh/bare_mesh.h"
+#include "pwmesh/rate_distortion.h"
+#include "pwmesh/scene_reader.h"
 
 namespace pwmesh::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CompareArgs {
+  std::string input, all, out = "compare-report.md", plot;
+  int quant = 12;
+  bool adaptive = true, json = false;
+  uint64_t samples = 50000;
+  int runs = 7;
+};
+
+Result<BareMesh> loadMesh(const std::string& path) {
+  Result<Scene> scene = readScene(path);
+  if (!scene) return scene.status();
+  if (scene->primitives.size() != 1) return Status(StatusCode::Unsupported, path + ": compare takes a file with one mesh");
+  return bareMeshOf(scene->primitives[0]);
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+void printHuman(const CompareReport& r, const std::string& input) {
+  std::printf("%s: %u vertices, %u triangles, Q=%d\n", input.c_str(), r.vertices, r.triangles, r.quant);
+  std::printf("pwmesh levels (cumulative):\n%8s %10s %8s %12s %12s\n", "level", "vertices", "bpv", "rms/diag", "hausdorff/diag");
+  for (size_t i = 0; i < r.ours.size(); ++i)
+    std::printf("%8zu %10u %8.2f %12.3e %12.3e\n", i, r.ours[i].vertices, r.ours[i].bpv, r.ours[i].rmsDiag, r.ours[i].hausdorffDiag);
+  std::printf("  final: %.2f bpv (connectivity %.2f, geometry %.2f)\n", r.ours.back().bpv, r.oursConnectivityBpv, r.oursGeometryBpv);
+  if (!r.oursAdaptive.empty())
+    std::printf("pwmesh adaptive: %.2f bpv, rms/diag %.3e, error bound %.3g per axis\n", r.oursAdaptive.back().bpv,
+                r.oursAdaptive.back().rmsDiag, r.adaptiveErrorBound);
+  std::printf("Draco (single rate):\n%6s %10s %12s %10s %12s\n", "qp", "cl10 bpv", "cl10 rms", "cl7 bpv", "cl7 rms");
+  for (size_t i = 0; i < r.dracoCl10.size(); ++i)
+    std::printf("%6d %10.2f %12.3e %10.2f %12.3e\n", r.dracoCl10[i].qp, r.dracoCl10[i].bpv, r.dracoCl10[i].rmsDiag, r.dracoCl7[i].bpv,
+                r.dracoCl7[i].rmsDiag);
+  if (!r.lodChain.empty()) {
+    std::printf("LOD chain (meshoptimizer + Draco cl10, cumulative):\n");
+    for (const RdPoint& p : r.lodChain) std::printf("  %8u triangles %8.2f bpv %12.3e\n", p.triangles, p.bpv, p.rmsDiag);
+  }
+  std::printf("BD-rate vs Draco cl10: %s (adaptive: %s)\n", r.bdRateVsDraco ? fmt("%+.1f%%", *r.bdRateVsDraco).c_str() : "n/a",
+              r.bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r.bdRateAdaptiveVsDraco).c_str() : "n/a");
+  const SpeedReport& s = r.speed;
+  std::printf("decode (median of runs): pwmesh %.2f ms (%.2f M triangles/s), Draco cl7 %.2f ms, cl10 %.2f ms; pwmesh/cl7 speed %.2fx\n",
+              s.oursDecodeMs, s.triangles / (s.oursDecodeMs * 1e3), s.dracoCl7DecodeMs, s.dracoCl10DecodeMs,
+              s.dracoCl7DecodeMs / s.oursDecodeMs);
+  std::printf("encode: pwmesh %.1f ms, Draco cl10 %.1f ms (%.1fx)\n", s.oursEncodeMs, s.dracoCl10EncodeMs, s.oursEncodeMs / s.dracoCl10EncodeMs);
+}
+
+CompareOptions optionsOf(const CompareArgs& a) {
+  CompareOptions o;
+  o.quant = a.quant;
+  o.adaptive = a.adaptive;
+  o.distanceSamples = a.samples;
+  o.speedRuns = a.runs;
+  return o;
+}
+
+void runOne(const CompareArgs& args, Context& ctx) {
+  Result<BareMesh> mesh = loadMesh(args.input);
+  if (!mesh) return fail(ctx, mesh.status().message());
+  Result<CompareReport> r = compareMesh(*mesh, optionsOf(args));
+  if (!r) return fail(ctx, args.input + ": " + r.status().message());
+  if (!args.plot.empty()) {
+    std::ofstream f(args.plot);
+    f << compareReportSvg(*r, fs::path(args.input).filename().string() + ", Q=" + std::to_string(args.quant));
+    if (!f) return fail(ctx, args.plot + ": cannot write");
+  }
+  if (args.json) std::cout << compareReportJson(*r, args.input) << "\n";
+  else printHuman(*r, args.input);
+}
+
+void runAll(const CompareArgs& args, Context& ctx) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(args.all, ec)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".obj" || ext == ".ply" || ext == ".off") files.push_back(e.path());
+  }
+  if (ec) return fail(ctx, args.all + ": " + ec.message());
+  std::sort(files.begin(), files.end());
+  const fs::path outDir = fs::path(args.out).parent_path();
+  std::string md = "# pwmesh against Draco, Q=" + std::to_string(args.quant) +
+                   "\n\nProduced by `pwmesh compare --all " + args.all + " --quant " + std::to_string(args.quant) +
+                   "`. bpv = bytes x 8 / vertices. RMS is the symmetric RMS surface distance to the original over the "
+                   "bounding-box diagonal. BD-rate: average rate difference against Draco cl10's qp sweep at equal RMS "
+                   "(negative: pwmesh needs fewer bits). Speeds are medians of this run, single thread.\n\n"
+                   "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | decode Mtri/s | vs cl7 |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const fs::path& file : files) {
+    Result<BareMesh> mesh = loadMesh(file.string());
+    if (!mesh) {
+      std::cerr << "pwmesh: " << mesh.status().message() << " (skipped)\n";
+      continue;
+    }
+    Result<CompareReport> r = compareMesh(*mesh, optionsOf(args));
+    if (!r) {
+      std::cerr << "pwmesh: " << file.string() << ": " << r.status().message() << " (skipped)\n";
+      continue;
+    }
+    const std::string stem = file.stem().string();
+    std::ofstream(outDir / (stem + "-q" + std::to_string(args.quant) + ".svg"))
+        << compareReportSvg(*r, stem + ", Q=" + std::to_string(args.quant));
+    const RdPoint* d7 = nullptr;
+    const RdPoint* d10 = nullptr;
+    for (size_t i = 0; i < r->dracoCl10.size(); ++i)
+      if (r->dracoCl10[i].qp == args.quant) {
+        d10 = &r->dracoCl10[i];
+        d7 = &r->dracoCl7[i];
+      }
+    const double ours = r->ours.back().bpv;
+    const SpeedReport& s = r->speed;
+    md += "| " + stem + " | " + std::to_string(r->vertices) + " | " + fmt("%.2f", ours) + " | " + fmt("%.2f", r->oursConnectivityBpv) +
+          " / " + fmt("%.2f", r->oursGeometryBpv) + " | " + (r->oursAdaptive.empty() ? "-" : fmt("%.2f", r->oursAdaptive.back().bpv)) +
+          " | " + (d7 ? fmt("%.2f", d7->bpv) : "-") + " | " + (d10 ? fmt("%.2f", d10->bpv) : "-") + " | " +
+          (d10 ? fmt("%.2f", ours / d10->bpv) : "-") + " | " + (r->bdRateVsDraco ? fmt("%+.1f%%", *r->bdRateVsDraco) : "n/a") + " | " +
+          (r->bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r->bdRateAdaptiveVsDraco) : "n/a") + " | " +
+          fmt("%.2f", s.triangles / (s.oursDecodeMs * 1e3)) + " | " + fmt("%.2fx", s.dracoCl7DecodeMs / s.oursDecodeMs) + " |\n";
+    std::fprintf(stderr, "compare: %s done\n", stem.c_str());
+  }
+  md += "\nPlots: one `<model>-q" + std::to_string(args.quant) + ".svg` per model next to this report.\n";
+  std::ofstream f(args.out);
+  f << md;
+  if (!f) return fail(ctx, args.out + ": cannot write");
+  std::printf("%s: %zu models\n", args.out.c_str(), files.size());
+}
+
+}  // namespace
 
 void addCompareCommand(CLI::App& app, Context& ctx) {
-  auto* cmd = app.add_subcommand("compare", "(not implemented yet)");
-  cmd->callback([&ctx]() { fail(ctx, "compare: not implemented yet"); });
+  auto args = std::make_shared<CompareArgs>();
+  auto* cmd = app.add_subcommand("compare", "Rate-distortion and speed of pwmesh against Draco and a discrete LOD chain");
+  cmd->add_option("input", args->input, "input mesh (OBJ, PLY, OFF)");
+  cmd->add_option("--all", args->all, "compare every OBJ/PLY/OFF in this folder and write a Markdown report");
+  cmd->add_option("--out", args->out, "--all: the report's path (plots go next to it)");
+  cmd->add_option("--quant", args->quant, "quantization bits (4-20)")->check(CLI::Range(4, 20));
+  cmd->add_option("--plot", args->plot, "write an SVG plot of RMS/diag against bpv");
+  cmd->add_option("--samples", args->samples, "area samples per direction for each distance");
+  cmd->add_option("--runs", args->runs, "decode timing runs (the median is reported)");
+  cmd->add_flag("!--no-adaptive", args->adaptive, "skip the adaptive-precision curve");
+  cmd->add_flag("--json", args->json, "print a JSON report");
+  cmd->callback([args, &ctx]() {
+    if (args->all.empty() == args->input.empty()) return fail(ctx, "compare: give an input mesh or --all DIR", kExitUsage);
+    if (!args->all.empty()) return runAll(*args, ctx);
+    runOne(*args, ctx);
+  });
 }
 
 }  // namespace pwmesh::cli

@@ -1,0 +1,26 @@
+// Bjøntegaard delta rate: the average rate difference between two
+// rate-distortion curves at equal distortion, over their overlapping range.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+namespace pwmesh {
+
+struct RatePoint {
+  double bpv = 0;       // rate
+  double distortion = 0;  // e.g. RMS / bounding-box diagonal; must be > 0
+};
+
+// Percent of rate `test` needs more (+) or less (-) than `reference` at equal
+// distortion. Each curve: log(rate) fitted as a cubic (fewer points: lower
+// degree) in log(distortion) by least squares, both integrated over the shared
+// log-distortion range. Empty when a curve has fewer than 2 usable points or
+// the ranges do not overlap.
+std::optional<double> bdRatePercent(const std::vector<RatePoint>& reference, const std::vector<RatePoint>& test);
+
+// The lowest rate at which a curve reaches `distortion` (log-log interpolation
+// between its points); empty if it never does.
+std::optional<double> rateAtDistortion(const std::vector<RatePoint>& curve, double distortion);
+
+}  // namespace pwmesh

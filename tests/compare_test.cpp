@@ -1,0 +1,76 @@
+// BD-rate and the compare report: Draco is the baseline here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pwmesh/bd_rate.h"
+#include "pwmesh/draco_baseline.h"
+#include "pwmesh/rate_distortion.h"
+#include "test_meshes.h"
+
+namespace pwmesh {
+namespace {
+
+std::vector<RatePoint> curve(double scale) {
+  std::vector<RatePoint> c;
+  for (int i = 0; i < 6; ++i) c.push_back({scale * (2.0 + 2.0 * i), std::pow(10.0, -2.0 - 0.4 * i)});
+  return c;
+}
+
+TEST(BdRate, IdenticalCurvesGiveZero) {
+  auto r = bdRatePercent(curve(1), curve(1));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NEAR(*r, 0.0, 1e-9);
+}
+
+TEST(BdRate, HalfTheRateGivesMinusFifty) {
+  auto r = bdRatePercent(curve(1), curve(0.5));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NEAR(*r, -50.0, 1e-6);
+  auto back = bdRatePercent(curve(0.5), curve(1));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(*back, 100.0, 1e-6);
+}
+
+TEST(BdRate, DisjointRangesGiveNothing) {
+  std::vector<RatePoint> a = {{1, 1e-2}, {2, 1e-3}}, b = {{1, 1e-6}, {2, 1e-7}};
+  EXPECT_FALSE(bdRatePercent(a, b).has_value());
+}
+
+TEST(BdRate, RateAtDistortionInterpolates) {
+  std::vector<RatePoint> c = {{2, 1e-2}, {8, 1e-4}};
+  auto r = rateAtDistortion(c, 1e-3);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NEAR(*r, 4.0, 1e-9);  // halfway in log-log
+  EXPECT_FALSE(rateAtDistortion(c, 1e-5).has_value());
+}
+
+TEST(Compare, ReportAgainstDracoOnATorus) {
+  test::TestMesh t = test::makeTorus(48, 24);
+  BareMesh mesh{t.positions, t.indices};
+  CompareOptions options;
+  options.distanceSamples = 5000;
+  options.speedRuns = 1;
+  auto r = compareMesh(mesh, options);
+  ASSERT_TRUE(r.isOk()) << r.status().message();
+  ASSERT_FALSE(r->ours.empty());
+  // Lossless at Q: the last uniform level is the quantized original, so its
+  // error is the quantization error alone, the same as Draco's at the same qp.
+  const RdPoint* dracoAtQ = nullptr;
+  for (const RdPoint& p : r->dracoCl10)
+    if (p.qp == 12) dracoAtQ = &p;
+  ASSERT_NE(dracoAtQ, nullptr);
+  EXPECT_NEAR(r->ours.back().rmsDiag, dracoAtQ->rmsDiag, 1e-3 * dracoAtQ->rmsDiag + 1e-12);
+  // Errors fall level by level (coarse to fine) overall.
+  EXPECT_GT(r->ours.front().rmsDiag, r->ours.back().rmsDiag);
+  ASSERT_TRUE(r->bdRateVsDraco.has_value());
+  EXPECT_TRUE(std::isfinite(*r->bdRateVsDraco));
+  EXPECT_FALSE(r->lodChain.empty());
+  EXPECT_GT(r->speed.oursDecodeMs, 0.0);
+  const std::string svg = compareReportSvg(*r, "torus");
+  EXPECT_NE(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(compareReportJson(*r, "torus").find("\"bdRateVsDraco\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pwmesh
