@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pwmesh/draco_baseline.h"
+#include "pwmesh/scene_reader.h"
 
 namespace {
 
@@ -26,67 +26,12 @@ struct BenchMesh {
   size_t triangleCount() const { return indices.size() / 3; }
 };
 
-// Polygons become fans. Returns false on anything it does not understand.
-bool addPolygon(BenchMesh& mesh, const std::vector<long>& polygon) {
-  for (long v : polygon)
-    if (v < 0 || v >= static_cast<long>(mesh.vertexCount())) return false;
-  for (size_t i = 2; i < polygon.size(); ++i)
-    mesh.indices.insert(mesh.indices.end(), {static_cast<uint32_t>(polygon[0]), static_cast<uint32_t>(polygon[i - 1]),
-                                             static_cast<uint32_t>(polygon[i])});
-  return true;
-}
-
-// Just enough OFF for the shared models: the header, vertices and faces.
-bool readOff(std::istream& in, BenchMesh& mesh) {
-  std::string magic;
-  long vertices = 0, faces = 0, edges = 0;
-  if (!(in >> magic >> vertices >> faces >> edges) || magic != "OFF") return false;
-  if (vertices <= 0 || faces <= 0 || vertices > (1L << 28) || faces > (1L << 28)) return false;
-  for (long i = 0; i < 3 * vertices; ++i) {
-    float value;
-    if (!(in >> value)) return false;
-    mesh.positions.push_back(value);
-  }
-  for (long f = 0; f < faces; ++f) {
-    long corners = 0;
-    if (!(in >> corners) || corners < 3 || corners > 64) return false;
-    std::vector<long> polygon(static_cast<size_t>(corners));
-    for (long& v : polygon)
-      if (!(in >> v)) return false;
-    if (!addPolygon(mesh, polygon)) return false;
-  }
-  return true;
-}
-
-// Just enough OBJ: 'v' and 'f' records (f may carry /vt/vn, which are ignored).
-bool readObj(std::istream& in, BenchMesh& mesh) {
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream record(line);
-    std::string tag;
-    record >> tag;
-    if (tag == "v") {
-      float x, y, z;
-      if (!(record >> x >> y >> z)) return false;
-      mesh.positions.insert(mesh.positions.end(), {x, y, z});
-    } else if (tag == "f") {
-      std::vector<long> polygon;
-      std::string corner;
-      while (record >> corner) {
-        const long index = std::strtol(corner.c_str(), nullptr, 10);
-        polygon.push_back(index < 0 ? static_cast<long>(mesh.vertexCount()) + index : index - 1);
-      }
-      if (!addPolygon(mesh, polygon)) return false;
-    }
-  }
-  return mesh.triangleCount() > 0;
-}
-
 bool readModel(const std::string& path, BenchMesh& mesh) {
-  std::ifstream in(path);
-  if (!in) return false;
-  const bool off = std::filesystem::path(path).extension() == ".off";
-  return off ? readOff(in, mesh) : readObj(in, mesh);
+  pwmesh::Result<pwmesh::Scene> scene = pwmesh::readScene(path);
+  if (!scene || scene->primitives.size() != 1) return false;
+  mesh.positions = std::move(scene->primitives[0].positions);
+  mesh.indices = std::move(scene->primitives[0].indices);
+  return mesh.triangleCount() > 0;
 }
 
 std::string modelsDir() {

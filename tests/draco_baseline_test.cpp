@@ -11,13 +11,11 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <map>
-#include <sstream>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "pwmesh/draco_baseline.h"
+#include "pwmesh/scene_reader.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -37,31 +35,12 @@ TestMesh withRepeatedAndUnusedVertex(TestMesh m) {
   return m;
 }
 
-// Just enough OBJ for the shared models: 'v' and 'f' records, polygons as fans.
-bool readObjVerticesAndFaces(const std::string& path, TestMesh& out) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream record(line);
-    std::string tag;
-    record >> tag;
-    if (tag == "v") {
-      float x, y, z;
-      if (!(record >> x >> y >> z)) return false;
-      out.positions.insert(out.positions.end(), {x, y, z});
-    } else if (tag == "f") {
-      std::vector<uint32_t> face;
-      std::string corner;
-      while (record >> corner) {
-        const long index = std::strtol(corner.c_str(), nullptr, 10);  // stops at a '/'
-        const long vertex = index < 0 ? static_cast<long>(out.vertexCount()) + index : index - 1;
-        if (vertex < 0 || vertex >= static_cast<long>(out.vertexCount())) return false;
-        face.push_back(static_cast<uint32_t>(vertex));
-      }
-      for (size_t i = 2; i < face.size(); ++i) out.indices.insert(out.indices.end(), {face[0], face[i - 1], face[i]});
-    }
-  }
+// A shared model's one primitive, vertices in file order.
+bool readModel(const std::string& path, TestMesh& out) {
+  Result<Scene> scene = readScene(path);
+  if (!scene || scene->primitives.size() != 1) return false;
+  out.positions = scene->primitives[0].positions;
+  out.indices = scene->primitives[0].indices;
   return out.vertexCount() > 0 && out.triangleCount() > 0;
 }
 
@@ -252,7 +231,7 @@ TEST(DracoBaseline, FandiskRoundTripsOnThePredictedGrid) {
   const std::string path = test::sharedModel("fandisk.obj");
   if (path.empty()) GTEST_SKIP() << "fandisk.obj is not in the shared models";
   TestMesh fandisk;
-  ASSERT_TRUE(readObjVerticesAndFaces(path, fandisk));
+  ASSERT_TRUE(readModel(path, fandisk));
   for (int level : {7, 10}) {
     SCOPED_TRACE("cl " + std::to_string(level));
     const std::vector<uint8_t> encoded = mustEncode(fandisk, options(12, level));
@@ -277,7 +256,7 @@ TEST(DracoBaseline, MatchesTheDracoEncoderCommandLine) {
   const std::string path = test::sharedModel("fandisk.obj");
   if (path.empty()) return;
   TestMesh fandisk;
-  ASSERT_TRUE(readObjVerticesAndFaces(path, fandisk));
+  ASSERT_TRUE(readModel(path, fandisk));
   for (int level : {7, 10}) {
     SCOPED_TRACE("fandisk cl " + std::to_string(level));
     const std::vector<uint8_t> cli = encodeWithCli(path, 12, level, "draco_baseline_fandisk");
