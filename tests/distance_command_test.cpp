@@ -26,7 +26,9 @@ std::string slurp(const std::string& path) {
 }
 
 RunResult runTool(const std::string& args) {
-  const std::string out = test::tempPath("distance_command.out"), err = test::tempPath("distance_command.err");
+  // ctest runs the tests of this file in parallel: each gets its own files.
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string out = test::tempPath("distance_" + name + ".out"), err = test::tempPath("distance_" + name + ".err");
   const std::string command = "'" + test::pwmeshTool() + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(command.c_str());
   RunResult r;
