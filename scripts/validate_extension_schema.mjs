@@ -106,28 +106,21 @@ function bufferBytes(doc, index, bin, baseDir) {
 
 const kComponents = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4 };
 
-// Parses the fixed header, the level table and the attribute table (Appendix A.3).
+// Parses the fixed header, the attribute table and the level table (Appendix A.3).
 function readStreamHeader(bytes) {
-  if (bytes.length < 28) return { error: `level 0 has only ${bytes.length} bytes` };
+  if (bytes.length < 25) return { error: `level 0 has only ${bytes.length} bytes` };
   if (bytes.toString('latin1', 0, 4) !== 'PWMW') return { error: 'level 0 does not start with the magic "PWMW"' };
   const header = { versionMajor: bytes[4], versionMinor: bytes[5], levels: [], attributes: [] };
-  const levelCount = bytes.readUInt32LE(24);
-  let p = 28;
+  const levelCount = bytes[24];
   if (levelCount < 1 || levelCount > 64) return { error: `stream header declares ${levelCount} levels` };
-  if (bytes.length < p + 16 * levelCount + 1) return { error: 'level 0 is shorter than its level table' };
-  for (let k = 0; k < levelCount; ++k, p += 16) {
-    header.levels.push({
-      vertexCount: bytes.readUInt32LE(p),
-      wedgeCount: bytes.readUInt32LE(p + 4),
-      triangleCount: bytes.readUInt32LE(p + 8),
-      byteLength: bytes.readUInt32LE(p + 12),
-    });
-  }
+  let p = 25;
+  const cut = { error: 'stream header is cut off' };
+  if (p >= bytes.length) return cut;
   const attributeCount = bytes[p++];
   for (let i = 0; i < attributeCount; ++i) {
-    if (p >= bytes.length) return { error: 'attribute table is cut off' };
+    if (p >= bytes.length) return cut;
     const n = bytes[p++];
-    if (p + n + 6 > bytes.length) return { error: 'attribute table is cut off' };
+    if (p + n + 6 > bytes.length) return cut;
     const a = { name: bytes.toString('latin1', p, p + n) };
     p += n;
     a.kind = bytes[p++];
@@ -139,7 +132,31 @@ function readStreamHeader(bytes) {
     if (a.kind === 0) p += 4 * (a.components + 1);
     header.attributes.push(a);
   }
-  if (p > bytes.length) return { error: 'attribute table is cut off' };
+  // Unsigned LEB128, at most 5 bytes, fitting 32 bits.
+  const varint = () => {
+    let value = 0;
+    for (let i = 0; i < 5; ++i) {
+      if (p >= bytes.length) return null;
+      const b = bytes[p++];
+      value += (b & 0x7f) * 2 ** (7 * i);
+      if (!(b & 0x80)) return value <= 0xffffffff ? value : null;
+    }
+    return null;
+  };
+  const wedges = header.attributes.length > 0;
+  for (let k = 0; k < levelCount; ++k) {
+    const a = varint(), b = varint(), w = wedges ? varint() : 0, n = varint();
+    if (a === null || b === null || w === null || n === null) return { error: 'level table is cut off or malformed' };
+    if (k === 0) {
+      header.levels.push({ vertexCount: a, triangleCount: b, wedgeCount: a + w, payload: n });
+    } else {
+      const prev = header.levels[k - 1];
+      header.levels.push({ vertexCount: prev.vertexCount + a, triangleCount: prev.triangleCount + a + b,
+                           wedgeCount: prev.wedgeCount + a + w, byteLength: n });
+    }
+  }
+  header.headerBytes = p;
+  header.levels[0].byteLength = p + header.levels[0].payload;
   return { header };
 }
 

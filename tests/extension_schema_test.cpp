@@ -125,11 +125,15 @@ codec::StreamHeader exampleHeader(const json& ext) {
   return h;
 }
 
-// The example's buffer with `header` at level 0's byte offset.
-std::vector<uint8_t> bufferWithHeader(const json& doc, const codec::StreamHeader& header) {
+// The example's buffer with `header` at level 0's byte offset. The base
+// payload is sized so that level 0 has the byteLength the header promises.
+std::vector<uint8_t> bufferWithHeader(const json& doc, codec::StreamHeader header) {
   const uint32_t offset = doc["bufferViews"][3]["byteOffset"].get<uint32_t>();
+  const uint32_t level0 = header.levels[0].byteLength;
+  (void)codec::writeStreamHeader(header, 0);  // measures the header
+  std::vector<uint8_t> bytes = codec::writeStreamHeader(header, level0 - header.headerBytes);
+  EXPECT_EQ(header.levels[0].byteLength, level0);
   std::vector<uint8_t> bin(offset, 0);
-  const std::vector<uint8_t> bytes = codec::writeStreamHeader(header);
   bin.insert(bin.end(), bytes.begin(), bytes.end());
   return bin;
 }
@@ -169,7 +173,6 @@ TEST_F(ExtensionSchema, ExampleInsideAGlbIsValid) {
 TEST_F(ExtensionSchema, StreamHeaderMustAgreeWithTheJson) {
   const json doc = readExample();
   const codec::StreamHeader header = exampleHeader(doc["meshes"][0]["primitives"][0]["extensions"][kExtension]);
-  ASSERT_LT(header.byteSize(), doc["bufferViews"][3]["byteLength"].get<size_t>());
   const ScriptRun good = validate({writeGlb("with_header.glb", doc, bufferWithHeader(doc, header))}, "--rules");
   EXPECT_EQ(good.exitCode, 0) << good.output;
 
