@@ -10,6 +10,8 @@ option(PWMESH_WERROR "Treat compiler warnings as errors" ON)
 option(PWMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PWMESH_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(PWMESH_BUILD_BENCH "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
+option(PWMESH_BUILD_SAMPLES "Build the loader samples in samples/" ${PROJECT_IS_TOP_LEVEL})
+option(PWMESH_TSAN "Build with ThreadSanitizer (scripts/test.sh builds only the loader thread test so)" OFF)
 
 include(cmake/pwmesh_defaults.cmake)
 
@@ -23,6 +25,12 @@ find_package(CLI11 CONFIG REQUIRED)
 add_subdirectory(loader)
 # The converter holds the encoder, the file readers and the pwmesh tool.
 add_subdirectory(converter)
+
+if(PWMESH_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+# cmake --install: headers, pwmesh_loader, pwmesh_converter, find_package(pwmesh), pwmesh-loader.pc.
+include(cmake/pwmesh_install.cmake)
 
 if(PWMESH_BUILD_TESTS)
   enable_testing()

@@ -1,4 +1,11 @@
 # One place for the flags every pwmesh target gets.
+if(PWMESH_SANITIZE AND PWMESH_TSAN)
+  message(FATAL_ERROR "PWMESH_SANITIZE and PWMESH_TSAN cannot be combined")
+endif()
+if(PWMESH_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 if(PWMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -14,3 +14,15 @@ foreach(src ${PWMESH_TEST_SOURCES})
   pwmesh_target_defaults(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
+
+# The installed package: cmake --install into a scratch prefix, then samples/ and
+# a converter consumer built against it (tests/package_test.cmake).
+set(PWMESH_PACKAGE_TEST_FLAGS "")
+if(PWMESH_SANITIZE)
+  set(PWMESH_PACKAGE_TEST_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME package_install_and_build_samples
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          "-DEXTRA_FLAGS=${PWMESH_PACKAGE_TEST_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+set_tests_properties(package_install_and_build_samples PROPERTIES TIMEOUT 600)

@@ -36,6 +36,10 @@ class StreamDecoder {
   // Attribute `index` of every wedge as floats (dequantized, decoded from
   // octahedral, or the exact integers), `components` per wedge.
   std::vector<float> attributeAsFloat(size_t index) const;
+  // After a successful decodeNext: the triangle slots that level rewrote (the
+  // slots of the triangles it replaced, reused by the first triangles of each
+  // new fan). Its other triangles were appended. Empty after decodeBase.
+  const std::vector<uint32_t>& rewrittenTriangles() const { return scratch_.holeFaces; }
 
  private:
   DecodeLimits limits_;

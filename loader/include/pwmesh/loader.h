@@ -1,0 +1,287 @@
+// pwmesh loader: the library engines embed to decode EXT_mesh_progressive_wavelet
+// primitives level by level, straight into buffers ready for upload.
+//
+// Two ways in:
+//   * ProgressiveAsset opens a .glb or .gltf (a file, or bytes in memory, or only
+//     the first bytes of a .glb up to its JSON chunk) and lists every progressive
+//     primitive with the byte range of each level, so that levels can be fetched
+//     lazily (HTTP Range requests, one file per level, mmap).
+//   * ProgressiveMesh::fromExtensionJson takes just the extension object's JSON
+//     text and a callback that hands over bufferView bytes, for engines that
+//     already parse glTF with tinygltf, fastgltf or cgltf.
+//
+// Then ProgressiveMesh decodes: decodeNext(bytes) as each level's bytes arrive,
+// or decodeTo(level) when they are all at hand. After every call view() gives
+// the current mesh (positions, attributes by glTF name, uint32 indices) and
+// delta() what changed, so an engine can patch its GPU buffers.
+//
+// Rules shared by every function here:
+//   * Errors are values (Status, Result<T> from status.h). Nothing throws.
+//   * Every byte is untrusted. Counts are checked against LoaderOptions::limits
+//     before anything is allocated; output buffers never exceed the counts the
+//     stream declares for the levels decoded. A level that fails to decode
+//     leaves the mesh exactly as it was after the previous level.
+//   * No global state. A ProgressiveAsset is immutable once opened and may be
+//     shared by threads; each ProgressiveMesh is used by one thread at a time,
+//     and independent meshes decode on different threads concurrently.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "pwmesh/codec/format.h"
+#include "pwmesh/status.h"
+
+namespace pwmesh {
+
+constexpr const char* kExtensionName = "EXT_mesh_progressive_wavelet";
+// The extension's `version` this loader decodes (the bitstream major version).
+// Primitives with another version are listed but cannot be decoded: use the
+// primitive's fallback accessors instead.
+constexpr uint32_t kExtensionVersion = 1;
+
+// Caps on what a stream may declare; checked before any allocation.
+using DecodeLimits = codec::DecodeLimits;
+
+// A non-owning run of bytes.
+struct ByteSpan {
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+};
+
+// Where output buffers (positions, attributes, indices) come from, e.g. mapped
+// GPU memory. Leave both functions null for operator new / delete. The codec's
+// own working state (about as large again) uses the standard allocator.
+struct Allocator {
+  // `bytes` of memory aligned to `alignment` (a power of two, at most 16), or nullptr to refuse.
+  void* (*allocate)(void* user, size_t bytes, size_t alignment) = nullptr;
+  // Frees what allocate returned; `bytes` is the size that was asked for.
+  void (*deallocate)(void* user, void* pointer, size_t bytes) = nullptr;
+  void* user = nullptr;
+};
+
+enum class PositionFormat : uint8_t {
+  // 3 floats per vertex.
+  Float32,
+  // The grid integers, 4 uint16 per vertex (x, y, z, 0: an 8-byte stride as
+  // glTF requires), for KHR_mesh_quantization-style upload:
+  // position = origin + q * scale (see QuantizationParams). Only for streams
+  // quantized to at most 16 bits; others fail with StatusCode::Unsupported.
+  UInt16,
+};
+
+struct LoaderOptions {
+  DecodeLimits limits;
+  Allocator allocator;
+  PositionFormat positionFormat = PositionFormat::Float32;
+};
+
+// One level of a progressive primitive, as the extension JSON declares it.
+struct LevelInfo {
+  uint32_t vertexCount = 0;    // glTF vertices after this level
+  uint32_t triangleCount = 0;  // triangles after this level
+  float error = 0;             // Hausdorff distance to the last level, in mesh units (0 for the last)
+  uint32_t bufferView = 0;     // the glTF bufferView holding the level's bytes
+  // Where the bytes are: `uri` empty means the .glb file itself (its binary
+  // chunk), and byteOffset is then an offset in the .glb file, ready for an
+  // HTTP Range request; otherwise `uri` is the external buffer's uri as written
+  // in the glTF (relative to it) and byteOffset an offset in that file. For a
+  // mesh made by fromExtensionJson, uri is empty and byteOffset is the offset
+  // in the stream (the sum of the earlier levels' byteLength).
+  std::string uri;
+  uint64_t byteOffset = 0;
+  uint64_t byteLength = 0;
+};
+
+// One primitive that carries the extension.
+struct PrimitiveInfo {
+  uint32_t mesh = 0;       // index in the glTF `meshes` array
+  uint32_t primitive = 0;  // index in that mesh's `primitives`
+  uint32_t version = 0;    // the extension's `version`
+  std::vector<LevelInfo> levels;  // empty when the version is not supported
+  // The extension's `attributes`: glTF semantic -> accessor index, POSITION included.
+  std::vector<std::pair<std::string, uint32_t>> attributes;
+
+  bool supported() const { return version == kExtensionVersion; }
+};
+
+// How to turn PositionFormat::UInt16 integers back into positions:
+// position[axis] = origin[axis] + q[axis] * scale, the same for all three axes
+// (a node translation and uniform scale under KHR_mesh_quantization).
+struct QuantizationParams {
+  float origin[3] = {0, 0, 0};
+  float scale = 1;
+  int bits = 0;  // grid bits per coordinate
+};
+
+// One decoded vertex attribute (every attribute except POSITION), as floats:
+// dequantized, normals and tangents decoded from octahedral, integers (JOINTS_n,
+// integer custom attributes) exact, and WEIGHTS_n renormalized to sum to 1.
+struct AttributeView {
+  std::string_view name;      // glTF semantic: NORMAL, TEXCOORD_0, COLOR_0, TANGENT, JOINTS_0, WEIGHTS_0, _CUSTOM...
+  uint32_t components = 0;    // floats per vertex, 1..4
+  const float* data = nullptr;
+  // How the asset wants it presented: the accessor's glTF componentType and
+  // normalized flag, and the accessor's index (UINT32_MAX if not listed).
+  uint16_t componentType = 5126;
+  bool normalized = false;
+  uint32_t accessor = UINT32_MAX;
+};
+
+// The mesh after the levels decoded so far, one glTF vertex per codec wedge.
+// Pointers stay valid until the next decode call or until the mesh is destroyed.
+struct MeshView {
+  uint32_t vertexCount = 0;
+  uint32_t triangleCount = 0;
+  const float* positions = nullptr;             // 3 per vertex (PositionFormat::Float32), else nullptr
+  const uint16_t* quantizedPositions = nullptr; // 4 per vertex (PositionFormat::UInt16), else nullptr
+  QuantizationParams quantization;              // the grid, valid for either format
+  const uint32_t* indices = nullptr;            // 3 per triangle, counter-clockwise
+  const AttributeView* attributes = nullptr;
+  size_t attributeCount = 0;
+
+  // The attribute with this glTF name, or nullptr.
+  const AttributeView* findAttribute(std::string_view name) const;
+};
+
+struct IndexRange {
+  uint32_t first = 0;
+  uint32_t count = 0;
+};
+
+// What the last decodeNext or decodeTo changed, for engines that patch their
+// GPU buffers instead of re-uploading them:
+//   * vertices appendedVertices.first.. are new: upload them (all attributes);
+//   * changedVertices lists existing vertices whose values changed. It is always
+//     empty in bitstream version 1: a refinement only adds vertices (there is no
+//     lifting update step moving old ones). Kept so that a later version with
+//     one does not change the API;
+//   * triangle slots rewrittenTriangles[i] (all below appendedTriangles.first)
+//     now hold other indices: a refinement rewrites the slots of the triangles it
+//     replaces with the first triangles of each new fan;
+//   * triangles appendedTriangles.first.. are new (the rest of the fans).
+// Whether to patch or to rebuild the index buffer: see docs in bench/loader_bench.cpp
+// and the note at ProgressiveMesh::delta().
+struct MeshDelta {
+  uint32_t firstLevel = 0;     // the first level this call decoded
+  uint32_t levelsDecoded = 0;  // how many levels it decoded (0: nothing changed)
+  IndexRange appendedVertices;
+  IndexRange changedVertices;  // always empty in version 1, see above
+  const uint32_t* rewrittenTriangles = nullptr;  // ascending triangle slots
+  uint32_t rewrittenTriangleCount = 0;
+  IndexRange appendedTriangles;
+};
+
+// Supplies the bytes of a glTF bufferView, or an empty span while they are not
+// available (decodeTo then stops with StatusCode::Truncated). The bytes must stay
+// valid until the decode call that asked for them returns.
+using BufferViewSource = std::function<ByteSpan(uint32_t bufferView)>;
+
+// A progressive primitive being decoded. Move-only; one thread at a time.
+class ProgressiveMesh {
+ public:
+  // From the extension object's JSON text, e.g. `{"version":1,"levels":[...],"attributes":{...}}`
+  // as tinygltf keeps it in Primitive::extensions. `source` hands over bufferView
+  // bytes for decodeTo; it may be empty if the caller only uses decodeNext.
+  [[nodiscard]] static Result<ProgressiveMesh> fromExtensionJson(std::string_view extensionJson, BufferViewSource source = {},
+                                                                 const LoaderOptions& options = {});
+
+  ProgressiveMesh(ProgressiveMesh&&) noexcept;
+  ProgressiveMesh& operator=(ProgressiveMesh&&) noexcept;
+  ProgressiveMesh(const ProgressiveMesh&) = delete;
+  ProgressiveMesh& operator=(const ProgressiveMesh&) = delete;
+  ~ProgressiveMesh();
+
+  const PrimitiveInfo& info() const;
+  uint32_t levelCount() const;
+  const LevelInfo& level(uint32_t index) const;  // index < levelCount()
+  // Levels decoded so far: 0 before the base mesh, levelCount() when complete.
+  uint32_t decodedLevels() const;
+
+  // Decodes level decodedLevels() from exactly that level's bytes (level 0's
+  // include the stream header). Fails with Truncated if `size` is short, with
+  // InvalidArgument if it is long or every level is decoded, and with Corrupt if
+  // the bytes do not decode; the mesh then stays as it was.
+  [[nodiscard]] Status decodeNext(const uint8_t* data, size_t size);
+  [[nodiscard]] Status decodeNext(ByteSpan bytes) { return decodeNext(bytes.data, bytes.size); }
+
+  // Decodes every level up to and including `level`, taking bytes from the
+  // source (the asset's buffers, or the BufferViewSource). Stops at the first
+  // level whose bytes are missing (Truncated) or bad; the levels before it stay
+  // decoded and delta() covers them. A level already decoded is a no-op: levels
+  // never go back. Output buffers are sized for `level` once, up front.
+  [[nodiscard]] Status decodeTo(uint32_t level);
+
+  // The coarsest level whose error is at most maxError (the last level if none is).
+  uint32_t levelForError(float maxError) const;
+
+  // The mesh after decodedLevels() levels (empty before the base mesh).
+  MeshView view() const;
+  // What the last decodeNext / decodeTo changed. Patching costs 12 bytes per
+  // rewritten and appended triangle against 12 per triangle to rebuild, but the
+  // rewritten slots are scattered: engines that cannot upload scattered ranges
+  // cheaply should re-upload the index buffer from the lowest rewritten slot,
+  // or whole (bench/loader_bench.cpp measures both). Vertex buffers only grow:
+  // upload the appended range. Valid until the next decode call.
+  MeshDelta delta() const;
+
+  // Bytes held: the output buffers plus the codec's working state.
+  size_t memoryBytes() const;
+
+ private:
+  friend class ProgressiveAsset;
+  struct State;
+  // `levelSource` returns a level's bytes, or an empty span when they are not at hand.
+  static Result<ProgressiveMesh> create(PrimitiveInfo info, const LoaderOptions& options,
+                                        std::function<ByteSpan(uint32_t level)> levelSource);
+  explicit ProgressiveMesh(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+// A glTF asset's progressive primitives and, where it has them, their bytes.
+class ProgressiveAsset {
+ public:
+  // Reads a .glb or .gltf file, and the external buffers (.bin) that hold
+  // levels, relative to it. Missing level bytes are not an error here (a file
+  // cut short, a missing .bin): decoding stops at the first level without them.
+  [[nodiscard]] static Result<ProgressiveAsset> openFile(const std::string& path, const LoaderOptions& options = {});
+
+  // A .glb or .gltf already in memory; the bytes are copied. For a .glb, a
+  // prefix is enough as long as it holds the whole JSON chunk (see
+  // glbPrefixSize): levels beyond the bytes given are fetched by the caller and
+  // passed to decodeNext. External buffers are not read: their levels too are
+  // the caller's to fetch (LevelInfo::uri and byteOffset say where).
+  [[nodiscard]] static Result<ProgressiveAsset> fromBytes(const uint8_t* data, size_t size, const LoaderOptions& options = {});
+
+  ProgressiveAsset(ProgressiveAsset&&) noexcept;
+  ProgressiveAsset& operator=(ProgressiveAsset&&) noexcept;
+  ProgressiveAsset(const ProgressiveAsset&) = delete;
+  ProgressiveAsset& operator=(const ProgressiveAsset&) = delete;
+  ~ProgressiveAsset();
+
+  // Every primitive with the extension, in document order (mesh, then primitive).
+  const std::vector<PrimitiveInfo>& primitives() const;
+  // A decoder for primitives()[index]. Its decodeTo reads the asset's bytes; the
+  // mesh keeps them alive and may outlive the asset. UnsupportedVersion for an
+  // extension version this loader does not read.
+  [[nodiscard]] Result<ProgressiveMesh> createMesh(size_t index) const;
+  // The bytes of one level if the asset holds them all, else an empty span.
+  ByteSpan levelBytes(size_t primitiveIndex, uint32_t level) const;
+
+ private:
+  struct State;
+  explicit ProgressiveAsset(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+// For reading a .glb in ranges: given at least its first 20 bytes, how many
+// bytes from the start hold the header and the whole JSON chunk.
+[[nodiscard]] Result<uint64_t> glbPrefixSize(const uint8_t* data, size_t size);
+
+}  // namespace pwmesh

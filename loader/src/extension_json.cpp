@@ -1,0 +1,89 @@
+#include "extension_json.h"
+
+#include <cmath>
+
+namespace pwmesh::detail {
+namespace {
+
+Status parseError(const std::string& where, const std::string& what) { return Status(StatusCode::ParseError, where + ": " + what); }
+
+}  // namespace
+
+Result<nlohmann::json> parseJsonText(const char* begin, const char* end, const std::string& where) {
+  // No exceptions from the parser itself: a bad text gives a "discarded" value.
+  nlohmann::json json = nlohmann::json::parse(begin, end, nullptr, /*allow_exceptions=*/false);
+  if (json.is_discarded()) return parseError(where, "not valid JSON");
+  return json;
+}
+
+Result<std::optional<uint64_t>> readUnsigned(const nlohmann::json& object, const char* key, uint64_t max, const std::string& where) {
+  const auto it = object.find(key);
+  if (it == object.end()) return std::optional<uint64_t>();
+  if (!it->is_number_unsigned()) return parseError(where, std::string(key) + " is not a non-negative integer");
+  const uint64_t value = it->get<uint64_t>();
+  if (value > max) return parseError(where, std::string(key) + " = " + std::to_string(value) + " is out of range");
+  return std::optional<uint64_t>(value);
+}
+
+Status parseExtensionObject(const nlohmann::json& object, const std::string& where, const DecodeLimits& limits,
+                            PrimitiveInfo& out) {
+  if (!object.is_object()) return parseError(where, "is not a JSON object");
+  Result<std::optional<uint64_t>> version = readUnsigned(object, "version", UINT32_MAX, where);
+  if (!version) return version.status();
+  if (!*version) return parseError(where, "has no version");
+  out.version = static_cast<uint32_t>(**version);
+  if (!out.supported()) return Status::ok();
+
+  const auto levels = object.find("levels");
+  if (levels == object.end() || !levels->is_array()) return parseError(where, "has no levels array");
+  if (levels->empty() || levels->size() > codec::kMaxLevels)
+    return parseError(where, "has " + std::to_string(levels->size()) + " levels, not 1..64");
+  out.levels.clear();
+  for (size_t k = 0; k < levels->size(); ++k) {
+    const nlohmann::json& entry = (*levels)[k];
+    const std::string at = where + ".levels[" + std::to_string(k) + "]";
+    if (!entry.is_object()) return parseError(at, "is not a JSON object");
+    LevelInfo level;
+    struct Field {
+      const char* key;
+      uint64_t max;
+      uint64_t* value;
+    };
+    uint64_t bufferView = 0, vertexCount = 0, triangleCount = 0, byteLength = 0;
+    for (const Field& f : {Field{"bufferView", UINT32_MAX, &bufferView}, Field{"vertexCount", UINT32_MAX, &vertexCount},
+                           Field{"triangleCount", UINT32_MAX, &triangleCount}, Field{"byteLength", UINT32_MAX, &byteLength}}) {
+      Result<std::optional<uint64_t>> v = readUnsigned(entry, f.key, f.max, at);
+      if (!v) return v.status();
+      if (!*v) return parseError(at, std::string("has no ") + f.key);
+      *f.value = **v;
+    }
+    if (vertexCount > limits.maxVertices || triangleCount > limits.maxTriangles)
+      return Status(StatusCode::LimitExceeded, at + ": declares " + std::to_string(vertexCount) + " vertices and " +
+                                                   std::to_string(triangleCount) + " triangles, over the decoder's limits");
+    if (byteLength == 0) return parseError(at, "byteLength is 0");
+    const auto error = entry.find("error");
+    if (error == entry.end() || !error->is_number()) return parseError(at, "has no numeric error");
+    const double e = error->get<double>();
+    if (!std::isfinite(e) || e < 0) return parseError(at, "error is not a finite non-negative number");
+    level.bufferView = static_cast<uint32_t>(bufferView);
+    level.vertexCount = static_cast<uint32_t>(vertexCount);
+    level.triangleCount = static_cast<uint32_t>(triangleCount);
+    level.byteLength = byteLength;
+    level.error = static_cast<float>(e);
+    level.byteOffset = k == 0 ? 0 : out.levels[k - 1].byteOffset + out.levels[k - 1].byteLength;
+    out.levels.push_back(level);
+  }
+
+  const auto attributes = object.find("attributes");
+  if (attributes == object.end() || !attributes->is_object() || attributes->empty())
+    return parseError(where, "has no attributes object");
+  out.attributes.clear();
+  for (auto it = attributes->begin(); it != attributes->end(); ++it) {
+    if (!it->is_number_unsigned() || it->get<uint64_t>() >= UINT32_MAX)
+      return parseError(where, "attributes." + it.key() + " is not an accessor index");
+    out.attributes.emplace_back(it.key(), static_cast<uint32_t>(it->get<uint64_t>()));
+  }
+  return Status::ok();
+}
+
+}  // namespace pwmesh::detail

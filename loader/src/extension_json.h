@@ -1,0 +1,29 @@
+// Reading the EXT_mesh_progressive_wavelet object of a primitive, and the
+// few other glTF JSON values the loader needs, from parsed JSON.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "pwmesh/loader.h"
+
+namespace pwmesh::detail {
+
+// Fills version, levels (all but uri and byteOffset) and attributes from the
+// extension object. `where` names the object in messages, e.g.
+// "meshes[0].primitives[1].extensions.EXT_mesh_progressive_wavelet". For an
+// unknown version only `version` is filled: its levels may mean anything.
+Status parseExtensionObject(const nlohmann::json& object, const std::string& where, const DecodeLimits& limits,
+                            PrimitiveInfo& out);
+
+// object[key] as an unsigned integer that fits in `max`; nullopt if absent.
+// An error if present but not such a number.
+Result<std::optional<uint64_t>> readUnsigned(const nlohmann::json& object, const char* key, uint64_t max, const std::string& where);
+
+// Parses JSON text without exceptions; ParseError with `where` on bad text.
+Result<nlohmann::json> parseJsonText(const char* begin, const char* end, const std::string& where);
+
+}  // namespace pwmesh::detail

@@ -1,0 +1,288 @@
+// ProgressiveAsset: finds the progressive primitives of a glTF document and
+// resolves each level's bufferView to a byte range in the .glb, an external
+// .bin or a data: URI.
+#include <cstdio>
+#include <map>
+#include <new>
+
+#include "extension_json.h"
+#include "glb_container.h"
+#include "pwmesh/loader.h"
+
+namespace pwmesh {
+namespace {
+
+using Bytes = std::shared_ptr<const std::vector<uint8_t>>;
+
+// A level's bytes if the asset holds all of them.
+struct HeldLevel {
+  Bytes file;
+  size_t offset = 0;
+  bool complete = false;
+};
+
+Result<std::vector<uint8_t>> readFile(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return Status(StatusCode::IoError, path + ": cannot open");
+  std::vector<uint8_t> bytes;
+  bool ok = std::fseek(f, 0, SEEK_END) == 0;
+  const long size = ok ? std::ftell(f) : -1;
+  ok = ok && size >= 0 && std::fseek(f, 0, SEEK_SET) == 0;
+  if (ok) {
+    bytes.resize(static_cast<size_t>(size));
+    ok = std::fread(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  }
+  std::fclose(f);
+  if (!ok) return Status(StatusCode::IoError, path + ": cannot read");
+  return bytes;
+}
+
+// A relative uri as a file name: %XX escapes decoded.
+std::string uriToPath(const std::string& uri) {
+  std::string out;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    auto hex = [](char c) { return c >= '0' && c <= '9' ? c - '0' : (c >= 'a' && c <= 'f' ? c - 'a' + 10 : (c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1)); };
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      out.push_back(static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2])));
+      i += 2;
+    } else {
+      out.push_back(uri[i]);
+    }
+  }
+  return out;
+}
+
+Status parseError(const std::string& where, const std::string& what) { return Status(StatusCode::ParseError, where + ": " + what); }
+
+struct AssetContents {
+  LoaderOptions options;
+  std::vector<PrimitiveInfo> primitives;
+  std::vector<std::vector<HeldLevel>> held;  // per primitive, per level
+};
+
+// Reads the document and resolves every level. `directory` is where external
+// buffers are read from, or nullptr not to read them.
+class AssetBuilder {
+ public:
+  AssetBuilder(Bytes bytes, const char* directory, AssetContents& out)
+      : bytes_(std::move(bytes)), directory_(directory), out_(out) {}
+
+  Status build() {
+    const uint8_t* data = bytes_->data();
+    const size_t size = bytes_->size();
+    const char* begin = reinterpret_cast<const char*>(data);
+    const char* end = begin + size;
+    if (detail::looksLikeGlb(data, size)) {
+      Result<detail::GlbChunks> chunks = detail::splitGlb(data, size);
+      if (!chunks) return chunks.status();
+      glb_ = *chunks;
+      isGlb_ = true;
+      begin = reinterpret_cast<const char*>(glb_.json.data);
+      end = begin + glb_.json.size;
+    } else if (size >= 3 && data[0] == 0xEF && data[1] == 0xBB && data[2] == 0xBF) {
+      begin += 3;  // UTF-8 byte order mark
+    }
+    Result<nlohmann::json> json = detail::parseJsonText(begin, end, "glTF JSON");
+    if (!json) return json.status();
+    if (!json->is_object()) return parseError("glTF JSON", "is not an object");
+    document_ = &*json;
+    const auto meshes = json->find("meshes");
+    if (meshes == json->end()) return Status::ok();
+    if (!meshes->is_array()) return parseError("meshes", "is not an array");
+    for (size_t m = 0; m < meshes->size(); ++m) {
+      const nlohmann::json& mesh = (*meshes)[m];
+      const auto primitives = mesh.is_object() ? mesh.find("primitives") : mesh.end();
+      if (!mesh.is_object() || primitives == mesh.end() || !primitives->is_array())
+        return parseError("meshes[" + std::to_string(m) + "]", "has no primitives array");
+      for (size_t p = 0; p < primitives->size(); ++p) {
+        const nlohmann::json& primitive = (*primitives)[p];
+        if (!primitive.is_object()) continue;
+        const auto extensions = primitive.find("extensions");
+        if (extensions == primitive.end() || !extensions->is_object()) continue;
+        const auto extension = extensions->find(kExtensionName);
+        if (extension == extensions->end()) continue;
+        const std::string where = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "].extensions." + kExtensionName;
+        PrimitiveInfo info;
+        info.mesh = static_cast<uint32_t>(m);
+        info.primitive = static_cast<uint32_t>(p);
+        PWMESH_RETURN_IF_ERROR(detail::parseExtensionObject(*extension, where, out_.options.limits, info));
+        std::vector<HeldLevel> held;
+        for (size_t k = 0; k < info.levels.size(); ++k) {
+          Result<HeldLevel> h = resolve(info.levels[k], where + ".levels[" + std::to_string(k) + "]");
+          if (!h) return h.status();
+          held.push_back(*h);
+        }
+        out_.primitives.push_back(std::move(info));
+        out_.held.push_back(std::move(held));
+      }
+    }
+    return Status::ok();
+  }
+
+ private:
+  // Finds level's bufferView and buffer, sets its uri and byteOffset, and says
+  // whether its bytes are at hand.
+  Result<HeldLevel> resolve(LevelInfo& level, const std::string& where) {
+    const std::string viewName = "bufferViews[" + std::to_string(level.bufferView) + "]";
+    const nlohmann::json* view = element("bufferViews", level.bufferView);
+    if (!view) return parseError(where, "bufferView " + std::to_string(level.bufferView) + " does not exist");
+    Result<std::optional<uint64_t>> bufferIndex = detail::readUnsigned(*view, "buffer", UINT32_MAX, viewName);
+    Result<std::optional<uint64_t>> offset = detail::readUnsigned(*view, "byteOffset", UINT64_MAX / 4, viewName);
+    Result<std::optional<uint64_t>> length = detail::readUnsigned(*view, "byteLength", UINT64_MAX / 4, viewName);
+    for (const auto* r : {&bufferIndex, &offset, &length})
+      if (!*r) return r->status();
+    if (!*bufferIndex || !*length) return parseError(viewName, "needs buffer and byteLength");
+    if (**length != level.byteLength)
+      return parseError(where, "byteLength " + std::to_string(level.byteLength) + " differs from " + viewName + "'s " + std::to_string(**length));
+    const uint64_t viewOffset = offset->value_or(0);
+    const uint32_t b = static_cast<uint32_t>(**bufferIndex);
+    const std::string bufferName = "buffers[" + std::to_string(b) + "]";
+    const nlohmann::json* buffer = element("buffers", b);
+    if (!buffer) return parseError(viewName, bufferName + " does not exist");
+    Result<std::optional<uint64_t>> bufferLength = detail::readUnsigned(*buffer, "byteLength", UINT64_MAX / 4, bufferName);
+    if (!bufferLength) return bufferLength.status();
+    if (!*bufferLength || viewOffset + level.byteLength > **bufferLength) return parseError(viewName, "runs past the end of " + bufferName);
+
+    HeldLevel held;
+    const auto uri = buffer->find("uri");
+    if (uri == buffer->end()) {
+      if (!isGlb_ || !glb_.hasBin || b != 0) return parseError(bufferName, "has no uri and is not a GLB's binary chunk");
+      if (**bufferLength > glb_.binLength) return parseError(bufferName, "is longer than the GLB's binary chunk");
+      level.uri.clear();
+      level.byteOffset = glb_.binOffset + viewOffset;
+      held.file = bytes_;
+      held.offset = static_cast<size_t>(level.byteOffset);
+      held.complete = viewOffset + level.byteLength <= glb_.binAvailable;
+      return held;
+    }
+    if (!uri->is_string()) return parseError(bufferName, "uri is not a string");
+    const std::string& text = uri->get_ref<const std::string&>();
+    level.byteOffset = viewOffset;
+    if (text.rfind("data:", 0) == 0) {
+      level.uri = "data:";
+      Result<Bytes> decoded = external(b, text, true);
+      if (!decoded) return decoded.status().withContext(bufferName);
+      held.file = *decoded;
+    } else {
+      level.uri = text;
+      if (!directory_) return held;  // the caller fetches it
+      Result<Bytes> file = external(b, text, false);
+      if (!file) return held;  // missing or unreadable: those levels are not at hand
+      held.file = *file;
+    }
+    held.offset = static_cast<size_t>(viewOffset);
+    held.complete = held.file && viewOffset + level.byteLength <= held.file->size();
+    return held;
+  }
+
+  const nlohmann::json* element(const char* array, uint32_t index) const {
+    const auto it = document_->find(array);
+    if (it == document_->end() || !it->is_array() || index >= it->size()) return nullptr;
+    const nlohmann::json& e = (*it)[index];
+    return e.is_object() ? &e : nullptr;
+  }
+
+  // A buffer's bytes from a data: URI or a file next to the document, read once.
+  Result<Bytes> external(uint32_t buffer, const std::string& uri, bool isData) {
+    auto cached = cache_.find(buffer);
+    if (cached != cache_.end()) {
+      if (cached->second.isOk()) return cached->second;
+      return cached->second.status();
+    }
+    Result<std::vector<uint8_t>> bytes = isData ? detail::decodeDataUri(uri) : readFile(std::string(directory_) + uriToPath(uri));
+    Result<Bytes> result = bytes ? Result<Bytes>(std::make_shared<const std::vector<uint8_t>>(std::move(*bytes)))
+                                 : Result<Bytes>(bytes.status());
+    cache_.emplace(buffer, result);
+    return result;
+  }
+
+  Bytes bytes_;
+  const char* directory_;
+  AssetContents& out_;
+  bool isGlb_ = false;
+  detail::GlbChunks glb_;
+  const nlohmann::json* document_ = nullptr;
+  std::map<uint32_t, Result<Bytes>> cache_;
+};
+
+Status buildAsset(Bytes bytes, const char* directory, AssetContents& out) {
+  AssetBuilder builder(std::move(bytes), directory, out);
+  return builder.build();
+}
+
+}  // namespace
+
+struct ProgressiveAsset::State : AssetContents {};
+
+ProgressiveAsset::ProgressiveAsset(std::unique_ptr<State> state) : state_(std::move(state)) {}
+ProgressiveAsset::ProgressiveAsset(ProgressiveAsset&&) noexcept = default;
+ProgressiveAsset& ProgressiveAsset::operator=(ProgressiveAsset&&) noexcept = default;
+ProgressiveAsset::~ProgressiveAsset() = default;
+
+Result<ProgressiveAsset> ProgressiveAsset::openFile(const std::string& path, const LoaderOptions& options) {
+  try {
+    Result<std::vector<uint8_t>> bytes = readFile(path);
+    if (!bytes) return bytes.status();
+    const size_t slash = path.find_last_of("/\\");
+    const std::string directory = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+    auto shared = std::make_shared<const std::vector<uint8_t>>(std::move(*bytes));
+    auto state = std::make_unique<State>();
+    state->options = options;
+    PWMESH_RETURN_IF_ERROR(buildAsset(std::move(shared), directory.c_str(), *state).withContext(path));
+    return ProgressiveAsset(std::move(state));
+  } catch (const std::bad_alloc&) {
+    return Status(StatusCode::LimitExceeded, path + ": out of memory");
+  } catch (const std::exception& e) {
+    return Status(StatusCode::Internal, path + ": unexpected failure: " + e.what());
+  }
+}
+
+Result<ProgressiveAsset> ProgressiveAsset::fromBytes(const uint8_t* data, size_t size, const LoaderOptions& options) {
+  if (!data && size) return Status(StatusCode::InvalidArgument, "null bytes");
+  try {
+    auto shared = std::make_shared<const std::vector<uint8_t>>(data, data + size);
+    auto state = std::make_unique<State>();
+    state->options = options;
+    PWMESH_RETURN_IF_ERROR(buildAsset(std::move(shared), nullptr, *state));
+    return ProgressiveAsset(std::move(state));
+  } catch (const std::bad_alloc&) {
+    return Status(StatusCode::LimitExceeded, "out of memory");
+  } catch (const std::exception& e) {
+    return Status(StatusCode::Internal, std::string("unexpected failure: ") + e.what());
+  }
+}
+
+const std::vector<PrimitiveInfo>& ProgressiveAsset::primitives() const { return state_->primitives; }
+
+Result<ProgressiveMesh> ProgressiveAsset::createMesh(size_t index) const {
+  if (index >= state_->primitives.size())
+    return Status(StatusCode::InvalidArgument, "primitive " + std::to_string(index) + " does not exist (" +
+                                                   std::to_string(state_->primitives.size()) + " progressive primitives)");
+  try {
+    std::vector<HeldLevel> held = state_->held[index];
+    auto source = [held = std::move(held)](uint32_t level) -> ByteSpan {
+      if (level >= held.size() || !held[level].complete) return {};
+      return {held[level].file->data() + held[level].offset, held[level].file->size() - held[level].offset};
+    };
+    return ProgressiveMesh::create(state_->primitives[index], state_->options, std::move(source));
+  } catch (const std::bad_alloc&) {
+    return Status(StatusCode::LimitExceeded, "out of memory");
+  }
+}
+
+ByteSpan ProgressiveAsset::levelBytes(size_t primitiveIndex, uint32_t level) const {
+  if (primitiveIndex >= state_->held.size() || level >= state_->held[primitiveIndex].size()) return {};
+  const HeldLevel& h = state_->held[primitiveIndex][level];
+  if (!h.complete) return {};
+  return {h.file->data() + h.offset, static_cast<size_t>(state_->primitives[primitiveIndex].levels[level].byteLength)};
+}
+
+Result<uint64_t> glbPrefixSize(const uint8_t* data, size_t size) {
+  if (!data || size < detail::kGlbHeaderBytes + detail::kGlbChunkHeaderBytes)
+    return Status(StatusCode::Truncated, "glb: need the first 20 bytes");
+  if (!detail::looksLikeGlb(data, size)) return Status(StatusCode::ParseError, "glb: bad magic");
+  const uint64_t jsonLength = uint64_t(data[12]) | uint64_t(data[13]) << 8 | uint64_t(data[14]) << 16 | uint64_t(data[15]) << 24;
+  return detail::kGlbHeaderBytes + detail::kGlbChunkHeaderBytes + jsonLength;
+}
+
+}  // namespace pwmesh

@@ -1,0 +1,318 @@
+// ProgressiveMesh: StreamDecoder plus output buffers kept up to date level by
+// level. A level only appends wedges and rewrites some triangle slots, so the
+// output is patched with exactly what changed (the same delta engines get).
+#include <algorithm>
+#include <new>
+
+#include "extension_json.h"
+#include "output_buffer.h"
+#include "pwmesh/codec/attribute_coding.h"
+#include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/loader.h"
+
+namespace pwmesh {
+
+using detail::OutputBuffer;
+
+struct ProgressiveMesh::State {
+  PrimitiveInfo info;
+  LoaderOptions options;
+  std::function<ByteSpan(uint32_t level)> levelSource;
+  codec::StreamDecoder decoder;
+  bool broken = false;  // the codec threw (out of memory) mid-level: its state is not trustworthy
+
+  OutputBuffer<float> positions;
+  OutputBuffer<uint16_t> quantizedPositions;
+  OutputBuffer<uint32_t> indices;
+  std::vector<OutputBuffer<float>> attributes;  // per stream attribute
+  std::vector<int> attributeOffsets;            // its first integer within a wedge's coded values
+  std::vector<AttributeView> attributeViews;
+  uint32_t vertexCount = 0, triangleCount = 0;  // of the output
+
+  MeshDelta delta;
+  std::vector<uint32_t> rewritten;
+
+  explicit State(const LoaderOptions& o)
+      : options(o), decoder(o.limits), positions(o.allocator), quantizedPositions(o.allocator), indices(o.allocator) {}
+
+  bool floatPositions() const { return options.positionFormat == PositionFormat::Float32; }
+
+  Status reserveFor(uint32_t level) {
+    const size_t vertices = info.levels[level].vertexCount, triangles = info.levels[level].triangleCount;
+    if (floatPositions()) PWMESH_RETURN_IF_ERROR(positions.reserve(3 * vertices));
+    else PWMESH_RETURN_IF_ERROR(quantizedPositions.reserve(4 * vertices));
+    PWMESH_RETURN_IF_ERROR(indices.reserve(3 * triangles));
+    for (size_t a = 0; a < attributes.size(); ++a)
+      PWMESH_RETURN_IF_ERROR(attributes[a].reserve(vertices * decoder.header().attributes[a].components));
+    return Status::ok();
+  }
+
+  // Level 0's header must describe the same levels as the extension JSON.
+  Status checkHeader(const uint8_t* data, size_t size) {
+    Result<codec::StreamHeader> header = codec::readStreamHeader(data, size, options.limits);
+    if (!header) return header.status().withContext("level 0");
+    if (header->levels.size() != info.levels.size())
+      return Status(StatusCode::Corrupt, "the stream has " + std::to_string(header->levels.size()) +
+                                             " levels but the extension JSON lists " + std::to_string(info.levels.size()));
+    for (size_t k = 0; k < info.levels.size(); ++k) {
+      const codec::LevelEntry& e = header->levels[k];
+      const LevelInfo& l = info.levels[k];
+      if (e.wedgeCount != l.vertexCount || e.triangleCount != l.triangleCount || e.byteLength != l.byteLength)
+        return Status(StatusCode::Corrupt, "level " + std::to_string(k) + ": the stream header and the extension JSON disagree on its counts");
+    }
+    if (!floatPositions() && header->grid.bits > 16)
+      return Status(StatusCode::Unsupported, "positions are quantized to " + std::to_string(header->grid.bits) +
+                                                 " bits; PositionFormat::UInt16 holds at most 16");
+    return Status::ok();
+  }
+
+  void setUpAttributes() {
+    const codec::StreamHeader& h = decoder.header();
+    int offset = 0;
+    for (const codec::AttributeDescriptor& d : h.attributes) {
+      attributes.emplace_back(options.allocator);
+      attributeOffsets.push_back(offset);
+      offset += d.codedComponents();
+      AttributeView v;
+      v.components = d.components;
+      v.componentType = d.componentType;
+      v.normalized = d.normalized;
+      for (const auto& [name, accessor] : info.attributes)
+        if (name == d.name) v.accessor = accessor;
+      attributeViews.push_back(v);
+    }
+    // Names point into the decoder's header, which no longer changes.
+    for (size_t a = 0; a < h.attributes.size(); ++a) attributeViews[a].name = h.attributes[a].name;
+  }
+
+  // Brings the output from (vertexCount, triangleCount) to the decoder's mesh.
+  void updateOutput(const std::vector<uint32_t>& rewrittenSlots) {
+    const codec::MeshState& mesh = decoder.mesh();
+    const codec::QuantGrid& grid = decoder.header().grid;
+    const uint32_t w0 = vertexCount, w1 = mesh.wedgeCount();
+    const uint32_t f0 = triangleCount, f1 = mesh.triangleCount();
+    for (uint32_t w = w0; w < w1; ++w) {
+      const uint32_t v = mesh.hasWedges() ? mesh.wedgeVertex[w] : w;
+      const int32_t* q = &mesh.positions[3 * size_t(v)];
+      if (floatPositions()) {
+        for (int k = 0; k < 3; ++k) positions[3 * size_t(w) + k] = grid.dequantize(k, q[k]);
+      } else {
+        for (int k = 0; k < 3; ++k) quantizedPositions[4 * size_t(w) + k] = static_cast<uint16_t>(q[k]);
+        quantizedPositions[4 * size_t(w) + 3] = 0;
+      }
+    }
+    positions.resize(floatPositions() ? 3 * size_t(w1) : 0);
+    quantizedPositions.resize(floatPositions() ? 0 : 4 * size_t(w1));
+    for (size_t a = 0; a < attributes.size(); ++a) {
+      const codec::AttributeDescriptor& d = decoder.header().attributes[a];
+      float* out = attributes[a].data() + size_t(w0) * d.components;
+      codec::dequantizeAttribute(d, mesh.wedgeValues.data() + size_t(w0) * size_t(mesh.attributeStride) + size_t(attributeOffsets[a]),
+                                 mesh.attributeStride, w1 - w0, out);
+      if (d.name.rfind("WEIGHTS_", 0) == 0) renormalize(out, w1 - w0, d.components);
+      attributes[a].resize(size_t(w1) * d.components);
+    }
+    const std::vector<uint32_t>& corners = mesh.hasWedges() ? mesh.cornerWedges : mesh.triangles;
+    indices.resize(3 * size_t(f1));
+    auto copyTriangle = [&](uint32_t t) { std::copy_n(&corners[3 * size_t(t)], 3, &indices[3 * size_t(t)]); };
+    for (uint32_t t : rewrittenSlots) copyTriangle(t);
+    for (uint32_t t = f0; t < f1; ++t) copyTriangle(t);
+    vertexCount = w1;
+    triangleCount = f1;
+    for (size_t a = 0; a < attributes.size(); ++a) attributeViews[a].data = attributes[a].data();
+  }
+
+  static void renormalize(float* weights, size_t count, int components) {
+    for (size_t i = 0; i < count; ++i) {
+      float* w = weights + i * size_t(components);
+      float sum = 0;
+      for (int c = 0; c < components; ++c) sum += w[c];
+      if (sum > 0)
+        for (int c = 0; c < components; ++c) w[c] /= sum;
+    }
+  }
+
+  void beginDelta() {
+    delta = MeshDelta();
+    delta.firstLevel = decoder.levelsDecoded();
+    delta.appendedVertices.first = vertexCount;
+    delta.appendedTriangles.first = triangleCount;
+    rewritten.clear();
+  }
+
+  void endDelta() {
+    std::sort(rewritten.begin(), rewritten.end());
+    rewritten.erase(std::unique(rewritten.begin(), rewritten.end()), rewritten.end());
+    delta.appendedVertices.count = vertexCount - delta.appendedVertices.first;
+    delta.appendedTriangles.count = triangleCount - delta.appendedTriangles.first;
+    delta.rewrittenTriangleCount = static_cast<uint32_t>(rewritten.size());
+    delta.rewrittenTriangles = rewritten.empty() ? nullptr : rewritten.data();
+  }
+
+  // Decodes level decoder.levelsDecoded() from its bytes and updates the output.
+  Status decodeLevel(const uint8_t* data, size_t size) {
+    if (broken) return Status(StatusCode::Internal, "an earlier decode ran out of memory; this mesh cannot go on");
+    const uint32_t k = decoder.levelsDecoded();
+    if (k >= info.levels.size()) return Status(StatusCode::InvalidArgument, "every level is already decoded");
+    const LevelInfo& level = info.levels[k];
+    const std::string name = "level " + std::to_string(k);
+    if (!data && size) return Status(StatusCode::InvalidArgument, name + ": null bytes");
+    if (size < level.byteLength)
+      return Status(StatusCode::Truncated, name + " needs " + std::to_string(level.byteLength) + " bytes, got " + std::to_string(size));
+    if (size > level.byteLength)
+      return Status(StatusCode::InvalidArgument, name + " is " + std::to_string(level.byteLength) + " bytes, got " + std::to_string(size));
+    try {
+      if (k == 0) {
+        PWMESH_RETURN_IF_ERROR(checkHeader(data, size));
+        PWMESH_RETURN_IF_ERROR(reserveFor(0));
+        PWMESH_RETURN_IF_ERROR(decoder.decodeBase(data, size));
+        setUpAttributes();
+        PWMESH_RETURN_IF_ERROR(reserveFor(0));
+        updateOutput({});
+      } else {
+        PWMESH_RETURN_IF_ERROR(reserveFor(k));
+        PWMESH_RETURN_IF_ERROR(decoder.decodeNext(data, size));
+        const std::vector<uint32_t>& slots = decoder.rewrittenTriangles();
+        updateOutput(slots);
+        for (uint32_t t : slots)
+          if (t < delta.appendedTriangles.first) rewritten.push_back(t);
+      }
+    } catch (const std::bad_alloc&) {
+      broken = true;
+      return Status(StatusCode::LimitExceeded, name + ": out of memory");
+    }
+    ++delta.levelsDecoded;
+    return Status::ok();
+  }
+};
+
+ProgressiveMesh::ProgressiveMesh(std::unique_ptr<State> state) : state_(std::move(state)) {}
+ProgressiveMesh::ProgressiveMesh(ProgressiveMesh&&) noexcept = default;
+ProgressiveMesh& ProgressiveMesh::operator=(ProgressiveMesh&&) noexcept = default;
+ProgressiveMesh::~ProgressiveMesh() = default;
+
+Result<ProgressiveMesh> ProgressiveMesh::create(PrimitiveInfo info, const LoaderOptions& options,
+                                                std::function<ByteSpan(uint32_t level)> levelSource) {
+  if (!info.supported())
+    return Status(StatusCode::UnsupportedVersion, "extension version " + std::to_string(info.version) +
+                                                      " is not supported (this loader reads " + std::to_string(kExtensionVersion) +
+                                                      "): use the primitive's fallback");
+  if (info.levels.empty()) return Status(StatusCode::InvalidArgument, "the primitive has no levels");
+  if ((options.allocator.allocate == nullptr) != (options.allocator.deallocate == nullptr))
+    return Status(StatusCode::InvalidArgument, "give both allocator functions or neither");
+  try {
+    auto state = std::make_unique<State>(options);
+    state->info = std::move(info);
+    state->levelSource = std::move(levelSource);
+    state->beginDelta();
+    state->endDelta();
+    return ProgressiveMesh(std::move(state));
+  } catch (const std::bad_alloc&) {
+    return Status(StatusCode::LimitExceeded, "out of memory");
+  }
+}
+
+Result<ProgressiveMesh> ProgressiveMesh::fromExtensionJson(std::string_view extensionJson, BufferViewSource source,
+                                                           const LoaderOptions& options) {
+  try {
+    const std::string where = kExtensionName;
+    Result<nlohmann::json> json = detail::parseJsonText(extensionJson.data(), extensionJson.data() + extensionJson.size(), where);
+    if (!json) return json.status();
+    PrimitiveInfo info;
+    PWMESH_RETURN_IF_ERROR(detail::parseExtensionObject(*json, where, options.limits, info));
+    std::vector<uint32_t> views;
+    for (const LevelInfo& l : info.levels) views.push_back(l.bufferView);
+    std::function<ByteSpan(uint32_t)> levelSource;
+    if (source) levelSource = [source = std::move(source), views](uint32_t level) { return source(views[level]); };
+    return create(std::move(info), options, std::move(levelSource));
+  } catch (const std::exception& e) {
+    return Status(StatusCode::Internal, std::string("unexpected failure: ") + e.what());
+  }
+}
+
+const PrimitiveInfo& ProgressiveMesh::info() const { return state_->info; }
+uint32_t ProgressiveMesh::levelCount() const { return static_cast<uint32_t>(state_->info.levels.size()); }
+const LevelInfo& ProgressiveMesh::level(uint32_t index) const { return state_->info.levels.at(index); }
+uint32_t ProgressiveMesh::decodedLevels() const { return state_->decoder.levelsDecoded(); }
+
+Status ProgressiveMesh::decodeNext(const uint8_t* data, size_t size) {
+  State& s = *state_;
+  s.beginDelta();
+  Status status = s.decodeLevel(data, size);
+  s.endDelta();
+  return status;
+}
+
+Status ProgressiveMesh::decodeTo(uint32_t target) {
+  State& s = *state_;
+  s.beginDelta();
+  Status status;
+  if (target >= levelCount()) {
+    status = Status(StatusCode::InvalidArgument, "level " + std::to_string(target) + " does not exist (" +
+                                                     std::to_string(levelCount()) + " levels)");
+  } else if (!s.levelSource && decodedLevels() <= target) {
+    status = Status(StatusCode::InvalidArgument, "this mesh has no byte source: pass each level to decodeNext");
+  } else {
+    // Reserve the output for the target once, rather than growing per level.
+    if (decodedLevels() <= target && decodedLevels() > 0) status = s.reserveFor(target);
+    while (status && decodedLevels() <= target) {
+      const uint32_t k = decodedLevels();
+      const ByteSpan bytes = s.levelSource(k);
+      if (bytes.size < s.info.levels[k].byteLength) {
+        const std::string& uri = s.info.levels[k].uri;
+        status = Status(StatusCode::Truncated, "level " + std::to_string(k) + (uri.empty() ? "" : " (" + uri + ")") + ": only " + std::to_string(bytes.size) + " of its " +
+                                                   std::to_string(s.info.levels[k].byteLength) + " bytes are available");
+        break;
+      }
+      status = s.decodeLevel(bytes.data, static_cast<size_t>(s.info.levels[k].byteLength));
+      if (status && k == 0 && target > 0) status = s.reserveFor(target);
+    }
+  }
+  s.endDelta();
+  return status;
+}
+
+uint32_t ProgressiveMesh::levelForError(float maxError) const {
+  const std::vector<LevelInfo>& levels = state_->info.levels;
+  for (uint32_t k = 0; k < levels.size(); ++k)
+    if (levels[k].error <= maxError) return k;
+  return levelCount() - 1;
+}
+
+MeshView ProgressiveMesh::view() const {
+  const State& s = *state_;
+  MeshView v;
+  v.vertexCount = s.vertexCount;
+  v.triangleCount = s.triangleCount;
+  if (s.vertexCount > 0) {
+    v.positions = s.floatPositions() ? s.positions.data() : nullptr;
+    v.quantizedPositions = s.floatPositions() ? nullptr : s.quantizedPositions.data();
+    v.indices = s.indices.data();
+    const codec::QuantGrid& grid = s.decoder.header().grid;
+    for (int k = 0; k < 3; ++k) v.quantization.origin[k] = grid.origin[k];
+    v.quantization.scale = grid.delta();
+    v.quantization.bits = grid.bits;
+    v.attributes = s.attributeViews.data();
+    v.attributeCount = s.attributeViews.size();
+  }
+  return v;
+}
+
+MeshDelta ProgressiveMesh::delta() const { return state_->delta; }
+
+size_t ProgressiveMesh::memoryBytes() const {
+  const State& s = *state_;
+  size_t n = s.positions.capacityBytes() + s.quantizedPositions.capacityBytes() + s.indices.capacityBytes();
+  for (const auto& a : s.attributes) n += a.capacityBytes();
+  const codec::MeshState& m = s.decoder.mesh();
+  n += 4 * (m.positions.capacity() + m.triangles.capacity() + m.twins.capacity() + m.cornerWedges.capacity() +
+            m.wedgeVertex.capacity() + m.wedgeValues.capacity());
+  return n + 4 * s.rewritten.capacity();
+}
+
+const AttributeView* MeshView::findAttribute(std::string_view name) const {
+  for (size_t a = 0; a < attributeCount; ++a)
+    if (attributes[a].name == name) return &attributes[a];
+  return nullptr;
+}
+
+}  // namespace pwmesh

@@ -1,0 +1,153 @@
+// The C API: the same flows as the C++ API through opaque handles, with error
+// codes and messages on the handles.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "loader_test_assets.h"
+#include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/pwmesh_c.h"
+#include "test_paths.h"
+
+namespace pwmesh {
+namespace {
+
+TEST(LoaderCApi, OpensAFileListsLevelsAndDecodesEveryLevel) {
+  const EncodedStream s = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12));
+  ASSERT_FALSE(s.bytes.empty());
+  const std::string dir = test::tempPath("loader_c_api");
+  std::filesystem::create_directories(dir);
+  const std::string path = test::writeTestAsset(test::makeTestAsset({{0, &s}}), test::AssetLayout::Glb, dir, "torus");
+  ASSERT_FALSE(path.empty());
+
+  pwmesh_asset* asset = nullptr;
+  ASSERT_EQ(pwmesh_asset_open_file(path.c_str(), nullptr, &asset), PWMESH_OK) << pwmesh_asset_error(asset);
+  EXPECT_STREQ(pwmesh_asset_error(asset), "");
+  ASSERT_EQ(pwmesh_asset_primitive_count(asset), 1u);
+  pwmesh_primitive_info info;
+  ASSERT_EQ(pwmesh_asset_primitive_info(asset, 0, &info), PWMESH_OK);
+  EXPECT_EQ(info.level_count, s.levels.size());
+  EXPECT_EQ(info.supported, 1);
+  EXPECT_EQ(pwmesh_asset_primitive_info(asset, 1, &info), PWMESH_INVALID_ARGUMENT);
+  pwmesh_level_info level;
+  ASSERT_EQ(pwmesh_asset_level_info(asset, 0, 1, &level), PWMESH_OK);
+  EXPECT_EQ(level.byte_length, s.levels[1].bytes);
+  EXPECT_STREQ(level.uri, "");
+
+  pwmesh_mesh* mesh = nullptr;
+  ASSERT_EQ(pwmesh_asset_create_mesh(asset, 0, &mesh), PWMESH_OK);
+  pwmesh_asset_destroy(asset);  // the mesh keeps what it needs
+  const uint32_t last = pwmesh_mesh_level_count(mesh) - 1;
+  ASSERT_EQ(pwmesh_mesh_decode_to(mesh, 1), PWMESH_OK) << pwmesh_mesh_error(mesh);
+  ASSERT_EQ(pwmesh_mesh_decode_to(mesh, last), PWMESH_OK) << pwmesh_mesh_error(mesh);
+  EXPECT_EQ(pwmesh_mesh_decoded_levels(mesh), last + 1);
+  EXPECT_EQ(pwmesh_mesh_level_for_error(mesh, 0.0f), last);
+
+  codec::StreamDecoder reference;
+  ASSERT_TRUE(reference.decodeStream(s.bytes.data(), s.bytes.size()).isOk());
+  pwmesh_mesh_view view;
+  pwmesh_mesh_get_view(mesh, &view);
+  EXPECT_EQ(view.vertex_count, reference.mesh().wedgeCount());
+  EXPECT_EQ(view.triangle_count, reference.mesh().triangleCount());
+  EXPECT_EQ(std::memcmp(view.indices, reference.mesh().cornerWedges.data(), 12 * size_t(view.triangle_count)), 0);
+  ASSERT_EQ(view.attribute_count, 4u);
+  const int normal = pwmesh_mesh_find_attribute(mesh, "NORMAL");
+  ASSERT_GE(normal, 0);
+  EXPECT_EQ(pwmesh_mesh_find_attribute(mesh, "COLOR_7"), -1);
+  pwmesh_attribute_view attribute;
+  ASSERT_EQ(pwmesh_mesh_get_attribute(mesh, uint32_t(normal), &attribute), PWMESH_OK);
+  EXPECT_STREQ(attribute.name, "NORMAL");
+  EXPECT_EQ(attribute.components, 3u);
+  const std::vector<float> normals = reference.attributeAsFloat(size_t(normal));
+  EXPECT_EQ(std::memcmp(attribute.data, normals.data(), normals.size() * 4), 0);
+  EXPECT_EQ(pwmesh_mesh_get_attribute(mesh, 4, &attribute), PWMESH_INVALID_ARGUMENT);
+
+  pwmesh_mesh_delta delta;
+  pwmesh_mesh_get_delta(mesh, &delta);
+  EXPECT_EQ(delta.first_level, 2u);
+  EXPECT_EQ(delta.appended_vertices_first + delta.appended_vertices_count, view.vertex_count);
+  EXPECT_EQ(delta.changed_vertices_count, 0u);
+  EXPECT_GT(delta.rewritten_triangle_count, 0u);
+
+  // Errors carry a code and a message on the handle.
+  EXPECT_EQ(pwmesh_mesh_decode_next(mesh, nullptr, 0), PWMESH_INVALID_ARGUMENT);
+  EXPECT_STRNE(pwmesh_mesh_error(mesh), "");
+  pwmesh_mesh_destroy(mesh);
+}
+
+struct Source {
+  std::vector<std::vector<uint8_t>> views;
+  static int get(void* user, uint32_t view, const uint8_t** data, size_t* size) {
+    auto* self = static_cast<Source*>(user);
+    if (view >= self->views.size() || self->views[view].empty()) return 0;
+    *data = self->views[view].data();
+    *size = self->views[view].size();
+    return 1;
+  }
+};
+
+TEST(LoaderCApi, ExtensionObjectWithCallbackAndQuantizedPositions) {
+  const EncodedStream s = test::encodeTestMesh(test::makeSphere(10, 14));
+  const test::TestAsset a = test::makeTestAsset({{0, &s}});
+  Source source;
+  for (const auto& v : a.json["bufferViews"]) {
+    const size_t offset = v["byteOffset"].get<size_t>(), length = v["byteLength"].get<size_t>();
+    source.views.emplace_back(a.bin.begin() + ptrdiff_t(offset), a.bin.begin() + ptrdiff_t(offset + length));
+  }
+  source.views.back().clear();  // the last level has not arrived
+  const std::string ext = a.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName].dump();
+  pwmesh_options options;
+  pwmesh_options_init(&options);
+  options.position_format = PWMESH_POSITIONS_UINT16;
+  pwmesh_mesh* mesh = nullptr;
+  ASSERT_EQ(pwmesh_mesh_open_extension(ext.data(), ext.size(), &Source::get, &source, &options, &mesh), PWMESH_OK);
+  const uint32_t last = pwmesh_mesh_level_count(mesh) - 1;
+  EXPECT_EQ(pwmesh_mesh_decode_to(mesh, last), PWMESH_TRUNCATED);
+  EXPECT_NE(std::string(pwmesh_mesh_error(mesh)).find("level " + std::to_string(last)), std::string::npos) << pwmesh_mesh_error(mesh);
+  EXPECT_EQ(pwmesh_mesh_decoded_levels(mesh), last);
+  pwmesh_mesh_view view;
+  pwmesh_mesh_get_view(mesh, &view);
+  EXPECT_EQ(view.positions, nullptr);
+  ASSERT_NE(view.quantized_positions, nullptr);
+  EXPECT_EQ(view.bits, 12);
+  EXPECT_GT(view.scale, 0.0f);
+  // The last level's bytes arrive: decode_next takes them.
+  const auto& lastView = a.json["bufferViews"].back();
+  const uint8_t* bytes = a.bin.data() + lastView["byteOffset"].get<size_t>();
+  EXPECT_EQ(pwmesh_mesh_decode_next(mesh, bytes, lastView["byteLength"].get<size_t>()), PWMESH_OK) << pwmesh_mesh_error(mesh);
+  EXPECT_STREQ(pwmesh_mesh_error(mesh), "");
+  pwmesh_mesh_destroy(mesh);
+}
+
+TEST(LoaderCApi, FailuresLeaveAHandleWithTheMessage) {
+  pwmesh_asset* asset = nullptr;
+  EXPECT_EQ(pwmesh_asset_open_file("/nonexistent/model.glb", nullptr, &asset), PWMESH_IO_ERROR);
+  ASSERT_NE(asset, nullptr);
+  EXPECT_NE(std::string(pwmesh_asset_error(asset)).find("/nonexistent/model.glb"), std::string::npos);
+  EXPECT_EQ(pwmesh_asset_primitive_count(asset), 0u);
+  pwmesh_mesh* mesh = nullptr;
+  EXPECT_EQ(pwmesh_asset_create_mesh(asset, 0, &mesh), PWMESH_INVALID_ARGUMENT);
+  pwmesh_asset_destroy(asset);
+
+  const char junk[] = "not json";
+  EXPECT_EQ(pwmesh_asset_open_bytes(reinterpret_cast<const uint8_t*>(junk), sizeof junk - 1, nullptr, &asset), PWMESH_PARSE_ERROR);
+  EXPECT_STRNE(pwmesh_asset_error(asset), "");
+  pwmesh_asset_destroy(asset);
+
+  EXPECT_EQ(pwmesh_mesh_open_extension("{\"version\":9}", 13, nullptr, nullptr, nullptr, &mesh), PWMESH_UNSUPPORTED_VERSION);
+  ASSERT_NE(mesh, nullptr);
+  EXPECT_NE(std::string(pwmesh_mesh_error(mesh)).find("version 9"), std::string::npos);
+  EXPECT_EQ(pwmesh_mesh_level_count(mesh), 0u);
+  EXPECT_EQ(pwmesh_mesh_decode_to(mesh, 0), PWMESH_INVALID_ARGUMENT);
+  pwmesh_mesh_destroy(mesh);
+
+  EXPECT_STREQ(pwmesh_status_name(PWMESH_TRUNCATED), "truncated");
+  uint64_t prefix = 0;
+  EXPECT_EQ(pwmesh_glb_prefix_size(reinterpret_cast<const uint8_t*>(junk), sizeof junk, &prefix), PWMESH_TRUNCATED);
+  const char notGlb[] = "this is not a binary glTF file";
+  EXPECT_EQ(pwmesh_glb_prefix_size(reinterpret_cast<const uint8_t*>(notGlb), sizeof notGlb, &prefix), PWMESH_PARSE_ERROR);
+}
+
+}  // namespace
+}  // namespace pwmesh

@@ -1,0 +1,489 @@
+// ProgressiveMesh against StreamDecoder: every level's views, the deltas, the
+// level choice, the allocator, and clean failures on missing or bad bytes.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+
+#include "loader_test_assets.h"
+#include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/loader.h"
+
+namespace pwmesh {
+namespace {
+
+// What the loader must output after one level: StreamDecoder's mesh, one glTF vertex per wedge.
+struct Expected {
+  std::vector<float> positions;
+  std::vector<uint32_t> indices;
+  std::vector<std::vector<float>> attributes;
+};
+
+Expected expectedOf(const codec::StreamDecoder& d) {
+  Expected e;
+  const codec::MeshState& m = d.mesh();
+  const std::vector<float> vertices = d.positionsAsFloat();
+  for (uint32_t w = 0; w < m.wedgeCount(); ++w) {
+    const uint32_t v = m.hasWedges() ? m.wedgeVertex[w] : w;
+    e.positions.insert(e.positions.end(), &vertices[3 * size_t(v)], &vertices[3 * size_t(v)] + 3);
+  }
+  e.indices = m.hasWedges() ? m.cornerWedges : m.triangles;
+  for (size_t a = 0; a < d.header().attributes.size(); ++a) e.attributes.push_back(d.attributeAsFloat(a));
+  return e;
+}
+
+void expectViewMatches(const MeshView& v, const Expected& e, const codec::StreamHeader& header) {
+  ASSERT_EQ(size_t(v.vertexCount) * 3, e.positions.size());
+  ASSERT_EQ(size_t(v.triangleCount) * 3, e.indices.size());
+  ASSERT_NE(v.positions, nullptr);
+  EXPECT_EQ(std::memcmp(v.positions, e.positions.data(), e.positions.size() * 4), 0);
+  EXPECT_EQ(std::memcmp(v.indices, e.indices.data(), e.indices.size() * 4), 0);
+  ASSERT_EQ(v.attributeCount, header.attributes.size());
+  for (size_t a = 0; a < v.attributeCount; ++a) {
+    const AttributeView& av = v.attributes[a];
+    SCOPED_TRACE(std::string(av.name));
+    EXPECT_EQ(av.name, header.attributes[a].name);
+    EXPECT_EQ(v.findAttribute(av.name), &av);
+    ASSERT_EQ(size_t(v.vertexCount) * av.components, e.attributes[a].size());
+    if (av.name.rfind("WEIGHTS_", 0) == 0) {
+      // Renormalized: each vertex sums to 1, in the same proportions as decoded.
+      for (uint32_t w = 0; w < v.vertexCount; ++w) {
+        float sum = 0, decodedSum = 0;
+        for (uint32_t c = 0; c < av.components; ++c) {
+          sum += av.data[w * av.components + c];
+          decodedSum += e.attributes[a][w * av.components + c];
+        }
+        ASSERT_NEAR(sum, 1.0f, 1e-5f);
+        for (uint32_t c = 0; c < av.components; ++c)
+          ASSERT_NEAR(av.data[w * av.components + c], e.attributes[a][w * av.components + c] / decodedSum, 1e-5f);
+      }
+    } else {
+      EXPECT_EQ(std::memcmp(av.data, e.attributes[a].data(), e.attributes[a].size() * 4), 0);
+    }
+  }
+}
+
+struct Streams {
+  EncodedStream plain = test::encodeTestMesh(test::makeTorus(24, 12));
+  EncodedStream attributed = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12));
+};
+
+Result<ProgressiveAsset> assetOf(const std::vector<uint8_t>& glb, const LoaderOptions& options = {}) {
+  return ProgressiveAsset::fromBytes(glb.data(), glb.size(), options);
+}
+
+// decodeNext level by level gives StreamDecoder's mesh after every level, and
+// applying each delta to a copy of the previous buffers reproduces the view.
+void checkLevelByLevel(const EncodedStream& s) {
+  ASSERT_GE(s.levels.size(), 3u);
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
+  Result<ProgressiveAsset> asset = assetOf(glb);
+  ASSERT_TRUE(asset.isOk()) << asset.status().message();
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk()) << mesh.status().message();
+  EXPECT_EQ(mesh->decodedLevels(), 0u);
+  EXPECT_EQ(mesh->view().vertexCount, 0u);
+
+  codec::StreamDecoder reference;
+  std::vector<float> gpuPositions;  // an engine's buffers, patched from deltas
+  std::vector<uint32_t> gpuIndices;
+  for (uint32_t k = 0; k < mesh->levelCount(); ++k) {
+    SCOPED_TRACE("level " + std::to_string(k));
+    const ByteSpan bytes = asset->levelBytes(0, k);
+    ASSERT_NE(bytes.data, nullptr);
+    Status st = mesh->decodeNext(bytes);
+    ASSERT_TRUE(st.isOk()) << st.message();
+    Status rst = k == 0 ? reference.decodeBase(bytes.data, bytes.size) : reference.decodeNext(bytes.data, bytes.size);
+    ASSERT_TRUE(rst.isOk());
+    EXPECT_EQ(mesh->decodedLevels(), k + 1);
+    const MeshView v = mesh->view();
+    expectViewMatches(v, expectedOf(reference), reference.header());
+    EXPECT_EQ(v.vertexCount, mesh->level(k).vertexCount);
+    EXPECT_EQ(v.triangleCount, mesh->level(k).triangleCount);
+
+    const MeshDelta d = mesh->delta();
+    EXPECT_EQ(d.firstLevel, k);
+    EXPECT_EQ(d.levelsDecoded, 1u);
+    EXPECT_EQ(d.changedVertices.count, 0u);
+    EXPECT_EQ(d.appendedVertices.first, gpuPositions.size() / 3);
+    EXPECT_EQ(d.appendedVertices.first + d.appendedVertices.count, v.vertexCount);
+    EXPECT_EQ(d.appendedTriangles.first, gpuIndices.size() / 3);
+    EXPECT_EQ(d.appendedTriangles.first + d.appendedTriangles.count, v.triangleCount);
+    if (k == 0) {
+      EXPECT_EQ(d.rewrittenTriangleCount, 0u);
+    } else {
+      EXPECT_GT(d.rewrittenTriangleCount, 0u);
+    }
+    gpuPositions.insert(gpuPositions.end(), v.positions + 3 * size_t(d.appendedVertices.first), v.positions + 3 * size_t(v.vertexCount));
+    for (uint32_t i = 0; i < d.rewrittenTriangleCount; ++i) {
+      const uint32_t t = d.rewrittenTriangles[i];
+      ASSERT_LT(t, d.appendedTriangles.first);
+      if (i > 0) {
+        ASSERT_LT(d.rewrittenTriangles[i - 1], t);
+      }
+      std::memcpy(&gpuIndices[3 * size_t(t)], v.indices + 3 * size_t(t), 12);
+    }
+    gpuIndices.insert(gpuIndices.end(), v.indices + 3 * size_t(d.appendedTriangles.first), v.indices + 3 * size_t(v.triangleCount));
+    EXPECT_EQ(std::memcmp(gpuPositions.data(), v.positions, gpuPositions.size() * 4), 0);
+    EXPECT_EQ(std::memcmp(gpuIndices.data(), v.indices, gpuIndices.size() * 4), 0) << "patching the index buffer must equal rebuilding it";
+  }
+  EXPECT_FALSE(mesh->decodeNext(asset->levelBytes(0, 0)).isOk()) << "every level is decoded";
+}
+
+TEST(LoaderDecode, LevelByLevelWithoutAttributes) { checkLevelByLevel(Streams().plain); }
+TEST(LoaderDecode, LevelByLevelWithAttributes) { checkLevelByLevel(Streams().attributed); }
+
+TEST(LoaderDecode, DecodeToMatchesLevelByLevelAndItsDeltaCoversEveryLevel) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.attributed}}).glb();
+  Result<ProgressiveAsset> asset = assetOf(glb);
+  ASSERT_TRUE(asset.isOk());
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk());
+  const uint32_t last = mesh->levelCount() - 1;
+  ASSERT_TRUE(mesh->decodeTo(0).isOk());
+  std::vector<uint32_t> before(mesh->view().indices, mesh->view().indices + 3 * size_t(mesh->view().triangleCount));
+  Status st = mesh->decodeTo(last);
+  ASSERT_TRUE(st.isOk()) << st.message();
+  EXPECT_EQ(mesh->decodedLevels(), last + 1);
+  codec::StreamDecoder reference;
+  ASSERT_TRUE(reference.decodeStream(s.attributed.bytes.data(), s.attributed.bytes.size()).isOk());
+  const MeshView v = mesh->view();
+  expectViewMatches(v, expectedOf(reference), reference.header());
+  // One delta for levels 1..last: the slots that differ from the base are all listed.
+  const MeshDelta d = mesh->delta();
+  EXPECT_EQ(d.firstLevel, 1u);
+  EXPECT_EQ(d.levelsDecoded, last);
+  std::vector<uint8_t> listed(before.size() / 3, 0);
+  for (uint32_t i = 0; i < d.rewrittenTriangleCount; ++i) {
+    ASSERT_LT(d.rewrittenTriangles[i], listed.size());
+    listed[d.rewrittenTriangles[i]] = 1;
+  }
+  for (size_t t = 0; t < listed.size(); ++t)
+    if (std::memcmp(&before[3 * t], v.indices + 3 * t, 12) != 0) {
+      EXPECT_TRUE(listed[t]) << "slot " << t << " changed but is not listed";
+    }
+  // Already decoded: no-op, empty delta.
+  ASSERT_TRUE(mesh->decodeTo(1).isOk());
+  EXPECT_EQ(mesh->delta().levelsDecoded, 0u);
+  EXPECT_EQ(mesh->delta().appendedVertices.count, 0u);
+  EXPECT_FALSE(mesh->decodeTo(last + 1).isOk());
+}
+
+TEST(LoaderDecode, LevelForErrorPicksTheCoarsestLevelWithinTheError) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.plain}}).glb();
+  Result<ProgressiveAsset> asset = assetOf(glb);
+  ASSERT_TRUE(asset.isOk());
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk());
+  const uint32_t n = mesh->levelCount();
+  for (uint32_t k = 0; k < n; ++k) {
+    EXPECT_EQ(mesh->levelForError(mesh->level(k).error), k);
+    if (k + 1 < n) {
+      EXPECT_EQ(mesh->levelForError((mesh->level(k).error + mesh->level(k + 1).error) / 2), k + 1);
+    }
+  }
+  EXPECT_EQ(mesh->levelForError(1e9f), 0u);
+  EXPECT_EQ(mesh->levelForError(-1.0f), n - 1);
+}
+
+TEST(LoaderDecode, QuantizedPositionsDequantizeToTheFloats) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.attributed}}).glb();
+  LoaderOptions options;
+  options.positionFormat = PositionFormat::UInt16;
+  Result<ProgressiveAsset> asset = assetOf(glb, options);
+  Result<ProgressiveAsset> floats = assetOf(glb);
+  ASSERT_TRUE(asset.isOk() && floats.isOk());
+  Result<ProgressiveMesh> q = asset->createMesh(0), f = floats->createMesh(0);
+  ASSERT_TRUE(q.isOk() && f.isOk());
+  ASSERT_TRUE(q->decodeTo(2).isOk());
+  ASSERT_TRUE(f->decodeTo(2).isOk());
+  const MeshView qv = q->view(), fv = f->view();
+  ASSERT_EQ(qv.vertexCount, fv.vertexCount);
+  EXPECT_EQ(qv.positions, nullptr);
+  ASSERT_NE(qv.quantizedPositions, nullptr);
+  EXPECT_EQ(qv.quantization.bits, 12);
+  for (uint32_t v = 0; v < qv.vertexCount; ++v) {
+    EXPECT_EQ(qv.quantizedPositions[4 * v + 3], 0);
+    for (int k = 0; k < 3; ++k)
+      ASSERT_FLOAT_EQ(qv.quantization.origin[k] + float(qv.quantizedPositions[4 * v + k]) * qv.quantization.scale, fv.positions[3 * v + k]);
+  }
+  // More than 16 bits cannot be held in uint16.
+  const EncodedStream wide = test::encodeTestMesh(test::makeTorus(16, 8), 18);
+  const std::vector<uint8_t> wideGlb = test::makeTestAsset({{0, &wide}}).glb();
+  Result<ProgressiveAsset> wideAsset = assetOf(wideGlb, options);
+  ASSERT_TRUE(wideAsset.isOk());
+  Result<ProgressiveMesh> wideMesh = wideAsset->createMesh(0);
+  ASSERT_TRUE(wideMesh.isOk());
+  Status st = wideMesh->decodeTo(0);
+  EXPECT_EQ(st.code(), StatusCode::Unsupported) << st.message();
+}
+
+// Counts what goes through the user allocator.
+struct CountingAllocator {
+  size_t live = 0, peak = 0, calls = 0;
+  std::map<void*, size_t> blocks;
+  static void* allocate(void* user, size_t bytes, size_t alignment) {
+    auto* self = static_cast<CountingAllocator*>(user);
+    void* p = ::operator new(bytes, std::align_val_t(alignment));
+    self->blocks[p] = bytes;
+    self->live += bytes;
+    self->peak = std::max(self->peak, self->live);
+    ++self->calls;
+    return p;
+  }
+  static void deallocate(void* user, void* p, size_t bytes) {
+    auto* self = static_cast<CountingAllocator*>(user);
+    EXPECT_EQ(self->blocks[p], bytes);
+    self->blocks.erase(p);
+    self->live -= bytes;
+    ::operator delete(p, std::align_val_t(16));
+  }
+  Allocator allocator() { return {&allocate, &deallocate, this}; }
+};
+
+TEST(LoaderDecode, OutputBuffersComeFromTheAllocatorAndAreSizedForTheTarget) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.attributed}}).glb();
+  CountingAllocator counter;
+  LoaderOptions options;
+  options.allocator = counter.allocator();
+  Result<ProgressiveAsset> asset = assetOf(glb, options);
+  ASSERT_TRUE(asset.isOk());
+  {
+    Result<ProgressiveMesh> mesh = asset->createMesh(0);
+    ASSERT_TRUE(mesh.isOk());
+    ASSERT_TRUE(mesh->decodeTo(mesh->levelCount() - 1).isOk());
+    const MeshView v = mesh->view();
+    EXPECT_GT(counter.calls, 0u);
+    // Exactly the final output: positions, indices and each attribute, once each after the base.
+    size_t output = size_t(v.vertexCount) * 12 + size_t(v.triangleCount) * 12;
+    for (size_t a = 0; a < v.attributeCount; ++a) output += size_t(v.vertexCount) * v.attributes[a].components * 4;
+    EXPECT_EQ(counter.live, output);
+    EXPECT_LE(counter.peak, output + output / 2) << "the base level's buffers are freed when the target's replace them";
+    for (const auto& [p, bytes] : counter.blocks) EXPECT_EQ(reinterpret_cast<uintptr_t>(p) % 16, 0u);
+    EXPECT_GE(mesh->memoryBytes(), output);
+  }
+  EXPECT_EQ(counter.live, 0u) << "destroying the mesh frees every output buffer";
+  // Half an allocator is a usage error.
+  LoaderOptions half;
+  half.allocator.allocate = &CountingAllocator::allocate;
+  Result<ProgressiveAsset> halfAsset = assetOf(glb, half);
+  ASSERT_TRUE(halfAsset.isOk());
+  EXPECT_EQ(halfAsset->createMesh(0).status().code(), StatusCode::InvalidArgument);
+}
+
+TEST(LoaderDecode, ARefusingAllocatorFailsCleanly) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.plain}}).glb();
+  LoaderOptions options;
+  options.allocator = {[](void*, size_t, size_t) -> void* { return nullptr; }, [](void*, void*, size_t) {}, nullptr};
+  Result<ProgressiveAsset> asset = assetOf(glb, options);
+  ASSERT_TRUE(asset.isOk());
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk());
+  Status st = mesh->decodeTo(1);
+  EXPECT_EQ(st.code(), StatusCode::LimitExceeded) << st.message();
+  EXPECT_EQ(mesh->decodedLevels(), 0u);
+}
+
+TEST(LoaderDecode, ATruncatedFileDecodesUpToItsLastCompleteLevel) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.plain}}).glb();
+  Result<ProgressiveAsset> whole = assetOf(glb);
+  ASSERT_TRUE(whole.isOk());
+  const PrimitiveInfo& info = whole->primitives()[0];
+  const uint32_t n = static_cast<uint32_t>(info.levels.size());
+  // Cut inside each level in turn: the levels before it decode, it does not.
+  for (uint32_t cutLevel = 0; cutLevel < n; ++cutLevel) {
+    SCOPED_TRACE("cut in level " + std::to_string(cutLevel));
+    const size_t cut = size_t(info.levels[cutLevel].byteOffset + info.levels[cutLevel].byteLength / 2);
+    const std::vector<uint8_t> prefix(glb.begin(), glb.begin() + ptrdiff_t(cut));
+    Result<ProgressiveAsset> asset = assetOf(prefix);
+    ASSERT_TRUE(asset.isOk()) << asset.status().message();
+    Result<ProgressiveMesh> mesh = asset->createMesh(0);
+    ASSERT_TRUE(mesh.isOk());
+    Status st = mesh->decodeTo(n - 1);
+    EXPECT_EQ(st.code(), StatusCode::Truncated) << st.message();
+    EXPECT_EQ(mesh->decodedLevels(), cutLevel);
+    if (cutLevel > 0) {
+      EXPECT_EQ(mesh->view().vertexCount, info.levels[cutLevel - 1].vertexCount);
+      EXPECT_EQ(mesh->delta().levelsDecoded, cutLevel);
+    }
+    // decodeNext with the partial bytes of that level fails the same way.
+    const uint8_t* partial = prefix.data() + info.levels[cutLevel].byteOffset;
+    EXPECT_EQ(mesh->decodeNext(partial, prefix.size() - size_t(info.levels[cutLevel].byteOffset)).code(), StatusCode::Truncated);
+    // And the rest arrives later: decoding goes on from there.
+    const ByteSpan rest = whole->levelBytes(0, cutLevel);
+    ASSERT_TRUE(mesh->decodeNext(rest).isOk());
+    EXPECT_EQ(mesh->decodedLevels(), cutLevel + 1);
+  }
+}
+
+TEST(LoaderDecode, CorruptBytesFailCleanlyAndKeepThePreviousLevel) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.attributed}}).glb();
+  Result<ProgressiveAsset> asset = assetOf(glb);
+  ASSERT_TRUE(asset.isOk());
+  const uint32_t n = static_cast<uint32_t>(asset->primitives()[0].levels.size());
+  // Flip bytes of every refinement level at several places; whatever decodes
+  // must be a valid mesh, whatever fails must leave the previous level intact.
+  int failures = 0;
+  for (uint32_t k = 1; k < n; ++k) {
+    const ByteSpan good = asset->levelBytes(0, k);
+    for (size_t where : {size_t(0), good.size / 3, good.size / 2, good.size - 1}) {
+      Result<ProgressiveMesh> mesh = asset->createMesh(0);
+      ASSERT_TRUE(mesh.isOk());
+      ASSERT_TRUE(mesh->decodeTo(k - 1).isOk());
+      const MeshView before = mesh->view();
+      const std::vector<uint32_t> indices(before.indices, before.indices + 3 * size_t(before.triangleCount));
+      std::vector<uint8_t> bad(good.data, good.data + good.size);
+      bad[where] ^= 0x5A;
+      Status st = mesh->decodeNext(bad.data(), bad.size());
+      const MeshView after = mesh->view();
+      for (size_t i = 0; i < 3 * size_t(after.triangleCount); ++i) ASSERT_LT(after.indices[i], after.vertexCount);
+      if (!st.isOk()) {
+        ++failures;
+        EXPECT_TRUE(st.code() == StatusCode::Corrupt || st.code() == StatusCode::Truncated) << st.message();
+        EXPECT_EQ(mesh->decodedLevels(), k);
+        ASSERT_EQ(after.triangleCount, before.triangleCount);
+        EXPECT_EQ(std::memcmp(after.indices, indices.data(), indices.size() * 4), 0);
+        EXPECT_EQ(mesh->delta().levelsDecoded, 0u);
+        // The right bytes still decode after a failure.
+        EXPECT_TRUE(mesh->decodeNext(good).isOk());
+      }
+    }
+  }
+  EXPECT_GT(failures, 0) << "some flips must be detected";
+  // A corrupt header is caught before anything is allocated.
+  std::vector<uint8_t> base(asset->levelBytes(0, 0).data, asset->levelBytes(0, 0).data + asset->levelBytes(0, 0).size);
+  base[0] = 'X';
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk());
+  EXPECT_EQ(mesh->decodeNext(base.data(), base.size()).code(), StatusCode::Corrupt);
+  EXPECT_EQ(mesh->decodedLevels(), 0u);
+  // Sizes other than the level's are refused.
+  const ByteSpan level0 = asset->levelBytes(0, 0);
+  EXPECT_EQ(mesh->decodeNext(level0.data, level0.size - 1).code(), StatusCode::Truncated);
+  std::vector<uint8_t> longer(level0.data, level0.data + level0.size);
+  longer.push_back(0);
+  EXPECT_EQ(mesh->decodeNext(longer.data(), longer.size()).code(), StatusCode::InvalidArgument);
+  EXPECT_TRUE(mesh->decodeNext(level0).isOk());
+}
+
+TEST(LoaderDecode, HostileCountsAreRefusedBeforeAllocating) {
+  Streams s;
+  CountingAllocator counter;
+  LoaderOptions options;
+  options.allocator = counter.allocator();
+  // JSON counts over the limits: refused at open.
+  options.limits.maxVertices = s.plain.levels.back().vertices - 1;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.plain}}).glb();
+  Result<ProgressiveAsset> refused = assetOf(glb, options);
+  ASSERT_FALSE(refused.isOk());
+  EXPECT_EQ(refused.status().code(), StatusCode::LimitExceeded);
+  // JSON that understates the stream's counts: the header check catches the mismatch.
+  options.limits = {};
+  test::TestAsset lying = test::makeTestAsset({{0, &s.plain}});
+  auto& levels = lying.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName]["levels"];
+  levels[0]["vertexCount"] = 3;
+  const std::vector<uint8_t> lyingGlb = lying.glb();
+  Result<ProgressiveAsset> asset = assetOf(lyingGlb, options);
+  ASSERT_TRUE(asset.isOk());
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk());
+  Status st = mesh->decodeTo(0);
+  EXPECT_EQ(st.code(), StatusCode::Corrupt) << st.message();
+  EXPECT_EQ(counter.calls, 0u);
+  // A stream header that declares huge levels (and JSON that agrees): the
+  // limits refuse it before the decoder allocates for it.
+  std::vector<uint8_t> stream = s.plain.bytes;
+  const size_t lastEntry = codec::kHeaderFixedBytes + codec::kLevelEntryBytes * (s.plain.levels.size() - 1);
+  const uint32_t huge = 50000000;
+  for (int field : {0, 1}) std::memcpy(&stream[lastEntry + 4 * size_t(field)], &huge, 4);
+  test::TestAsset big = test::makeTestAsset({{0, &s.plain}});
+  big.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName]["levels"][s.plain.levels.size() - 1]["vertexCount"] = huge;
+  // Put the edited header into the binary chunk (level 0 starts after the filler).
+  std::memcpy(big.bin.data() + 100, stream.data(), codec::kHeaderFixedBytes + codec::kLevelEntryBytes * s.plain.levels.size());
+  const std::vector<uint8_t> bigGlb = big.glb();
+  options.limits.maxVertices = 10000000;
+  Result<ProgressiveAsset> bigAsset = assetOf(bigGlb, options);
+  ASSERT_FALSE(bigAsset.isOk());
+  EXPECT_EQ(bigAsset.status().code(), StatusCode::LimitExceeded);
+  options.limits = {};
+  Result<ProgressiveAsset> allowed = assetOf(bigGlb, options);
+  ASSERT_TRUE(allowed.isOk());
+  Result<ProgressiveMesh> bigMesh = allowed->createMesh(0);
+  ASSERT_TRUE(bigMesh.isOk());
+  // Within the limits but inconsistent: the header check refuses it, still before any output allocation.
+  EXPECT_EQ(bigMesh->decodeTo(0).code(), StatusCode::Corrupt);
+  EXPECT_EQ(bigMesh->decodedLevels(), 0u);
+  LoaderOptions tight;
+  tight.allocator = counter.allocator();
+  tight.limits.maxVertices = 10000000;
+  Result<ProgressiveMesh> viaJson = ProgressiveMesh::fromExtensionJson(
+      big.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName].dump(), {}, tight);
+  EXPECT_EQ(viaJson.status().code(), StatusCode::LimitExceeded);
+  EXPECT_EQ(counter.calls, 0u);
+}
+
+TEST(LoaderDecode, ExtensionJsonWithABufferViewCallback) {
+  Streams s;
+  const test::TestAsset a = test::makeTestAsset({{0, &s.attributed}});
+  const std::vector<uint8_t> glb = a.glb();
+  Result<ProgressiveAsset> asset = assetOf(glb);
+  ASSERT_TRUE(asset.isOk());
+  // The engine's glTF library resolved bufferViews; here, from the asset's BIN copy.
+  const nlohmann::json& views = a.json["bufferViews"];
+  int calls = 0;
+  uint32_t available = 2;  // bufferViews 1..2 (levels 0 and 1) have "arrived"
+  BufferViewSource source = [&](uint32_t view) -> ByteSpan {
+    ++calls;
+    if (view > available) return {};
+    const size_t offset = views[view]["byteOffset"].get<size_t>(), length = views[view]["byteLength"].get<size_t>();
+    return {a.bin.data() + offset, length};
+  };
+  const std::string ext = a.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName].dump();
+  Result<ProgressiveMesh> mesh = ProgressiveMesh::fromExtensionJson(ext, source);
+  ASSERT_TRUE(mesh.isOk()) << mesh.status().message();
+  const uint32_t last = mesh->levelCount() - 1;
+  EXPECT_EQ(mesh->decodeTo(last).code(), StatusCode::Truncated);
+  EXPECT_EQ(mesh->decodedLevels(), 2u);
+  available = 1000;
+  ASSERT_TRUE(mesh->decodeTo(last).isOk());
+  EXPECT_EQ(calls, 2 + 1 + int(last) - 1);
+  codec::StreamDecoder reference;
+  ASSERT_TRUE(reference.decodeStream(s.attributed.bytes.data(), s.attributed.bytes.size()).isOk());
+  expectViewMatches(mesh->view(), expectedOf(reference), reference.header());
+  // The accessor indices come from the extension's attribute map.
+  const AttributeView* normal = mesh->view().findAttribute("NORMAL");
+  ASSERT_NE(normal, nullptr);
+  EXPECT_EQ(normal->accessor, a.json["meshes"][0]["primitives"][0]["attributes"]["NORMAL"].get<uint32_t>());
+  const AttributeView* joints = mesh->view().findAttribute("JOINTS_0");
+  ASSERT_NE(joints, nullptr);
+  EXPECT_EQ(joints->componentType, 5123);
+  // Without a source, only decodeNext works.
+  Result<ProgressiveMesh> bare = ProgressiveMesh::fromExtensionJson(ext);
+  ASSERT_TRUE(bare.isOk());
+  EXPECT_EQ(bare->decodeTo(0).code(), StatusCode::InvalidArgument);
+}
+
+TEST(LoaderDecode, MovedMeshKeepsDecoding) {
+  Streams s;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.plain}}).glb();
+  Result<ProgressiveMesh> mesh = Status(StatusCode::Internal, "unset");
+  {
+    Result<ProgressiveAsset> asset = assetOf(glb);
+    ASSERT_TRUE(asset.isOk());
+    mesh = asset->createMesh(0);
+    ASSERT_TRUE(mesh.isOk());
+  }  // the asset is gone; the mesh keeps its bytes alive
+  ProgressiveMesh moved = std::move(*mesh);
+  ASSERT_TRUE(moved.decodeTo(moved.levelCount() - 1).isOk());
+  EXPECT_EQ(moved.view().vertexCount, s.plain.levels.back().vertices);
+}
+
+}  // namespace
+}  // namespace pwmesh

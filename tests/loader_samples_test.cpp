@@ -1,0 +1,114 @@
+// The samples in samples/, run on assets the test writes (until the converter
+// writes real ones): they must decode every level and report what they did.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "loader_test_assets.h"
+#include "test_paths.h"
+
+namespace pwmesh {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string sampleTool(const std::string& name) { return std::string(PWMESH_BINARY_DIR) + "/samples/" + name; }
+
+// Runs a command; returns its exit code and stdout.
+int run(const std::string& command, std::string& output) {
+  output.clear();
+  std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return -1;
+  char buffer[4096];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+size_t countLines(const std::string& text, const std::string& prefix) {
+  std::istringstream in(text);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(prefix, 0) == 0) ++n;
+  return n;
+}
+
+struct SampleFiles {
+  EncodedStream sphere = test::encodeTestMesh(test::makeSphere(12, 16));
+  EncodedStream torus = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12));
+  std::string dir = test::tempPath("loader_samples");
+  std::string glb, gltf;
+  SampleFiles() {
+    fs::create_directories(dir);
+    const std::vector<test::AssetPrimitive> primitives = {{0, &sphere}, {1, &torus}};
+    glb = test::writeTestAsset(test::makeTestAsset(primitives), test::AssetLayout::Glb, dir, "model");
+    gltf = test::writeTestAsset(test::makeTestAsset(primitives, test::AssetLayout::GltfSplitLevels, "split"),
+                                test::AssetLayout::GltfSplitLevels, dir, "split");
+  }
+  size_t levels() const { return sphere.levels.size() + torus.levels.size(); }
+};
+
+#define REQUIRE_SAMPLE(name)                                                  \
+  if (!fs::exists(sampleTool(name))) GTEST_SKIP() << "samples not built (PWMESH_BUILD_SAMPLES=OFF)"
+
+TEST(LoaderSamples, DecodeLevelsPrintsEveryLevel) {
+  REQUIRE_SAMPLE("decode_levels");
+  SampleFiles f;
+  std::string out;
+  ASSERT_EQ(run(sampleTool("decode_levels") + " " + f.glb, out), 0) << out;
+  EXPECT_EQ(countLines(out, "mesh "), 2u) << out;
+  EXPECT_EQ(countLines(out, "  level "), f.levels()) << out;
+  const std::string last = std::to_string(f.torus.levels.back().triangles) + " triangles";
+  EXPECT_NE(out.find(last), std::string::npos) << out;
+  // A missing file: one line naming it, exit 1.
+  ASSERT_EQ(run(sampleTool("decode_levels") + " " + f.dir + "/missing.glb", out), 1);
+  EXPECT_NE(out.find("missing.glb"), std::string::npos);
+  EXPECT_EQ(countLines(out, "decode_levels: "), 1u);
+}
+
+TEST(LoaderSamples, StreamLevelsReadsRangesOrOneFilePerLevel) {
+  REQUIRE_SAMPLE("stream_levels");
+  SampleFiles f;
+  std::string ranges, split;
+  ASSERT_EQ(run(sampleTool("stream_levels") + " " + f.glb, ranges), 0) << ranges;
+  EXPECT_EQ(countLines(ranges, "  range "), f.levels()) << ranges;
+  ASSERT_EQ(run(sampleTool("stream_levels") + " --split-levels " + f.gltf, split), 0) << split;
+  EXPECT_EQ(countLines(split, "  range "), f.levels()) << split;
+  // The same levels either way; only the byte offsets differ.
+  auto afterArrow = [](const std::string& text) {
+    std::string out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+      if (line.find("->") != std::string::npos) out += line.substr(line.find("->")) + "\n";
+    return out;
+  };
+  EXPECT_EQ(afterArrow(ranges), afterArrow(split));
+  std::string out;
+  EXPECT_EQ(run(sampleTool("stream_levels") + " --split-levels " + f.glb, out), 1) << "a .glb has no level files";
+}
+
+TEST(LoaderSamples, ExportLodsWritesAnObjPerLevel) {
+  REQUIRE_SAMPLE("export_lods");
+  SampleFiles f;
+  const std::string outDir = f.dir + "/lods";
+  fs::remove_all(outDir);
+  fs::create_directories(outDir);
+  std::string out;
+  ASSERT_EQ(run(sampleTool("export_lods") + " " + f.glb + " " + outDir, out), 0) << out;
+  size_t objs = 0;
+  for (const auto& e : fs::directory_iterator(outDir)) objs += e.path().extension() == ".obj";
+  EXPECT_EQ(objs, f.levels());
+  std::ifstream last(outDir + "/model_m1_p0_level" + std::to_string(f.torus.levels.size() - 1) + ".obj");
+  std::stringstream text;
+  text << last.rdbuf();
+  EXPECT_EQ(countLines(text.str(), "f "), f.torus.levels.back().triangles);
+  EXPECT_EQ(countLines(text.str(), "vn "), countLines(text.str(), "v "));
+  EXPECT_GT(countLines(text.str(), "vt "), 0u);
+}
+
+}  // namespace
+}  // namespace pwmesh
