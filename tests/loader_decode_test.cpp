@@ -397,16 +397,27 @@ TEST(LoaderDecode, HostileCountsAreRefusedBeforeAllocating) {
   Status st = mesh->decodeTo(0);
   EXPECT_EQ(st.code(), StatusCode::Corrupt) << st.message();
   EXPECT_EQ(counter.calls, 0u);
-  // A stream header that declares huge levels (and JSON that agrees): the
-  // limits refuse it before the decoder allocates for it.
-  std::vector<uint8_t> stream = s.plain.bytes;
-  const size_t lastEntry = codec::kHeaderFixedBytes + codec::kLevelEntryBytes * (s.plain.levels.size() - 1);
+  // A stream header that declares a huge last level (and JSON that agrees): the
+  // limits refuse it before the decoder allocates for it. The header is
+  // rewritten in front of the unchanged base mesh payload.
+  Result<codec::StreamHeader> header = codec::readStreamHeader(s.plain.bytes.data(), s.plain.bytes.size());
+  ASSERT_TRUE(header.isOk());
+  const size_t oldHeaderBytes = header->headerBytes, payload = s.plain.levels[0].bytes - oldHeaderBytes;
   const uint32_t huge = 50000000;
-  for (int field : {0, 1}) std::memcpy(&stream[lastEntry + 4 * size_t(field)], &huge, 4);
-  test::TestAsset big = test::makeTestAsset({{0, &s.plain}});
-  big.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName]["levels"][s.plain.levels.size() - 1]["vertexCount"] = huge;
-  // Put the edited header into the binary chunk (level 0 starts after the filler).
-  std::memcpy(big.bin.data() + 100, stream.data(), codec::kHeaderFixedBytes + codec::kLevelEntryBytes * s.plain.levels.size());
+  header->levels.back().vertexCount = huge;
+  header->levels.back().wedgeCount = huge;
+  std::vector<uint8_t> level0 = codec::writeStreamHeader(*header, payload);
+  level0.insert(level0.end(), s.plain.bytes.begin() + ptrdiff_t(oldHeaderBytes), s.plain.bytes.begin() + ptrdiff_t(s.plain.levels[0].bytes));
+  EncodedStream hostile = s.plain;
+  hostile.bytes = level0;
+  hostile.bytes.insert(hostile.bytes.end(), s.plain.bytes.begin() + ptrdiff_t(s.plain.levels[0].bytes), s.plain.bytes.end());
+  hostile.levels[0].bytes = static_cast<uint32_t>(level0.size());
+  test::TestAsset big = test::makeTestAsset({{0, &hostile}});
+  // The JSON agrees with the hostile header (the test writer cannot read it back: it is inconsistent).
+  auto& bigLevels = big.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName]["levels"];
+  for (size_t k = 0; k < bigLevels.size(); ++k) bigLevels[k]["vertexCount"] = levels[k]["vertexCount"];
+  bigLevels[0]["vertexCount"] = header->levels[0].wedgeCount;
+  bigLevels.back()["vertexCount"] = huge;
   const std::vector<uint8_t> bigGlb = big.glb();
   options.limits.maxVertices = 10000000;
   Result<ProgressiveAsset> bigAsset = assetOf(bigGlb, options);
