@@ -316,7 +316,7 @@ void printLevelTable(const char* file) {
   }
   std::printf("\n%s (%zu levels, %zu stream bytes)\n", file, n, m.streamBytes);
   std::printf("level  vertices triangles   bytes  decode_us  delta_upload  span_upload  full_upload\n");
-  size_t deltaTotal = 0, spanTotal = 0, fullTotal = 0;
+  size_t deltaTotal = 0, spanTotal = 0, fullTotal = 0, appendRebuildTotal = 0;
   for (size_t k = 0; k < n; ++k) {
     std::sort(times[k].begin(), times[k].end());
     const LevelRecord& r = m.levels[k];
@@ -328,11 +328,14 @@ void printLevelTable(const char* file) {
     deltaTotal += delta;
     spanTotal += span;
     fullTotal += full;
+    appendRebuildTotal += vertexBytes + triangles * 12;  // new vertices, whole index buffer
     std::printf("%5zu %9u %9zu %7u %10.1f %13zu %12zu %12zu\n", k, r.vertexCount, triangles,
                 unsigned(asset->primitives()[0].levels[k].byteLength), times[k][times[k].size() / 2], delta, span, full);
   }
-  std::printf("total upload bytes: delta %zu, from lowest rewritten slot %zu, full re-upload each level %zu (%.1fx the delta)\n", deltaTotal,
-              spanTotal, fullTotal, double(fullTotal) / double(deltaTotal));
+  std::printf("total upload bytes: delta %zu, from lowest rewritten slot %zu, new vertices + whole index buffer %zu, "
+              "everything each level %zu (%.2fx the delta, %.2fx append+rebuild)\n",
+              deltaTotal, spanTotal, appendRebuildTotal, fullTotal, double(fullTotal) / double(deltaTotal),
+              double(fullTotal) / double(appendRebuildTotal));
 }
 
 }  // namespace

@@ -36,6 +36,11 @@ TEST(LoaderCApi, OpensAFileListsLevelsAndDecodesEveryLevel) {
   EXPECT_STREQ(level.uri, "");
 
   pwmesh_mesh* mesh = nullptr;
+  ASSERT_EQ(pwmesh_asset_create_mesh(asset, 5, &mesh), PWMESH_INVALID_ARGUMENT);
+  ASSERT_NE(mesh, nullptr);
+  EXPECT_NE(std::string(pwmesh_mesh_error(mesh)).find("primitive 5"), std::string::npos) << pwmesh_mesh_error(mesh);
+  EXPECT_STREQ(pwmesh_asset_error(asset), "") << "a failed create_mesh leaves the shared asset untouched";
+  pwmesh_mesh_destroy(mesh);
   ASSERT_EQ(pwmesh_asset_create_mesh(asset, 0, &mesh), PWMESH_OK);
   pwmesh_asset_destroy(asset);  // the mesh keeps what it needs
   const uint32_t last = pwmesh_mesh_level_count(mesh) - 1;
@@ -51,7 +56,7 @@ TEST(LoaderCApi, OpensAFileListsLevelsAndDecodesEveryLevel) {
   EXPECT_EQ(view.vertex_count, reference.mesh().wedgeCount());
   EXPECT_EQ(view.triangle_count, reference.mesh().triangleCount());
   EXPECT_EQ(std::memcmp(view.indices, reference.mesh().cornerWedges.data(), 12 * size_t(view.triangle_count)), 0);
-  ASSERT_EQ(view.attribute_count, 4u);
+  ASSERT_EQ(view.attribute_count, 6u);
   const int normal = pwmesh_mesh_find_attribute(mesh, "NORMAL");
   ASSERT_GE(normal, 0);
   EXPECT_EQ(pwmesh_mesh_find_attribute(mesh, "COLOR_7"), -1);
@@ -61,7 +66,7 @@ TEST(LoaderCApi, OpensAFileListsLevelsAndDecodesEveryLevel) {
   EXPECT_EQ(attribute.components, 3u);
   const std::vector<float> normals = reference.attributeAsFloat(size_t(normal));
   EXPECT_EQ(std::memcmp(attribute.data, normals.data(), normals.size() * 4), 0);
-  EXPECT_EQ(pwmesh_mesh_get_attribute(mesh, 4, &attribute), PWMESH_INVALID_ARGUMENT);
+  EXPECT_EQ(pwmesh_mesh_get_attribute(mesh, 6, &attribute), PWMESH_INVALID_ARGUMENT);
 
   pwmesh_mesh_delta delta;
   pwmesh_mesh_get_delta(mesh, &delta);

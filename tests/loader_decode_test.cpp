@@ -2,6 +2,7 @@
 // level choice, the allocator, and clean failures on missing or bad bytes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <map>
 
@@ -475,6 +476,14 @@ TEST(LoaderDecode, ExtensionJsonWithABufferViewCallback) {
   const AttributeView* joints = mesh->view().findAttribute("JOINTS_0");
   ASSERT_NE(joints, nullptr);
   EXPECT_EQ(joints->componentType, 5123);
+  const AttributeView* color = mesh->view().findAttribute("COLOR_0");
+  ASSERT_NE(color, nullptr);
+  EXPECT_TRUE(color->normalized);
+  // Tangents keep their handedness in w.
+  const AttributeView* tangent = mesh->view().findAttribute("TANGENT");
+  ASSERT_NE(tangent, nullptr);
+  ASSERT_EQ(tangent->components, 4u);
+  for (uint32_t v = 0; v < mesh->view().vertexCount; ++v) ASSERT_EQ(std::fabs(tangent->data[4 * v + 3]), 1.0f);
   // Without a source, only decodeNext works.
   Result<ProgressiveMesh> bare = ProgressiveMesh::fromExtensionJson(ext);
   ASSERT_TRUE(bare.isOk());

@@ -17,10 +17,10 @@
 
 namespace pwmesh::test {
 
-// A torus as glTF exports it (seam vertices duplicated) with NORMAL,
-// TEXCOORD_0, JOINTS_0 and WEIGHTS_0, so that every attribute kind is covered.
+// A torus as glTF exports it (seam vertices duplicated) with NORMAL, TANGENT,
+// TEXCOORD_0, COLOR_0, JOINTS_0 and WEIGHTS_0, so that every attribute kind is covered.
 struct AttributedMesh {
-  std::vector<float> positions, normals, uvs, joints, weights;
+  std::vector<float> positions, normals, tangents, uvs, colors, joints, weights;
   std::vector<uint32_t> indices;
   uint32_t vertexCount() const { return static_cast<uint32_t>(positions.size() / 3); }
 };
@@ -33,7 +33,9 @@ inline AttributedMesh makeAttributedTorus(int ring, int tube) {
       const float u = 2 * kPi * float(i % ring) / float(ring), v = 2 * kPi * float(j % tube) / float(tube);
       m.positions.insert(m.positions.end(), {(R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)});
       m.normals.insert(m.normals.end(), {std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v)});
+      m.tangents.insert(m.tangents.end(), {-std::sin(u), std::cos(u), 0, i < ring / 2 ? 1.0f : -1.0f});
       m.uvs.insert(m.uvs.end(), {float(i) / float(ring), float(j) / float(tube)});
+      m.colors.insert(m.colors.end(), {0.5f + 0.5f * std::sin(u), 0.5f + 0.5f * std::cos(v), 0.25f, 1});
       // Two bones blended around the ring: the weights vary smoothly, sum to 1.
       const float t = 0.5f + 0.5f * std::cos(u);
       m.joints.insert(m.joints.end(), {float(i % ring < ring / 2 ? 0 : 2), 1, 3, 0});
@@ -58,10 +60,14 @@ inline std::vector<AttributeInput> attributeInputs(const AttributedMesh& m) {
     return a;
   };
   std::vector<AttributeInput> inputs = {input("NORMAL", codec::AttributeKind::Octahedral, 3, 10, m.normals),
+                                        input("TANGENT", codec::AttributeKind::Octahedral, 4, 10, m.tangents),
                                         input("TEXCOORD_0", codec::AttributeKind::Quantized, 2, 12, m.uvs),
+                                        input("COLOR_0", codec::AttributeKind::Quantized, 4, 8, m.colors),
                                         input("JOINTS_0", codec::AttributeKind::Integer, 4, 0, m.joints),
                                         input("WEIGHTS_0", codec::AttributeKind::Quantized, 4, 8, m.weights)};
-  inputs[2].descriptor.componentType = 5123;  // unsigned short joints
+  inputs[3].descriptor.componentType = 5121;  // normalized unsigned byte colours
+  inputs[3].descriptor.normalized = true;
+  inputs[4].descriptor.componentType = 5123;  // unsigned short joints
   return inputs;
 }
 

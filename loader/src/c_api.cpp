@@ -144,10 +144,11 @@ pwmesh_status pwmesh_asset_level_info(const pwmesh_asset* asset, uint32_t primit
 }
 
 pwmesh_status pwmesh_asset_create_mesh(pwmesh_asset* asset, uint32_t primitive, pwmesh_mesh** out) {
-  if (!out || !asset || !asset->asset) return PWMESH_INVALID_ARGUMENT;
-  const pwmesh_status status = adoptMesh(asset->asset->createMesh(primitive), out);
-  if (status != PWMESH_OK && *out) asset->error = (*out)->error;
-  return status;
+  if (!out) return PWMESH_INVALID_ARGUMENT;
+  *out = nullptr;
+  if (!asset || !asset->asset) return PWMESH_INVALID_ARGUMENT;
+  // A failure's message goes on the new mesh handle, never on the shared asset.
+  return adoptMesh(asset->asset->createMesh(primitive), out);
 }
 
 pwmesh_status pwmesh_mesh_open_extension(const char* json, size_t json_size, pwmesh_buffer_view_callback callback, void* user,

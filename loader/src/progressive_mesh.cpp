@@ -231,7 +231,10 @@ Result<ProgressiveMesh> ProgressiveMesh::fromExtensionJson(std::string_view exte
 
 const PrimitiveInfo& ProgressiveMesh::info() const { return state_->info; }
 uint32_t ProgressiveMesh::levelCount() const { return static_cast<uint32_t>(state_->info.levels.size()); }
-const LevelInfo& ProgressiveMesh::level(uint32_t index) const { return state_->info.levels.at(index); }
+const LevelInfo& ProgressiveMesh::level(uint32_t index) const {
+  static const LevelInfo kNoLevel;
+  return index < state_->info.levels.size() ? state_->info.levels[index] : kNoLevel;
+}
 uint32_t ProgressiveMesh::decodedLevels() const { return state_->decoder.levelsDecoded(); }
 
 Status ProgressiveMesh::decodeNext(const uint8_t* data, size_t size) {

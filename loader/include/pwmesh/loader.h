@@ -59,7 +59,8 @@ struct ByteSpan {
 // GPU memory. Leave both functions null for operator new / delete. The codec's
 // own working state (about as large again) uses the standard allocator.
 struct Allocator {
-  // `bytes` of memory aligned to `alignment` (a power of two, at most 16), or nullptr to refuse.
+  // `bytes` of memory aligned to `alignment` (a power of two, at most 16), or
+  // nullptr to refuse (the decode call then fails with StatusCode::LimitExceeded).
   void* (*allocate)(void* user, size_t bytes, size_t alignment) = nullptr;
   // Frees what allocate returned; `bytes` is the size that was asked for.
   void (*deallocate)(void* user, void* pointer, size_t bytes) = nullptr;
@@ -91,7 +92,8 @@ struct LevelInfo {
   // Where the bytes are: `uri` empty means the .glb file itself (its binary
   // chunk), and byteOffset is then an offset in the .glb file, ready for an
   // HTTP Range request; otherwise `uri` is the external buffer's uri as written
-  // in the glTF (relative to it) and byteOffset an offset in that file. For a
+  // in the glTF (relative to it) and byteOffset an offset in that file ("data:"
+  // for a base64 buffer inside the JSON, decoded when the asset opens). For a
   // mesh made by fromExtensionJson, uri is empty and byteOffset is the offset
   // in the stream (the sum of the earlier levels' byteLength).
   std::string uri;
@@ -127,8 +129,9 @@ struct AttributeView {
   std::string_view name;      // glTF semantic: NORMAL, TEXCOORD_0, COLOR_0, TANGENT, JOINTS_0, WEIGHTS_0, _CUSTOM...
   uint32_t components = 0;    // floats per vertex, 1..4
   const float* data = nullptr;
-  // How the asset wants it presented: the accessor's glTF componentType and
-  // normalized flag, and the accessor's index (UINT32_MAX if not listed).
+  // How the asset wants it presented: the glTF componentType and normalized
+  // flag the stream records for it (those of its accessor), and the accessor's
+  // index from the extension's attribute map (UINT32_MAX if not listed).
   uint16_t componentType = 5126;
   bool normalized = false;
   uint32_t accessor = UINT32_MAX;
@@ -166,8 +169,7 @@ struct IndexRange {
 //     now hold other indices: a refinement rewrites the slots of the triangles it
 //     replaces with the first triangles of each new fan;
 //   * triangles appendedTriangles.first.. are new (the rest of the fans).
-// Whether to patch or to rebuild the index buffer: see docs in bench/loader_bench.cpp
-// and the note at ProgressiveMesh::delta().
+// Whether to patch or to re-upload the index buffer: see ProgressiveMesh::delta().
 struct MeshDelta {
   uint32_t firstLevel = 0;     // the first level this call decoded
   uint32_t levelsDecoded = 0;  // how many levels it decoded (0: nothing changed)
@@ -200,7 +202,7 @@ class ProgressiveMesh {
 
   const PrimitiveInfo& info() const;
   uint32_t levelCount() const;
-  const LevelInfo& level(uint32_t index) const;  // index < levelCount()
+  const LevelInfo& level(uint32_t index) const;  // an all-zero LevelInfo if index >= levelCount()
   // Levels decoded so far: 0 before the base mesh, levelCount() when complete.
   uint32_t decodedLevels() const;
 
@@ -223,12 +225,17 @@ class ProgressiveMesh {
 
   // The mesh after decodedLevels() levels (empty before the base mesh).
   MeshView view() const;
-  // What the last decodeNext / decodeTo changed. Patching costs 12 bytes per
-  // rewritten and appended triangle against 12 per triangle to rebuild, but the
-  // rewritten slots are scattered: engines that cannot upload scattered ranges
-  // cheaply should re-upload the index buffer from the lowest rewritten slot,
-  // or whole (bench/loader_bench.cpp measures both). Vertex buffers only grow:
-  // upload the appended range. Valid until the next decode call.
+  // What the last decodeNext / decodeTo changed; valid until the next decode
+  // call. How to upload it (measured by bench/loader_bench.cpp on the shared
+  // models, 12-bit positions):
+  //   * Vertex buffers only grow: upload appendedVertices, nothing else.
+  //   * The index buffer: re-upload it whole after each level, in one write.
+  //     Patching sends only about two thirds of those bytes, but as one small
+  //     write per rewritten triangle (about 190,000 writes over feline's 32
+  //     levels), which is slower even as plain memcpy; and the lowest rewritten
+  //     slot is near 0 at every level, so uploading "from the first dirty slot"
+  //     saves nothing. Patch only where scattered writes are cheap (persistently
+  //     mapped memory, a compute-shader scatter).
   MeshDelta delta() const;
 
   // Bytes held: the output buffers plus the codec's working state.

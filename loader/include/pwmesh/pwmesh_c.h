@@ -7,8 +7,8 @@
  * (as sqlite3_open does), so that the message can be read; destroy it anyway.
  * Only when out of memory do they leave *out NULL.
  *
- * Threads: an asset may be read by several threads (but its error text is its
- * own: read it on the thread that failed). A mesh is used by one thread at a
+ * Threads: an asset, once opened, may be used by several threads at once
+ * (nothing writes to it after opening). A mesh is used by one thread at a
  * time; different meshes decode concurrently. Nothing is global.
  */
 #ifndef PWMESH_C_H
@@ -92,7 +92,9 @@ typedef struct pwmesh_level_info {
 uint32_t pwmesh_asset_primitive_count(const pwmesh_asset* asset);
 pwmesh_status pwmesh_asset_primitive_info(const pwmesh_asset* asset, uint32_t primitive, pwmesh_primitive_info* out);
 pwmesh_status pwmesh_asset_level_info(const pwmesh_asset* asset, uint32_t primitive, uint32_t level, pwmesh_level_info* out);
-/* The asset may be destroyed before the mesh. */
+/* The asset may be destroyed before the mesh. On failure *out is NULL if the
+ * asset itself is unusable, else a mesh handle that only carries the message
+ * (pwmesh_mesh_error); destroy it. */
 pwmesh_status pwmesh_asset_create_mesh(pwmesh_asset* asset, uint32_t primitive, pwmesh_mesh** out);
 
 /* ---- Meshes ---- */
