@@ -28,5 +28,6 @@ void addVerifyCommand(CLI::App& app, Context& ctx);
 void addDistanceCommand(CLI::App& app, Context& ctx);
 void addCompareCommand(CLI::App& app, Context& ctx);
 void addConvertCommand(CLI::App& app, Context& ctx);
+void addRenderCommand(CLI::App& app, Context& ctx);
 
 }  // namespace pwmesh::cli

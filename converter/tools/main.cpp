@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   addDistanceCommand(app, ctx);
   addCompareCommand(app, ctx);
   addConvertCommand(app, ctx);
+  addRenderCommand(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
