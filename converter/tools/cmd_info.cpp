@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command.h"
+#include "pwmesh/gltf_source.h"
 #include "pwmesh/mesh_stats.h"
 #include "pwmesh/scene_reader.h"
 
@@ -48,6 +49,32 @@ nlohmann::json topologyJson(const MeshTopology& t) {
           {"isolatedVertices", t.isolatedVertices}};
 }
 
+// An EXT_mesh_progressive_wavelet primitive's level table, or null.
+nlohmann::json progressiveJson(const Scene& scene, const Primitive& p) {
+  if (!scene.gltf) return nullptr;
+  const nlohmann::json& d = scene.gltf->document;
+  nlohmann::json ext;
+  try {
+    ext = d.value("/meshes"_json_pointer / std::to_string(p.mesh) / "primitives" / std::to_string(p.primitive) /
+                                         "extensions" / "EXT_mesh_progressive_wavelet",
+                                     nlohmann::json());
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+  if (!ext.is_object() || !ext.contains("levels") || !ext["levels"].is_array()) return nullptr;
+  nlohmann::json levels = nlohmann::json::array();
+  uint64_t total = 0;
+  for (const nlohmann::json& l : ext["levels"]) {
+    const uint64_t bytes = l.value("byteLength", uint64_t(0));
+    total += bytes;
+    levels.push_back({{"vertices", l.value("vertexCount", uint64_t(0))},
+                      {"triangles", l.value("triangleCount", uint64_t(0))},
+                      {"bytes", bytes},
+                      {"error", l.value("error", 0.0)}});
+  }
+  return {{"levels", levels}, {"bytes", total}};
+}
+
 nlohmann::json sceneJson(const Scene& scene) {
   nlohmann::json primitives = nlohmann::json::array();
   for (const Primitive& p : scene.primitives) {
@@ -77,6 +104,7 @@ nlohmann::json sceneJson(const Scene& scene) {
                           {"duplicatePositions", s.duplicatePositions},
                           {"invalidTriangles", s.invalidTriangles},
                           {"welded", topologyJson(s.welded)}});
+    if (nlohmann::json progressive = progressiveJson(scene, p); !progressive.is_null()) primitives.back()["progressive"] = progressive;
   }
   return {{"file", scene.sourcePath},
           {"format", scene.format},

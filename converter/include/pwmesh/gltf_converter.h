@@ -1,0 +1,80 @@
+// Converting a scene into a GLB whose triangle primitives carry the
+// EXT_mesh_progressive_wavelet extension (see extension-spec/ and
+// /work/extension-decisions.md for the layout).
+//
+// Each triangle primitive is encoded as one progressive stream; its levels
+// become bufferViews placed in order at the end of the BIN chunk. The
+// primitive's ordinary attributes/indices hold a fallback (the base level, the
+// full mesh, or nothing). Everything else in the document is carried over as
+// rewriteAsGlb does; primitives the codec cannot take (points, lines, morph
+// targets, failed encodes) are passed through unchanged with a warning.
+// OBJ/PLY/OFF scenes become a one-node, one-mesh glTF.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pwmesh/codec/format.h"
+#include "pwmesh/encoder.h"
+#include "pwmesh/gltf_source.h"
+#include "pwmesh/mesh.h"
+#include "pwmesh/status.h"
+
+namespace pwmesh {
+
+inline constexpr const char* kProgressiveExtension = "EXT_mesh_progressive_wavelet";
+
+enum class FallbackMode { Base, Full, None };
+
+struct ConvertOptions {
+  EncodeOptions encode;  // position bits, WGC, adaptive, base vertices
+  int quantNormal = 10;
+  int quantTexcoord = 12;
+  int quantColor = 10;
+  int quantTangent = 10;
+  int quantWeights = 8;
+  int quantGeneric = 12;  // custom attributes that are not exact integers
+  FallbackMode fallback = FallbackMode::Base;
+  // Area samples per direction for each level's Hausdorff error: enough to be
+  // stable, few enough that many levels stay cheap.
+  uint64_t errorSamples = 20000;
+};
+
+struct ConvertedLevel {
+  uint32_t vertices = 0;   // glTF vertices (wedges) after this level
+  uint32_t positions = 0;  // codec vertices (welded positions)
+  uint32_t triangles = 0;
+  uint32_t bytes = 0;
+  double error = 0;  // Hausdorff distance to the last level, mesh units
+};
+
+struct ConvertedPrimitive {
+  int mesh = 0;
+  int primitive = 0;
+  size_t sceneIndex = 0;  // in Scene::primitives
+  uint32_t sourceVertices = 0;
+  uint32_t sourceTriangles = 0;
+  std::vector<ConvertedLevel> levels;
+  uint64_t bytes = 0;  // the whole stream
+  std::vector<codec::AttributeDescriptor> attributes;
+};
+
+struct ConvertResult {
+  std::vector<uint8_t> glb;
+  std::vector<ConvertedPrimitive> primitives;
+  std::vector<GltfPassThroughPrimitive> passedThrough;
+  std::vector<std::string> warnings;
+};
+
+// The codec descriptor (kind, bits, output componentType) a glTF attribute gets.
+codec::AttributeDescriptor attributeDescriptorFor(const VertexAttribute& attribute, const ConvertOptions& options);
+
+Result<ConvertResult> convertScene(const Scene& scene, const ConvertOptions& options = {});
+
+// A converted document as a plain GLB of one level: every progressive
+// primitive's attributes/indices replaced by level `level` decoded from its
+// bufferViews (its last level if it has fewer), the extension removed.
+Result<std::vector<uint8_t>> exportProgressiveLevel(const GltfSource& source, uint32_t level);
+
+}  // namespace pwmesh

@@ -1,0 +1,452 @@
+#include "pwmesh/gltf_converter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+#include <string>
+
+#include "gltf_json.h"
+#include "primitive_levels.h"
+#include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/gltf_accessor.h"
+#include "pwmesh/gltf_passthrough.h"
+
+namespace pwmesh {
+namespace {
+
+using gltf_json::Json;
+
+// A GltfSource for an OBJ/PLY/OFF scene: one scene, one node, one mesh whose
+// primitives the converter fills in. No material: glTF's default applies.
+GltfSource syntheticSource(const Scene& scene) {
+  GltfSource source;
+  source.path = scene.sourcePath;
+  Json primitives = Json::array();
+  for (size_t i = 0; i < scene.primitives.size(); ++i) primitives.push_back({{"attributes", Json::object()}});
+  source.document = {{"asset", {{"version", "2.0"}, {"generator", "pwmesh convert"}}},
+                     {"scene", 0},
+                     {"scenes", Json::array({{{"nodes", Json::array({0})}}})},
+                     {"nodes", Json::array({{{"mesh", 0}}})},
+                     {"meshes", Json::array({{{"primitives", primitives}}})}};
+  return source;
+}
+
+void addIndex(const Json& value, std::set<uint64_t>& out) {
+  uint64_t index = 0;
+  if (gltf_json::asUint(value, &index)) out.insert(index);
+}
+
+// Calls f(json&) on every place that holds an accessor index, other than the
+// attributes/indices of primitives in `skip` (mesh, primitive).
+template <typename F>
+void forEachAccessorReference(Json& document, const std::set<std::pair<int, int>>& skip, F&& f) {
+  if (gltf_json::findArray(document, "meshes")) {
+    Json& meshes = document["meshes"];
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      if (!gltf_json::findArray(meshes[m], "primitives")) continue;
+      Json& primitives = meshes[m]["primitives"];
+      for (size_t p = 0; p < primitives.size(); ++p) {
+        Json& primitive = primitives[p];
+        if (!skip.count({int(m), int(p)})) {
+          if (gltf_json::has(primitive, "attributes") && primitive["attributes"].is_object())
+            for (auto& [name, value] : primitive["attributes"].items()) f(value);
+          if (gltf_json::has(primitive, "indices")) f(primitive["indices"]);
+        }
+        if (gltf_json::findArray(primitive, "targets"))
+          for (Json& target : primitive["targets"])
+            if (target.is_object())
+              for (auto& [name, value] : target.items()) f(value);
+        if (gltf_json::has(primitive, "extensions") && gltf_json::has(primitive["extensions"], kProgressiveExtension)) {
+          Json& ext = primitive["extensions"][kProgressiveExtension];
+          if (gltf_json::has(ext, "attributes"))
+            for (auto& [name, value] : ext["attributes"].items()) f(value);
+        }
+      }
+    }
+  }
+  if (gltf_json::findArray(document, "skins"))
+    for (Json& skin : document["skins"])
+      if (gltf_json::has(skin, "inverseBindMatrices")) f(skin["inverseBindMatrices"]);
+  if (gltf_json::findArray(document, "animations"))
+    for (Json& animation : document["animations"])
+      if (gltf_json::findArray(animation, "samplers"))
+        for (Json& sampler : animation["samplers"]) {
+          if (gltf_json::has(sampler, "input")) f(sampler["input"]);
+          if (gltf_json::has(sampler, "output")) f(sampler["output"]);
+        }
+  if (gltf_json::findArray(document, "nodes"))
+    for (Json& node : document["nodes"])
+      if (gltf_json::has(node, "extensions") && gltf_json::has(node["extensions"], "EXT_mesh_gpu_instancing")) {
+        Json& ext = node["extensions"]["EXT_mesh_gpu_instancing"];
+        if (gltf_json::has(ext, "attributes"))
+          for (auto& [name, value] : ext["attributes"].items()) f(value);
+      }
+}
+
+// The bufferViews an accessor reads (its own and its sparse blocks').
+std::set<uint64_t> viewsOfAccessor(const Json& accessor) {
+  std::set<uint64_t> views;
+  if (gltf_json::has(accessor, "bufferView")) addIndex(accessor["bufferView"], views);
+  if (gltf_json::has(accessor, "sparse")) {
+    const Json& sparse = accessor["sparse"];
+    for (const char* part : {"indices", "values"})
+      if (gltf_json::has(sparse, part) && gltf_json::has(sparse[part], "bufferView")) addIndex(sparse[part]["bufferView"], views);
+  }
+  return views;
+}
+
+// Which source bufferViews to keep: all but those only the replaced
+// primitives' own accessors read. Returns the accessors that become unused.
+std::set<uint64_t> planDrops(const GltfSource& source, const std::set<std::pair<int, int>>& replaced, std::vector<bool>& keepViews) {
+  Json document = source.document;
+  std::set<uint64_t> used, replacedAccessors;
+  forEachAccessorReference(document, replaced, [&](Json& v) { addIndex(v, used); });
+  std::set<std::pair<int, int>> none;
+  forEachAccessorReference(document, none, [&](Json& v) { addIndex(v, replacedAccessors); });
+  std::set<uint64_t> freed;
+  for (uint64_t a : replacedAccessors)
+    if (!used.count(a)) freed.insert(a);
+
+  const size_t viewCount = gltf_json::arraySize(source.document, "bufferViews");
+  std::vector<int> readers(viewCount, 0), freedReaders(viewCount, 0);
+  if (const Json* accessors = gltf_json::findArray(source.document, "accessors"))
+    for (size_t a = 0; a < accessors->size(); ++a)
+      for (uint64_t v : viewsOfAccessor((*accessors)[a]))
+        if (v < viewCount) {
+          ++readers[v];
+          if (freed.count(a)) ++freedReaders[v];
+        }
+  keepViews.assign(viewCount, true);
+  for (size_t v = 0; v < viewCount; ++v)
+    if (readers[v] > 0 && readers[v] == freedReaders[v]) keepViews[v] = false;
+  return freed;
+}
+
+// Removes the given accessors and renumbers every known reference.
+void removeAccessors(Json& document, const std::set<uint64_t>& freed) {
+  if (freed.empty() || !gltf_json::findArray(document, "accessors")) return;
+  Json& accessors = document["accessors"];
+  std::vector<int64_t> remap(accessors.size(), -1);
+  Json kept = Json::array();
+  for (size_t a = 0; a < accessors.size(); ++a) {
+    if (freed.count(a)) continue;
+    remap[a] = int64_t(kept.size());
+    kept.push_back(std::move(accessors[a]));
+  }
+  accessors = std::move(kept);
+  std::set<std::pair<int, int>> none;
+  forEachAccessorReference(document, none, [&](Json& v) {
+    uint64_t index = 0;
+    if (gltf_json::asUint(v, &index) && index < remap.size() && remap[index] >= 0) v = remap[index];
+  });
+}
+
+template <typename T>
+std::vector<uint8_t> bytesOf(const std::vector<T>& values) {
+  std::vector<uint8_t> out(values.size() * sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), values.data(), out.size());
+  return out;
+}
+
+const char* typeOf(int components) {
+  static const char* kTypes[] = {"SCALAR", "SCALAR", "VEC2", "VEC3", "VEC4"};
+  return kTypes[components];
+}
+
+// Vertex data for one attribute in its output componentType, each element
+// padded to 4 bytes as glTF requires for vertex attributes. Returns the stride.
+std::vector<uint8_t> packAttribute(const std::vector<float>& values, int components, ComponentType type, size_t count,
+                                   int* stride) {
+  const int size = componentByteSize(type);
+  const int element = size * components;
+  *stride = (element + 3) / 4 * 4;
+  std::vector<uint8_t> out(count * size_t(*stride), 0);
+  for (size_t v = 0; v < count; ++v)
+    for (int c = 0; c < components; ++c) {
+      const float x = values[v * size_t(components) + size_t(c)];
+      uint8_t* p = out.data() + v * size_t(*stride) + size_t(c) * size_t(size);
+      switch (type) {
+        case ComponentType::Float: std::memcpy(p, &x, 4); break;
+        case ComponentType::UInt8: *p = static_cast<uint8_t>(std::lround(x)); break;
+        case ComponentType::Int8: *p = static_cast<uint8_t>(static_cast<int8_t>(std::lround(x))); break;
+        case ComponentType::UInt16: { const uint16_t q = static_cast<uint16_t>(std::lround(x)); std::memcpy(p, &q, 2); break; }
+        case ComponentType::Int16: { const int16_t q = static_cast<int16_t>(std::lround(x)); std::memcpy(p, &q, 2); break; }
+        case ComponentType::UInt32: { const uint32_t q = static_cast<uint32_t>(std::llround(x)); std::memcpy(p, &q, 4); break; }
+      }
+    }
+  return out;
+}
+
+// Fallback values a glTF validator accepts: weights that sum to one, colours in [0, 1].
+void tidyForGltf(const std::string& name, int components, std::vector<float>& values) {
+  if (name.rfind("WEIGHTS_", 0) == 0) {
+    for (size_t v = 0; v + size_t(components) <= values.size(); v += size_t(components)) {
+      double sum = 0;
+      for (int c = 0; c < components; ++c) sum += values[v + size_t(c)];
+      if (sum > 0)
+        for (int c = 0; c < components; ++c) values[v + size_t(c)] = static_cast<float>(values[v + size_t(c)] / sum);
+    }
+  } else if (name.rfind("COLOR_", 0) == 0) {
+    for (float& x : values) x = std::min(1.0f, std::max(0.0f, x));
+  }
+}
+
+// Writes the fallback accessors of one primitive and points it at them.
+// Returns attribute name -> accessor index (POSITION included).
+Result<std::map<std::string, int>> writeFallback(GlbBuilder& builder, Json& primitive, const PrimitiveLevels& levels,
+                                                 FallbackMode mode) {
+  const DecodedLevel& level = levels.fallback;
+  const bool data = mode != FallbackMode::None;
+  const size_t n = level.vertexCount;
+  std::map<std::string, int> accessors;
+  Json attributes = Json::object();
+
+  auto add = [&](const std::string& name, std::vector<float> values, int components, ComponentType type,
+                 bool withBounds) -> Status {
+    tidyForGltf(name, components, values);
+    AccessorSpec spec;
+    spec.componentType = type;
+    spec.count = n;
+    spec.type = typeOf(components);
+    if (data) {
+      int stride = 0;
+      const std::vector<uint8_t> bytes = packAttribute(values, components, type, n, &stride);
+      const int element = componentByteSize(type) * components;
+      spec.bufferView = builder.addBufferView(bytes, stride != element ? stride : 0, kTargetArrayBuffer);
+    }
+    if (withBounds) {
+      spec.min = Json::array();
+      spec.max = Json::array();
+      for (int c = 0; c < components; ++c) {
+        float lo = values[size_t(c)], hi = lo;
+        for (size_t v = 0; v < n; ++v) {
+          lo = std::min(lo, values[v * size_t(components) + size_t(c)]);
+          hi = std::max(hi, values[v * size_t(components) + size_t(c)]);
+        }
+        spec.min.push_back(lo);
+        spec.max.push_back(hi);
+      }
+    }
+    Result<int> index = builder.addAccessor(spec);
+    if (!index) return index.status().withContext(name);
+    accessors[name] = *index;
+    attributes[name] = *index;
+    return Status::ok();
+  };
+
+  PWMESH_RETURN_IF_ERROR(add("POSITION", level.positions, 3, ComponentType::Float, true));
+  const auto& descriptors = levels.summary.attributes;
+  for (size_t a = 0; a < descriptors.size(); ++a) {
+    const codec::AttributeDescriptor& d = descriptors[a];
+    PWMESH_RETURN_IF_ERROR(add(d.name, level.attributes[a], d.components, static_cast<ComponentType>(d.componentType), false));
+  }
+
+  AccessorSpec indices;
+  indices.componentType = n <= 65535 ? ComponentType::UInt16 : ComponentType::UInt32;
+  indices.count = level.indices.size();
+  if (data) {
+    if (indices.componentType == ComponentType::UInt16) {
+      std::vector<uint16_t> shorts(level.indices.begin(), level.indices.end());
+      indices.bufferView = builder.addBufferView(bytesOf(shorts), 0, kTargetElementArrayBuffer);
+    } else {
+      indices.bufferView = builder.addBufferView(bytesOf(level.indices), 0, kTargetElementArrayBuffer);
+    }
+  }
+  Result<int> indexAccessor = builder.addAccessor(indices);
+  if (!indexAccessor) return indexAccessor.status().withContext("indices");
+
+  primitive["attributes"] = attributes;
+  primitive["indices"] = *indexAccessor;
+  primitive.erase("mode");  // triangles, the default
+  return accessors;
+}
+
+void addExtensionName(Json& document, const char* list) {
+  Json& names = document[list];
+  if (!names.is_array()) names = Json::array();
+  for (const Json& name : names)
+    if (name == kProgressiveExtension) return;
+  names.push_back(kProgressiveExtension);
+}
+
+std::string primitiveName(int mesh, int primitive) {
+  return "mesh " + std::to_string(mesh) + " primitive " + std::to_string(primitive);
+}
+
+Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options) {
+  ConvertResult result;
+  const GltfSource source = scene.gltf ? *scene.gltf : syntheticSource(scene);
+  result.passedThrough = source.passedThrough;
+  for (const GltfPassThroughPrimitive& p : source.passedThrough)
+    result.warnings.push_back(primitiveName(p.mesh, p.primitive) + " passed through unchanged: " + p.reason);
+
+  // Encode first: a primitive the codec refuses stays as it was.
+  std::vector<PrimitiveLevels> encoded;
+  std::set<std::pair<int, int>> replaced;
+  for (size_t i = 0; i < scene.primitives.size(); ++i) {
+    Primitive primitive = scene.primitives[i];
+    if (!scene.gltf) {
+      primitive.mesh = 0;
+      primitive.primitive = int(i);
+    }
+    Result<PrimitiveLevels> levels = encodePrimitiveLevels(primitive, options);
+    if (!levels) {
+      result.warnings.push_back(primitiveName(primitive.mesh, primitive.primitive) + " passed through unchanged: " +
+                                levels.status().message());
+      result.passedThrough.push_back({primitive.mesh, primitive.primitive, levels.status().message()});
+      if (!scene.gltf) return levels.status();  // nothing to pass through
+      continue;
+    }
+    levels->summary.sceneIndex = i;
+    replaced.insert({primitive.mesh, primitive.primitive});
+    encoded.push_back(std::move(*levels));
+  }
+
+  std::vector<bool> keep;
+  const std::set<uint64_t> freed = planDrops(source, replaced, keep);
+  GlbBuilder builder(documentWithoutBinary(source));
+  Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
+  if (!remap) return remap.status();
+  PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
+  PWMESH_RETURN_IF_ERROR(embedImages(source, builder));
+
+  Json& document = builder.document();
+  std::vector<std::map<std::string, int>> attributeAccessors;
+  for (const PrimitiveLevels& levels : encoded) {
+    const ConvertedPrimitive& s = levels.summary;
+    Json& primitive = document["meshes"][size_t(s.mesh)]["primitives"][size_t(s.primitive)];
+    Result<std::map<std::string, int>> accessors = writeFallback(builder, primitive, levels, options.fallback);
+    if (!accessors) return accessors.status().withContext(primitiveName(s.mesh, s.primitive));
+    attributeAccessors.push_back(std::move(*accessors));
+  }
+  // The levels last, in order and contiguous: a loader streams the file's tail.
+  for (size_t i = 0; i < encoded.size(); ++i) {
+    const PrimitiveLevels& levels = encoded[i];
+    const ConvertedPrimitive& s = levels.summary;
+    Json ext = {{"version", 1}, {"levels", Json::array()}, {"attributes", Json::object()}};
+    for (size_t k = 0; k < s.levels.size(); ++k) {
+      const ConvertedLevel& level = s.levels[k];
+      const int view = builder.addBufferView(levels.stream.data() + levels.levelOffsets[k], level.bytes, 0, 0, 1);
+      ext["levels"].push_back({{"bufferView", view},
+                               {"vertexCount", level.vertices},
+                               {"triangleCount", level.triangles},
+                               {"byteLength", level.bytes},
+                               {"error", level.error}});
+    }
+    for (const auto& [name, index] : attributeAccessors[i]) ext["attributes"][name] = index;
+    document["meshes"][size_t(s.mesh)]["primitives"][size_t(s.primitive)]["extensions"][kProgressiveExtension] = ext;
+    result.primitives.push_back(s);
+  }
+  if (!encoded.empty()) {
+    addExtensionName(document, "extensionsUsed");
+    if (options.fallback == FallbackMode::None) addExtensionName(document, "extensionsRequired");
+  }
+  removeAccessors(document, freed);
+  Result<std::vector<uint8_t>> glb = builder.finish();
+  if (!glb) return glb.status();
+  result.glb = std::move(*glb);
+  return result;
+}
+
+void removeExtensionName(Json& document, const char* list) {
+  if (!gltf_json::findArray(document, list)) return;
+  Json kept = Json::array();
+  for (const Json& name : document[list])
+    if (name != kProgressiveExtension) kept.push_back(name);
+  if (kept.empty()) document.erase(list);
+  else document[list] = kept;
+}
+
+// The bytes of a bufferView in the source, checked.
+Result<std::pair<const uint8_t*, size_t>> viewBytes(const GltfSource& source, uint64_t index) {
+  const Json* views = gltf_json::findArray(source.document, "bufferViews");
+  if (!views || index >= views->size()) return errorStatus(StatusCode::ParseError, "bufferView " + std::to_string(index) + " does not exist");
+  const Json& view = (*views)[index];
+  uint64_t buffer = 0, offset = 0, length = 0;
+  PWMESH_RETURN_IF_ERROR(gltf_json::getOptionalUint(view, "buffer", 0, &buffer));
+  PWMESH_RETURN_IF_ERROR(gltf_json::getOptionalUint(view, "byteOffset", 0, &offset));
+  PWMESH_RETURN_IF_ERROR(gltf_json::getUint(view, "byteLength", &length));
+  if (buffer >= source.buffers.size() || offset > source.buffers[buffer].size() || length > source.buffers[buffer].size() - offset)
+    return errorStatus(StatusCode::ParseError, "bufferView " + std::to_string(index) + " lies outside its buffer");
+  return std::make_pair(source.buffers[buffer].data() + offset, static_cast<size_t>(length));
+}
+
+Result<std::vector<uint8_t>> exportLevel(const GltfSource& source, uint32_t wanted) {
+  std::set<std::pair<int, int>> progressive;
+  std::vector<PrimitiveLevels> decoded;
+  std::vector<bool> levelView(gltf_json::arraySize(source.document, "bufferViews"), false);
+  const Json* meshes = gltf_json::findArray(source.document, "meshes");
+  for (size_t m = 0; meshes && m < meshes->size(); ++m) {
+    const Json* primitives = gltf_json::findArray((*meshes)[m], "primitives");
+    for (size_t p = 0; primitives && p < primitives->size(); ++p) {
+      const Json& primitive = (*primitives)[p];
+      if (!gltf_json::has(primitive, "extensions") || !gltf_json::has(primitive["extensions"], kProgressiveExtension)) continue;
+      const std::string name = primitiveName(int(m), int(p));
+      const Json& ext = primitive["extensions"][kProgressiveExtension];
+      if (!gltf_json::findArray(ext, "levels") || ext["levels"].empty())
+        return errorStatus(StatusCode::ParseError, name + ": the extension has no levels");
+      codec::StreamDecoder decoder;
+      const size_t count = ext["levels"].size();
+      for (size_t k = 0; k < count; ++k) {
+        uint64_t view = 0;
+        PWMESH_RETURN_IF_ERROR(gltf_json::getUint(ext["levels"][k], "bufferView", &view).withContext(name));
+        Result<std::pair<const uint8_t*, size_t>> bytes = viewBytes(source, view);
+        if (!bytes) return bytes.status().withContext(name);
+        levelView[view] = true;
+        if (k > wanted) continue;
+        const Status status = k == 0 ? decoder.decodeBase(bytes->first, bytes->second) : decoder.decodeNext(bytes->first, bytes->second);
+        if (!status) return status.withContext(name + " level " + std::to_string(k));
+      }
+      PrimitiveLevels levels;
+      levels.summary.mesh = int(m);
+      levels.summary.primitive = int(p);
+      levels.summary.attributes = decoder.header().attributes;
+      levels.fallback = decodedLevelOf(decoder);
+      decoded.push_back(std::move(levels));
+      progressive.insert({int(m), int(p)});
+    }
+  }
+  std::vector<bool> keep;
+  const std::set<uint64_t> freed = planDrops(source, progressive, keep);
+  for (size_t v = 0; v < keep.size(); ++v)
+    if (levelView[v]) keep[v] = false;
+  GlbBuilder builder(documentWithoutBinary(source));
+  Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
+  if (!remap) return remap.status();
+  PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
+  PWMESH_RETURN_IF_ERROR(embedImages(source, builder));
+  Json& document = builder.document();
+  for (const PrimitiveLevels& levels : decoded) {
+    Json& primitive = document["meshes"][size_t(levels.summary.mesh)]["primitives"][size_t(levels.summary.primitive)];
+    Result<std::map<std::string, int>> accessors = writeFallback(builder, primitive, levels, FallbackMode::Full);
+    if (!accessors) return accessors.status();
+    primitive["extensions"].erase(kProgressiveExtension);
+    if (primitive["extensions"].empty()) primitive.erase("extensions");
+  }
+  removeExtensionName(document, "extensionsUsed");
+  removeExtensionName(document, "extensionsRequired");
+  removeAccessors(document, freed);
+  return builder.finish();
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> exportProgressiveLevel(const GltfSource& source, uint32_t level) {
+  try {
+    return exportLevel(source, level);
+  } catch (const nlohmann::json::exception& e) {
+    return errorStatus(StatusCode::ParseError, source.path + ": malformed glTF JSON: " + e.what());
+  }
+}
+
+Result<ConvertResult> convertScene(const Scene& scene, const ConvertOptions& options) {
+  try {
+    return convert(scene, options);
+  } catch (const nlohmann::json::exception& e) {
+    return errorStatus(StatusCode::InvalidArgument, scene.sourcePath + ": malformed glTF JSON: " + e.what());
+  }
+}
+
+}  // namespace pwmesh

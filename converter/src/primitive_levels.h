@@ -1,0 +1,35 @@
+// One primitive through the codec for the converter: encoded, then decoded
+// level by level to measure each level's error and to build the fallback.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "pwmesh/gltf_converter.h"
+#include "pwmesh/mesh.h"
+#include "pwmesh/status.h"
+
+namespace pwmesh {
+
+// A decoded level as glTF vertices: one per wedge.
+struct DecodedLevel {
+  uint32_t vertexCount = 0;
+  std::vector<float> positions;                // 3 per vertex
+  std::vector<std::vector<float>> attributes;  // per stream attribute, its components per vertex
+  std::vector<uint32_t> indices;               // 3 per triangle
+};
+
+struct PrimitiveLevels {
+  std::vector<uint8_t> stream;
+  std::vector<uint64_t> levelOffsets;  // byte offset of each level in stream
+  ConvertedPrimitive summary;
+  DecodedLevel fallback;  // the level the fallback mode asks for (the last one for None)
+};
+
+namespace codec { class StreamDecoder; }
+// The decoder's current mesh as glTF vertices.
+DecodedLevel decodedLevelOf(const codec::StreamDecoder& decoder);
+
+Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options);
+
+}  // namespace pwmesh

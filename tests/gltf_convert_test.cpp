@@ -1,0 +1,373 @@
+// pwmesh convert: every triangle primitive becomes an EXT_mesh_progressive_wavelet
+// stream; the GLB validates, every level decodes from its bufferView, the last
+// level is the input on the quantization grid, and the rest of the asset survives.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "node_tools.h"
+#include "pwmesh/attribute_quantizer.h"
+#include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/file_io.h"
+#include "pwmesh/gltf_accessor.h"
+#include "pwmesh/gltf_converter.h"
+#include "pwmesh/gltf_source.h"
+#include "pwmesh/lossless_check.h"
+#include "pwmesh/position_quantizer.h"
+#include "pwmesh/scene_reader.h"
+#include "test_paths.h"
+
+namespace pwmesh {
+namespace {
+
+using nlohmann::json;
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
+struct Asset {
+  std::string name;
+  std::string path;
+  bool large = false;  // skipped in sanitizer builds to keep the run short
+};
+
+std::vector<Asset> assets() {
+  std::vector<Asset> out;
+  for (const char* s : {"Fox.glb", "BoxTextured.glb", "spot.obj"}) out.push_back({s, test::samplePath(s)});
+  const std::pair<const char*, bool> shared[] = {{"Duck.glb", false},
+                                                 {"SheenCloth.glb", true},
+                                                 {"FlightHelmet/FlightHelmet.gltf", true},
+                                                 {"MorphStressTest/MorphStressTest.gltf", false}};
+  for (const auto& [name, large] : shared) {
+    const std::string path = test::sharedModel(name);
+    if (!path.empty()) out.push_back({name, path, large});
+  }
+  return out;
+}
+
+const char* modeName(FallbackMode m) { return m == FallbackMode::Base ? "base" : m == FallbackMode::Full ? "full" : "none"; }
+
+std::string safeName(std::string s) {
+  for (char& c : s)
+    if (c == '/' || c == '.') c = '_';
+  return s;
+}
+
+// The stream of one progressive primitive, gathered from its level bufferViews,
+// decoded level by level. Also checks the views are contiguous at the end of BIN.
+struct DecodedPrimitive {
+  std::vector<codec::MeshState> levels;
+  codec::StreamHeader header;
+};
+
+DecodedPrimitive decodeFromViews(const GltfSource& out, const json& ext, uint64_t* lastEnd) {
+  DecodedPrimitive d;
+  codec::StreamDecoder decoder;
+  const json& views = out.document["bufferViews"];
+  size_t k = 0;
+  for (const json& level : ext["levels"]) {
+    const json& view = views[level["bufferView"].get<size_t>()];
+    const uint64_t offset = view.value("byteOffset", uint64_t(0)), length = view["byteLength"].get<uint64_t>();
+    EXPECT_EQ(length, level["byteLength"].get<uint64_t>());
+    if (*lastEnd != UINT64_MAX) EXPECT_EQ(offset, *lastEnd) << "level bufferViews must be contiguous";
+    *lastEnd = offset + length;
+    const std::vector<uint8_t>& bin = out.buffers.at(view.value("buffer", size_t(0)));
+    EXPECT_LE(offset + length, bin.size());
+    const Status s = k == 0 ? decoder.decodeBase(bin.data() + offset, length) : decoder.decodeNext(bin.data() + offset, length);
+    EXPECT_TRUE(s.isOk()) << "level " << k << ": " << s.message();
+    if (!s.isOk()) break;
+    EXPECT_EQ(decoder.mesh().wedgeCount(), level["vertexCount"].get<uint32_t>());
+    EXPECT_EQ(decoder.mesh().triangleCount(), level["triangleCount"].get<uint32_t>());
+    d.levels.push_back(decoder.mesh());
+    ++k;
+  }
+  d.header = decoder.header();
+  EXPECT_EQ(ext["levels"].back()["error"].get<double>(), 0.0);
+  return d;
+}
+
+// The input primitive as the codec should reproduce it.
+WedgeGridMesh sourceOnGrid(const Primitive& p, const codec::StreamHeader& header) {
+  WedgeGridMesh s;
+  s.positions = quantizePositions(p.positions.data(), p.vertexCount(), header.grid);
+  s.triangles = p.indices;
+  for (uint32_t v = 0; v < p.vertexCount(); ++v) s.wedgeVertex.push_back(v);
+  s.stride = header.attributeStride();
+  s.wedgeValues.resize(size_t(p.vertexCount()) * size_t(s.stride));
+  int offset = 0;
+  for (codec::AttributeDescriptor d : header.attributes) {
+    const VertexAttribute* a = p.findAttribute(d.name);
+    EXPECT_NE(a, nullptr) << d.name;
+    if (a) quantizeAttribute(d, a->values.data(), p.vertexCount(), s.wedgeValues.data() + offset, s.stride);
+    offset += d.codedComponents();
+  }
+  return s;
+}
+
+size_t boundaryEdges(const std::vector<uint32_t>& triangles) {
+  std::set<std::pair<uint32_t, uint32_t>> directed;
+  for (size_t f = 0; f + 2 < triangles.size(); f += 3)
+    for (int k = 0; k < 3; ++k) directed.insert({triangles[f + size_t(k)], triangles[f + size_t((k + 1) % 3)]});
+  size_t open = 0;
+  for (const auto& e : directed)
+    if (!directed.count({e.second, e.first})) ++open;
+  return open;
+}
+
+Result<ConvertResult> convertFile(const std::string& path, FallbackMode mode) {
+  Result<Scene> scene = readScene(path);
+  if (!scene) return scene.status();
+  ConvertOptions options;
+  options.fallback = mode;
+  return convertScene(*scene, options);
+}
+
+class ConvertAsset : public ::testing::TestWithParam<FallbackMode> {};
+
+TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
+  ASSERT_TRUE(test::nodeToolsInstalled());
+  const FallbackMode mode = GetParam();
+  for (const Asset& asset : assets()) {
+    if (asset.large && kSanitized) continue;
+    SCOPED_TRACE(asset.name + " fallback " + modeName(mode));
+    Result<Scene> input = readScene(asset.path);
+    ASSERT_TRUE(input) << input.status().message();
+    Result<ConvertResult> converted = convertFile(asset.path, mode);
+    ASSERT_TRUE(converted) << converted.status().message();
+    EXPECT_EQ(converted->primitives.size(), input->primitives.size());
+    const std::string outPath = test::tempPath("convert_" + safeName(asset.name) + "_" + modeName(mode) + ".glb");
+    ASSERT_TRUE(writeFileBytes(outPath, converted->glb).isOk());
+
+    const test::CommandResult validation = test::validateGltf(outPath);
+    EXPECT_EQ(validation.exitCode, 0) << validation.output;
+    const std::string schemaScript = test::sourceDir() + "/scripts/validate_extension_schema.mjs";
+    if (std::filesystem::exists(schemaScript)) {
+      const test::CommandResult schema =
+          test::runCommand("node " + test::shellQuote(schemaScript) + " " + test::shellQuote(outPath));
+      EXPECT_EQ(schema.exitCode, 0) << schema.output;
+    }
+
+    Result<Scene> output = readGltf(outPath);
+    ASSERT_TRUE(output) << output.status().message();
+    const GltfSource& out = *output->gltf;
+    const json& doc = out.document;
+    const auto used = doc.value("extensionsUsed", json::array());
+    EXPECT_NE(std::find(used.begin(), used.end(), kProgressiveExtension), used.end());
+    const auto required = doc.value("extensionsRequired", json::array());
+    EXPECT_EQ(std::find(required.begin(), required.end(), kProgressiveExtension) != required.end(), mode == FallbackMode::None);
+
+    uint64_t lastEnd = UINT64_MAX;
+    size_t progressive = 0;
+    for (const Primitive& source : input->primitives) {
+      const int mesh = input->gltf ? source.mesh : 0;
+      const int prim = input->gltf ? source.primitive : static_cast<int>(&source - input->primitives.data());
+      const json& primitive = doc["meshes"][size_t(mesh)]["primitives"][size_t(prim)];
+      ASSERT_TRUE(primitive.contains("extensions") && primitive["extensions"].contains(kProgressiveExtension));
+      const json& ext = primitive["extensions"][kProgressiveExtension];
+      EXPECT_EQ(ext["version"], 1);
+      ++progressive;
+      const DecodedPrimitive decoded = decodeFromViews(out, ext, &lastEnd);
+      ASSERT_FALSE(decoded.levels.empty());
+      ASSERT_EQ(decoded.levels.size(), ext["levels"].size());
+      // Every decoded attribute is named, POSITION included, by an accessor of the primitive.
+      EXPECT_EQ(ext["attributes"]["POSITION"], primitive["attributes"]["POSITION"]);
+      for (const codec::AttributeDescriptor& a : decoded.header.attributes)
+        EXPECT_EQ(ext["attributes"][a.name], primitive["attributes"][a.name]) << a.name;
+
+      const codec::MeshState& last = decoded.levels.back();
+      const WedgeGridMesh expected = sourceOnGrid(source, decoded.header);
+      if (decoded.header.attributes.empty()) {
+        const Status same = checkSameOnGrid({expected.positions, expected.triangles}, {last.positions, last.triangles});
+        EXPECT_TRUE(same.isOk()) << same.message();
+      } else {
+        const Status same = checkSameWithAttributes(
+            expected, {last.positions, last.cornerWedges, last.wedgeVertex, last.wedgeValues, last.attributeStride});
+        EXPECT_TRUE(same.isOk()) << same.message();
+      }
+      // A closed source stays closed at every level (no cracks along seams).
+      std::vector<uint32_t> welded;
+      {
+        std::map<std::vector<int32_t>, uint32_t> byGrid;
+        for (uint32_t v : expected.triangles) {
+          std::vector<int32_t> key(expected.positions.begin() + 3 * v, expected.positions.begin() + 3 * v + 3);
+          welded.push_back(byGrid.emplace(key, uint32_t(byGrid.size())).first->second);
+        }
+      }
+      if (boundaryEdges(welded) == 0)
+        for (size_t k = 0; k < decoded.levels.size(); ++k)
+          EXPECT_EQ(boundaryEdges(decoded.levels[k].triangles), 0u) << "crack at level " << k;
+
+      // The fallback: the base level, the full mesh, or no data.
+      const uint64_t positionAccessor = primitive["attributes"]["POSITION"].get<uint64_t>();
+      const json& accessor = doc["accessors"][positionAccessor];
+      const size_t fallbackLevel = mode == FallbackMode::Base ? 0 : decoded.levels.size() - 1;
+      EXPECT_EQ(accessor["count"].get<uint32_t>(), decoded.levels[fallbackLevel].wedgeCount());
+      EXPECT_EQ(accessor.contains("bufferView"), mode != FallbackMode::None);
+    }
+    EXPECT_EQ(lastEnd, out.buffers.empty() ? UINT64_MAX : out.buffers[0].size()) << "levels must end the BIN chunk";
+    EXPECT_EQ(progressive, converted->primitives.size());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Fallbacks, ConvertAsset, ::testing::Values(FallbackMode::Base, FallbackMode::Full, FallbackMode::None),
+                         [](const auto& info) { return std::string(modeName(info.param)); });
+
+std::vector<double> accessorValues(const GltfSource& source, size_t index) {
+  Result<AccessorValues> values = decodeAccessor(source, index);
+  EXPECT_TRUE(values) << values.status().message();
+  return values ? values->values : std::vector<double>{};
+}
+
+TEST(Convert, FoxKeepsItsSkinAndAnimations) {
+  const std::string path = test::samplePath("Fox.glb");
+  Result<Scene> input = readGltf(path);
+  ASSERT_TRUE(input) << input.status().message();
+  Result<ConvertResult> converted = convertFile(path, FallbackMode::Base);
+  ASSERT_TRUE(converted) << converted.status().message();
+  const std::string outPath = test::tempPath("convert_fox_skin.glb");
+  ASSERT_TRUE(writeFileBytes(outPath, converted->glb).isOk());
+  Result<Scene> output = readGltf(outPath);
+  ASSERT_TRUE(output) << output.status().message();
+  const json& a = input->gltf->document;
+  const json& b = output->gltf->document;
+  EXPECT_EQ(a["nodes"], b["nodes"]);
+  ASSERT_EQ(a["skins"].size(), b["skins"].size());
+  ASSERT_EQ(a["animations"].size(), b["animations"].size());
+  EXPECT_GT(b["animations"].size(), 0u);
+  for (size_t s = 0; s < a["skins"].size(); ++s) {
+    EXPECT_EQ(a["skins"][s]["joints"], b["skins"][s]["joints"]);
+    EXPECT_EQ(accessorValues(*input->gltf, a["skins"][s]["inverseBindMatrices"]),
+              accessorValues(*output->gltf, b["skins"][s]["inverseBindMatrices"]));
+  }
+  for (size_t i = 0; i < a["animations"].size(); ++i) {
+    EXPECT_EQ(a["animations"][i]["channels"], b["animations"][i]["channels"]);
+    for (size_t s = 0; s < a["animations"][i]["samplers"].size(); ++s)
+      for (const char* key : {"input", "output"})
+        EXPECT_EQ(accessorValues(*input->gltf, a["animations"][i]["samplers"][s][key]),
+                  accessorValues(*output->gltf, b["animations"][i]["samplers"][s][key]));
+  }
+  // The skinned primitive still carries its joints and weights.
+  const json& attributes = b["meshes"][0]["primitives"][0]["attributes"];
+  EXPECT_TRUE(attributes.contains("JOINTS_0"));
+  EXPECT_TRUE(attributes.contains("WEIGHTS_0"));
+  EXPECT_EQ(b["accessors"][attributes["JOINTS_0"].get<size_t>()]["componentType"],
+            a["accessors"][a["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"].get<size_t>()]["componentType"]);
+  // The output is much smaller than the input: the raw vertex data was dropped.
+  EXPECT_LT(converted->glb.size(), std::filesystem::file_size(path));
+}
+
+TEST(Convert, MorphTargetsPassThroughIntact) {
+  const std::string path = test::sharedModel("MorphStressTest/MorphStressTest.gltf");
+  if (path.empty()) GTEST_SKIP() << "MorphStressTest not in the shared models";
+  Result<Scene> input = readGltf(path);
+  ASSERT_TRUE(input) << input.status().message();
+  ASSERT_FALSE(input->gltf->passedThrough.empty());
+  Result<ConvertResult> converted = convertFile(path, FallbackMode::Base);
+  ASSERT_TRUE(converted) << converted.status().message();
+  EXPECT_FALSE(converted->warnings.empty());
+  const std::string outPath = test::tempPath("convert_morph.glb");
+  ASSERT_TRUE(writeFileBytes(outPath, converted->glb).isOk());
+  Result<Scene> output = readGltf(outPath);
+  ASSERT_TRUE(output) << output.status().message();
+  for (const GltfPassThroughPrimitive& p : input->gltf->passedThrough) {
+    const json& before = input->gltf->document["meshes"][size_t(p.mesh)]["primitives"][size_t(p.primitive)];
+    const json& after = output->gltf->document["meshes"][size_t(p.mesh)]["primitives"][size_t(p.primitive)];
+    EXPECT_FALSE(after.contains("extensions") && after["extensions"].contains(kProgressiveExtension));
+    EXPECT_EQ(before.value("targets", json::array()).size(), after.value("targets", json::array()).size());
+    for (auto& [name, index] : before["attributes"].items())
+      EXPECT_EQ(accessorValues(*input->gltf, index), accessorValues(*output->gltf, after["attributes"][name])) << name;
+    for (size_t t = 0; t < before.value("targets", json::array()).size(); ++t)
+      for (auto& [name, index] : before["targets"][t].items())
+        EXPECT_EQ(accessorValues(*input->gltf, index), accessorValues(*output->gltf, after["targets"][t][name])) << name;
+    if (before.contains("indices"))
+      EXPECT_EQ(accessorValues(*input->gltf, before["indices"]), accessorValues(*output->gltf, after["indices"]));
+  }
+}
+
+TEST(Convert, IsDeterministic) {
+  for (const char* name : {"Fox.glb", "spot.obj"}) {
+    Result<ConvertResult> a = convertFile(test::samplePath(name), FallbackMode::Base);
+    Result<ConvertResult> b = convertFile(test::samplePath(name), FallbackMode::Base);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->glb, b->glb) << name;
+  }
+}
+
+TEST(Convert, CoarserLevelsHaveLargerErrors) {
+  Result<ConvertResult> converted = convertFile(test::samplePath("spot.obj"), FallbackMode::Base);
+  ASSERT_TRUE(converted) << converted.status().message();
+  ASSERT_EQ(converted->primitives.size(), 1u);
+  const auto& levels = converted->primitives[0].levels;
+  ASSERT_GE(levels.size(), 2u);
+  EXPECT_GT(levels.front().error, 0.0);
+  EXPECT_EQ(levels.back().error, 0.0);
+  EXPECT_GE(levels.front().error, levels[levels.size() - 2].error);
+}
+
+TEST(ConvertCommand, JsonReportAndBadInput) {
+  const std::string out = test::tempPath("convert_cli_fox.glb");
+  const test::CommandResult r = test::runCommand(test::pwmeshTool() + " convert " + test::shellQuote(test::samplePath("Fox.glb")) +
+                                                 " " + test::shellQuote(out) + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json j = json::parse(r.output);
+  EXPECT_EQ(j["outputBytes"].get<uint64_t>(), std::filesystem::file_size(out));
+  EXPECT_EQ(j["inputBytes"].get<uint64_t>(), std::filesystem::file_size(test::samplePath("Fox.glb")));
+  ASSERT_EQ(j["primitives"].size(), 1u);
+  const json& p = j["primitives"][0];
+  for (const char* key : {"mesh", "primitive", "vertices", "triangles", "levels", "bytes", "bpv"}) EXPECT_TRUE(p.contains(key)) << key;
+  EXPECT_GT(p["levels"].size(), 1u);
+  EXPECT_TRUE(j["passedThrough"].is_array());
+  EXPECT_TRUE(j["warnings"].is_array());
+
+  const test::CommandResult bad =
+      test::runCommand(test::pwmeshTool() + " convert /nonexistent/x.glb " + test::shellQuote(test::tempPath("x.glb")));
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("x.glb"), std::string::npos) << bad.output;
+  const test::CommandResult badMode = test::runCommand(test::pwmeshTool() + " convert " +
+                                                       test::shellQuote(test::samplePath("Fox.glb")) + " " +
+                                                       test::shellQuote(test::tempPath("y.glb")) + " --fallback maybe");
+  EXPECT_EQ(badMode.exitCode, 2) << badMode.output;
+}
+
+TEST(ConvertCommand, InfoShowsLevelsAndDecodeWritesOneLevel) {
+  ASSERT_TRUE(test::nodeToolsInstalled());
+  const std::string out = test::tempPath("convert_cli_duck.glb");
+  const std::string input = test::samplePath("BoxTextured.glb");
+  const test::CommandResult r =
+      test::runCommand(test::pwmeshTool() + " convert " + test::shellQuote(input) + " " + test::shellQuote(out) + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json report = json::parse(r.output);
+  const test::CommandResult info = test::runCommand(test::pwmeshTool() + " info " + test::shellQuote(out) + " --json");
+  ASSERT_EQ(info.exitCode, 0) << info.output;
+  const json j = json::parse(info.output);
+  ASSERT_EQ(j["primitives"].size(), 1u);
+  const json& progressive = j["primitives"][0]["progressive"];
+  ASSERT_EQ(progressive["levels"].size(), report["primitives"][0]["levels"].size());
+  EXPECT_EQ(progressive["bytes"], report["primitives"][0]["bytes"]);
+
+  for (size_t level : {size_t(0), progressive["levels"].size() - 1}) {
+    const std::string lod = test::tempPath("convert_cli_lod" + std::to_string(level) + ".glb");
+    const test::CommandResult d = test::runCommand(test::pwmeshTool() + " decode " + test::shellQuote(out) + " " +
+                                                   test::shellQuote(lod) + " --level " + std::to_string(level));
+    ASSERT_EQ(d.exitCode, 0) << d.output;
+    const test::CommandResult validation = test::validateGltf(lod);
+    EXPECT_EQ(validation.exitCode, 0) << validation.output;
+    Result<Scene> plain = readGltf(lod);
+    ASSERT_TRUE(plain) << plain.status().message();
+    EXPECT_FALSE(plain->gltf->document.contains("extensionsUsed"));
+    ASSERT_EQ(plain->primitives.size(), 1u);
+    EXPECT_EQ(plain->primitives[0].vertexCount(), progressive["levels"][level]["vertices"].get<uint32_t>());
+    EXPECT_EQ(plain->primitives[0].triangleCount(), progressive["levels"][level]["triangles"].get<uint32_t>());
+    EXPECT_EQ(plain->gltf->document["images"].size(), 1u);
+  }
+}
+
+}  // namespace
+}  // namespace pwmesh
