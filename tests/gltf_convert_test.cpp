@@ -76,7 +76,9 @@ DecodedPrimitive decodeFromViews(const GltfSource& out, const json& ext, uint64_
     const json& view = views[level["bufferView"].get<size_t>()];
     const uint64_t offset = view.value("byteOffset", uint64_t(0)), length = view["byteLength"].get<uint64_t>();
     EXPECT_EQ(length, level["byteLength"].get<uint64_t>());
-    if (*lastEnd != UINT64_MAX) EXPECT_EQ(offset, *lastEnd) << "level bufferViews must be contiguous";
+    if (*lastEnd != UINT64_MAX) {
+      EXPECT_EQ(offset, *lastEnd) << "level bufferViews must be contiguous";
+    }
     *lastEnd = offset + length;
     const std::vector<uint8_t>& bin = out.buffers.at(view.value("buffer", size_t(0)));
     EXPECT_LE(offset + length, bin.size());
@@ -200,9 +202,11 @@ TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
           welded.push_back(byGrid.emplace(key, uint32_t(byGrid.size())).first->second);
         }
       }
-      if (boundaryEdges(welded) == 0)
-        for (size_t k = 0; k < decoded.levels.size(); ++k)
+      if (boundaryEdges(welded) == 0) {
+        for (size_t k = 0; k < decoded.levels.size(); ++k) {
           EXPECT_EQ(boundaryEdges(decoded.levels[k].triangles), 0u) << "crack at level " << k;
+        }
+      }
 
       // The fallback: the base level, the full mesh, or no data.
       const uint64_t positionAccessor = primitive["attributes"]["POSITION"].get<uint64_t>();
@@ -217,7 +221,7 @@ TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Fallbacks, ConvertAsset, ::testing::Values(FallbackMode::Base, FallbackMode::Full, FallbackMode::None),
-                         [](const auto& info) { return std::string(modeName(info.param)); });
+                         [](const auto& testInfo) { return std::string(modeName(testInfo.param)); });
 
 std::vector<double> accessorValues(const GltfSource& source, size_t index) {
   Result<AccessorValues> values = decodeAccessor(source, index);
@@ -283,11 +287,14 @@ TEST(Convert, MorphTargetsPassThroughIntact) {
     EXPECT_EQ(before.value("targets", json::array()).size(), after.value("targets", json::array()).size());
     for (auto& [name, index] : before["attributes"].items())
       EXPECT_EQ(accessorValues(*input->gltf, index), accessorValues(*output->gltf, after["attributes"][name])) << name;
-    for (size_t t = 0; t < before.value("targets", json::array()).size(); ++t)
-      for (auto& [name, index] : before["targets"][t].items())
+    for (size_t t = 0; t < before.value("targets", json::array()).size(); ++t) {
+      for (auto& [name, index] : before["targets"][t].items()) {
         EXPECT_EQ(accessorValues(*input->gltf, index), accessorValues(*output->gltf, after["targets"][t][name])) << name;
-    if (before.contains("indices"))
+      }
+    }
+    if (before.contains("indices")) {
       EXPECT_EQ(accessorValues(*input->gltf, before["indices"]), accessorValues(*output->gltf, after["indices"]));
+    }
   }
 }
 
