@@ -124,6 +124,18 @@ std::set<uint64_t> planDrops(const GltfSource& source, const std::set<std::pair<
   return freed;
 }
 
+// The freed accessors may read dropped views; they are removed at the end,
+// and until then read nothing.
+void detachAccessors(Json& document, const std::set<uint64_t>& freed) {
+  if (!gltf_json::findArray(document, "accessors")) return;
+  Json& accessors = document["accessors"];
+  for (uint64_t a : freed)
+    if (a < accessors.size()) {
+      accessors[a].erase("bufferView");
+      accessors[a].erase("sparse");
+    }
+}
+
 // Removes the given accessors and renumbers every known reference.
 void removeAccessors(Json& document, const std::set<uint64_t>& freed) {
   if (freed.empty() || !gltf_json::findArray(document, "accessors")) return;
@@ -291,6 +303,15 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
       primitive.mesh = 0;
       primitive.primitive = int(i);
     }
+    if (scene.gltf) {
+      const Json& json = source.document["meshes"][size_t(primitive.mesh)]["primitives"][size_t(primitive.primitive)];
+      if (gltf_json::has(json, "extensions") && gltf_json::has(json["extensions"], kProgressiveExtension)) {
+        const std::string reason = "it is progressive already";
+        result.warnings.push_back(primitiveName(primitive.mesh, primitive.primitive) + " passed through unchanged: " + reason);
+        result.passedThrough.push_back({primitive.mesh, primitive.primitive, reason});
+        continue;
+      }
+    }
     Result<PrimitiveLevels> levels = encodePrimitiveLevels(primitive, options);
     if (!levels) {
       result.warnings.push_back(primitiveName(primitive.mesh, primitive.primitive) + " passed through unchanged: " +
@@ -309,6 +330,7 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   GlbBuilder builder(documentWithoutBinary(source));
   Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
   if (!remap) return remap.status();
+  detachAccessors(builder.document(), freed);
   PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
   PWMESH_RETURN_IF_ERROR(embedImages(source, builder));
 
@@ -415,6 +437,7 @@ Result<std::vector<uint8_t>> exportLevel(const GltfSource& source, uint32_t want
   GlbBuilder builder(documentWithoutBinary(source));
   Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
   if (!remap) return remap.status();
+  detachAccessors(builder.document(), freed);
   PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
   PWMESH_RETURN_IF_ERROR(embedImages(source, builder));
   Json& document = builder.document();

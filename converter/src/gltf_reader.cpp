@@ -80,7 +80,8 @@ bool isMeshoptExtension(std::string_view name) {
 bool isHandledRequiredExtension(std::string_view name) {
   return name == "KHR_mesh_quantization" || name == "KHR_texture_transform" || startsWith(name, "KHR_materials_") ||
          name == "KHR_texture_basisu" || name == "EXT_texture_webp" || name == "EXT_texture_avif" ||
-         name == "KHR_lights_punctual" || name == "EXT_mesh_gpu_instancing";
+         name == "KHR_lights_punctual" || name == "EXT_mesh_gpu_instancing" ||
+         name == "EXT_mesh_progressive_wavelet";  // pwmesh's own: info and decode read its levels
 }
 
 Status checkRequiredExtensions(const Json& document) {
