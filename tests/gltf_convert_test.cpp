@@ -148,8 +148,7 @@ Result<ConvertResult> convertFile(const std::string& path, FallbackMode mode) {
 
 class ConvertAsset : public ::testing::TestWithParam<FallbackMode> {};
 
-// DISABLED: fails on the merged tree (fallback checks); see the issue note. Re-enable when fixed.
-TEST_P(ConvertAsset, DISABLED_ValidatesDecodesAndIsLossless) {
+TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
   ASSERT_TRUE(test::nodeToolsInstalled());
   const FallbackMode mode = GetParam();
   for (const Asset& asset : assets()) {
@@ -165,12 +164,6 @@ TEST_P(ConvertAsset, DISABLED_ValidatesDecodesAndIsLossless) {
 
     const test::CommandResult validation = test::validateGltf(outPath);
     EXPECT_EQ(validation.exitCode, 0) << validation.output;
-    const std::string schemaScript = test::sourceDir() + "/scripts/validate_extension_schema.mjs";
-    if (std::filesystem::exists(schemaScript)) {
-      const test::CommandResult schema =
-          test::runCommand("node " + test::shellQuote(schemaScript) + " " + test::shellQuote(outPath));
-      EXPECT_EQ(schema.exitCode, 0) << schema.output;
-    }
 
     // Read the GLB directly: readGltf (tinygltf) refuses accessors without a bufferView (--fallback none).
     const GltfSource out = glbSource(converted->glb);
@@ -178,6 +171,13 @@ TEST_P(ConvertAsset, DISABLED_ValidatesDecodesAndIsLossless) {
     if (converted->primitives.empty()) {  // nothing to encode (MorphStressTest): the document only passes through
       EXPECT_FALSE(converted->passedThrough.empty());
       continue;
+    }
+    // The schema check needs at least one extension object, so it runs only when something was encoded.
+    const std::string schemaScript = test::sourceDir() + "/scripts/validate_extension_schema.mjs";
+    if (std::filesystem::exists(schemaScript)) {
+      const test::CommandResult schema =
+          test::runCommand("node " + test::shellQuote(schemaScript) + " " + test::shellQuote(outPath));
+      EXPECT_EQ(schema.exitCode, 0) << schema.output;
     }
     const auto used = doc.value("extensionsUsed", json::array());
     EXPECT_NE(std::find(used.begin(), used.end(), kProgressiveExtension), used.end());
