@@ -1,8 +1,10 @@
-// The loader on the shared models (feline, armadillo, horse, fandisk), encoded
-// at 12-bit positions and wrapped in an in-memory .glb:
+// The loader on the shared models (feline, armadillo, horse, fandisk, read with
+// pwmesh::readScene), encoded at 12-bit positions and wrapped in an in-memory .glb:
 //   * BM_DecodeAll: createMesh + decodeTo(last), the whole stream (MB/s of
 //     compressed bytes), with the peak heap during it against the final
 //     uncompressed output (positions + indices);
+//   * BM_DracoDecode_cl7 / _cl10: Draco 1.5.5 decoding the same mesh at the
+//     same quantization (12 bits), all at once;
 //   * BM_TimeToFirstPixel: the .glb prefix up to its JSON parsed, then level 0
 //     decoded: what a streaming viewer waits for before drawing;
 //   * BM_IndexPatch / BM_IndexDirtySpan / BM_IndexRebuild: bringing an index
@@ -25,15 +27,15 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <new>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "pwmesh/draco_baseline.h"
 #include "pwmesh/encoder.h"
 #include "pwmesh/loader.h"
+#include "pwmesh/scene_reader.h"
 
 // ---- Heap accounting: every operator new in this process goes through here.
 namespace {
@@ -75,56 +77,6 @@ void operator delete(void* p, size_t, std::align_val_t) noexcept { untrack(p); }
 void operator delete[](void* p, size_t, std::align_val_t) noexcept { untrack(p); }
 
 namespace {
-
-// ---- Just enough OFF and OBJ for the shared models (polygons become fans).
-struct BenchMesh {
-  std::vector<float> positions;
-  std::vector<uint32_t> indices;
-  uint32_t vertexCount() const { return uint32_t(positions.size() / 3); }
-};
-
-bool addPolygon(BenchMesh& m, const std::vector<long>& polygon) {
-  for (long v : polygon)
-    if (v < 0 || v >= long(m.vertexCount())) return false;
-  for (size_t i = 2; i < polygon.size(); ++i) m.indices.insert(m.indices.end(), {uint32_t(polygon[0]), uint32_t(polygon[i - 1]), uint32_t(polygon[i])});
-  return true;
-}
-
-bool readOff(std::istream& in, BenchMesh& m) {
-  std::string magic;
-  long vertices = 0, faces = 0, edges = 0;
-  if (!(in >> magic >> vertices >> faces >> edges) || magic != "OFF" || vertices <= 0 || faces <= 0 || vertices > (1L << 26)) return false;
-  m.positions.resize(size_t(3 * vertices));
-  for (float& x : m.positions)
-    if (!(in >> x)) return false;
-  for (long f = 0; f < faces; ++f) {
-    long corners = 0;
-    if (!(in >> corners) || corners < 3 || corners > 64) return false;
-    std::vector<long> polygon(size_t(corners), 0);
-    for (long& v : polygon)
-      if (!(in >> v)) return false;
-    if (!addPolygon(m, polygon)) return false;
-  }
-  return true;
-}
-
-bool readObj(std::istream& in, BenchMesh& m) {
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream s(line);
-    std::string tag;
-    s >> tag;
-    if (tag == "v") {
-      float x, y, z;
-      if (!(s >> x >> y >> z)) return false;
-      m.positions.insert(m.positions.end(), {x, y, z});
-    } else if (tag == "f") {
-      std::vector<long> polygon;
-      for (std::string corner; s >> corner;) polygon.push_back(std::strtol(corner.c_str(), nullptr, 10) - 1);
-      if (!addPolygon(m, polygon)) return false;
-    }
-  }
-  return !m.indices.empty();
-}
 
 std::string sharedModel(const std::string& name) {
   const char* env = std::getenv("PWMESH_SHARED_MODELS");
@@ -180,6 +132,7 @@ struct Model {
   std::vector<uint8_t> glb;
   size_t streamBytes = 0;
   std::vector<LevelRecord> levels;
+  std::vector<uint8_t> draco[2];  // the same mesh through Draco at 12 bits, cl 7 and cl 10
 };
 
 Model& model(const std::string& file) {
@@ -189,11 +142,20 @@ Model& model(const std::string& file) {
   Model& m = cache[file];
   m.name = file;
   const std::string path = sharedModel(file);
-  std::ifstream in(path);
-  BenchMesh mesh;
-  if (path.empty() || !(file.size() > 4 && file.compare(file.size() - 4, 4, ".off") == 0 ? readOff(in, mesh) : readObj(in, mesh))) return m;
-  pwmesh::Result<pwmesh::EncodedStream> s = pwmesh::encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), uint32_t(mesh.indices.size() / 3));
+  if (path.empty()) return m;
+  pwmesh::Result<pwmesh::Scene> scene = pwmesh::readScene(path);
+  if (!scene || scene->primitives.empty()) return m;
+  const pwmesh::Primitive& mesh = scene->primitives[0];
+  pwmesh::Result<pwmesh::EncodedStream> s = pwmesh::encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount());
   if (!s) return m;
+  for (int i = 0; i < 2; ++i) {
+    pwmesh::draco_baseline::DracoOptions options;
+    options.quantPosition = 12;  // pwmesh's EncodeOptions default
+    options.compressionLevel = i == 0 ? 7 : 10;
+    pwmesh::Result<std::vector<uint8_t>> d =
+        pwmesh::draco_baseline::encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options);
+    if (d) m.draco[i] = std::move(*d);
+  }
   pwmesh::Result<pwmesh::codec::StreamHeader> header = pwmesh::codec::readStreamHeader(s->bytes.data(), s->bytes.size());
   if (!header) return m;
   m.glb = makeGlb(*s, *header);
@@ -256,6 +218,21 @@ void BM_TimeToFirstPixel(benchmark::State& state, const char* file) {
   }
   state.counters["base_bytes"] = double(level0.size);
   state.counters["base_triangles"] = double(m.levels[0].indices.size() / 3);
+}
+
+// Draco decoding the same mesh at the same 12-bit quantization, for comparison
+// with BM_DecodeAll (Draco has no levels: it is all or nothing).
+void BM_DracoDecode(benchmark::State& state, const char* file, int which) {
+  const Model& m = model(file);
+  if (!m.ok || m.draco[which].empty()) return state.SkipWithError("model missing or not encodable");
+  for (auto _ : state) {
+    pwmesh::Result<pwmesh::draco_baseline::DracoDecoded> d = pwmesh::draco_baseline::decodeMesh(m.draco[which].data(), m.draco[which].size());
+    if (!d) return state.SkipWithError("draco decode failed");
+    benchmark::DoNotOptimize(d->indices.data());
+  }
+  state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(m.draco[which].size()));
+  state.counters["draco_bytes"] = double(m.draco[which].size());
+  state.counters["pwmesh_bytes"] = double(m.streamBytes);
 }
 
 // The three ways to bring an index buffer from level to level.
@@ -344,6 +321,8 @@ int main(int argc, char** argv) {
   for (const char* file : kModels) {
     const std::string name = std::string(file).substr(0, std::string(file).find('.'));
     benchmark::RegisterBenchmark(("BM_DecodeAll/" + name).c_str(), BM_DecodeAll, file)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, file, 0)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, file, 1)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_TimeToFirstPixel/" + name).c_str(), BM_TimeToFirstPixel, file)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_IndexPatch/" + name).c_str(), BM_IndexUpload, file, Upload::Patch)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_IndexDirtySpan/" + name).c_str(), BM_IndexUpload, file, Upload::DirtySpan)->Unit(benchmark::kMicrosecond);
