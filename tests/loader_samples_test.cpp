@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "loader_test_assets.h"
+#include "pwmesh/loader.h"
 #include "test_paths.h"
 
 namespace pwmesh {
@@ -108,6 +109,41 @@ TEST(LoaderSamples, ExportLodsWritesAnObjPerLevel) {
   EXPECT_EQ(countLines(text.str(), "f "), f.torus.levels.back().triangles);
   EXPECT_EQ(countLines(text.str(), "vn "), countLines(text.str(), "v "));
   EXPECT_GT(countLines(text.str(), "vt "), 0u);
+}
+
+// End to end: the converter's own output (a skinned, textured Fox) through the
+// loader API and the samples.
+TEST(LoaderSamples, ConvertedGlbDecodesThroughTheLoader) {
+  REQUIRE_SAMPLE("decode_levels");
+  if (!fs::exists(test::pwmeshTool())) GTEST_SKIP() << "pwmesh tool not built";
+  const std::string glb = test::tempPath("loader_samples_fox.glb");
+  std::string out;
+  ASSERT_EQ(run(test::pwmeshTool() + " convert --quiet " + test::samplePath("Fox.glb") + " " + glb, out), 0) << out;
+  Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(glb);
+  ASSERT_TRUE(asset.isOk()) << asset.status().message();
+  ASSERT_EQ(asset->primitives().size(), 1u);
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk()) << mesh.status().message();
+  const uint32_t last = mesh->levelCount() - 1;
+  Status st = mesh->decodeTo(last);
+  ASSERT_TRUE(st.isOk()) << st.message();
+  const MeshView v = mesh->view();
+  EXPECT_EQ(v.vertexCount, mesh->level(last).vertexCount);
+  EXPECT_EQ(v.triangleCount, mesh->level(last).triangleCount);
+  EXPECT_EQ(mesh->level(last).error, 0.0f);
+  const AttributeView* weights = v.findAttribute("WEIGHTS_0");
+  ASSERT_NE(weights, nullptr);
+  for (uint32_t i = 0; i < v.vertexCount; ++i) {
+    float sum = 0;
+    for (uint32_t c = 0; c < weights->components; ++c) sum += weights->data[i * weights->components + c];
+    ASSERT_NEAR(sum, 1.0f, 1e-5f);
+  }
+  ASSERT_NE(v.findAttribute("JOINTS_0"), nullptr);
+  ASSERT_NE(v.findAttribute("TEXCOORD_0"), nullptr);
+  ASSERT_EQ(run(sampleTool("decode_levels") + " " + glb, out), 0) << out;
+  EXPECT_EQ(countLines(out, "  level "), size_t(last) + 1) << out;
+  ASSERT_EQ(run(sampleTool("stream_levels") + " " + glb, out), 0) << out;
+  EXPECT_EQ(countLines(out, "  range "), size_t(last) + 1) << out;
 }
 
 }  // namespace
