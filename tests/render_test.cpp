@@ -471,6 +471,9 @@ TEST(RenderCommand, BadInputAndArgumentsFailCleanly) {
   EXPECT_EQ(runTool("render " + f.pwm + " " + out + " --size 10x10", &errors), 2);
   EXPECT_EQ(runTool("render " + f.pwm + " " + out + " --size 300", &errors), 2);
   EXPECT_EQ(runTool("render " + f.pwm + " " + out + " --up w", &errors), 2);
+  // Every level at the largest tile size would be a sheet of over 100 million pixels: refused before allocating.
+  EXPECT_EQ(runTool("render " + f.pwm + " " + out + " --size 2048x2048", &errors), 1);
+  EXPECT_NE(errors.find("pixels"), std::string::npos) << errors;
 
   // A truncated stream and random bytes: a one-line error, exit 1.
   const std::string truncated = test::tempPath("render_truncated.pwm");
@@ -478,12 +481,21 @@ TEST(RenderCommand, BadInputAndArgumentsFailCleanly) {
   EXPECT_EQ(runTool("render " + truncated + " " + out, &errors), 1);
   EXPECT_NE(errors.find("render_truncated.pwm"), std::string::npos) << errors;
   EXPECT_EQ(std::count(errors.begin(), errors.end(), '\n'), 1) << errors;
-  std::vector<uint8_t> garbage(f.stream);
-  for (size_t i = 40; i < garbage.size(); i += 7) garbage[i] ^= 0x5A;
-  const std::string damaged = test::tempPath("render_damaged.pwm");
-  writeFile(damaged, garbage);
-  const int status = runTool("render " + damaged + " " + out, &errors);
-  EXPECT_TRUE(status == 0 || status == 1) << "a damaged stream may still decode; it must not crash: " << errors;
+  // Damaged level payloads behind an intact header: the decoder sees them.
+  Result<codec::StreamHeader> header = codec::readStreamHeader(f.stream.data(), f.stream.size());
+  ASSERT_TRUE(header.isOk());
+  for (size_t stride : {7, 29}) {
+    std::vector<uint8_t> garbage(f.stream);
+    for (size_t i = header->headerBytes + 2; i < garbage.size(); i += stride) garbage[i] ^= 0x5A;
+    const std::string damaged = test::tempPath("render_damaged.pwm");
+    writeFile(damaged, garbage);
+    const int status = runTool("render " + damaged + " " + out, &errors);
+    EXPECT_TRUE(status == 0 || status == 1) << "a damaged stream may still decode; it must not crash: " << errors;
+    if (status == 1) {  // a sanitizer report would also exit 1: insist on our own one-line message
+      EXPECT_EQ(errors.rfind("pwmesh: ", 0), 0u) << errors;
+      EXPECT_EQ(std::count(errors.begin(), errors.end(), '\n'), 1) << errors;
+    }
+  }
   EXPECT_EQ(runTool("render /nonexistent/mesh.pwm " + out, &errors), 1);
 }
 

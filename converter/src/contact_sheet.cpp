@@ -115,10 +115,13 @@ Result<RgbImage> renderContactSheet(const DecodedLevels& decoded, const ContactS
                                                  std::to_string(kMaxContactSheetTiles));
 
   const ContactSheetLayout layout = layoutContactSheet(decoded.levels, options);
+  if (uint64_t(layout.width) * uint64_t(layout.height) > kMaxSheetPixels)
+    return Status(StatusCode::LimitExceeded, "the sheet would be " + std::to_string(layout.width) + " x " + std::to_string(layout.height) +
+                                                 " pixels; draw fewer levels or smaller ones");
   RgbImage sheet(layout.width, layout.height, kPaper);
   if (!options.title.empty()) drawText(sheet, kOuterMargin, layout.titleY, options.title, kInk, kTitleScale);
 
-  const int ss = options.supersample;
+  const int ss = std::clamp(kMaxSamplesPerSide / std::max(options.tileWidth, options.tileHeight), 1, options.supersample);
   const std::vector<float>& framing = decoded.finalPositions.empty() ? decoded.levels.back().positions : decoded.finalPositions;
   const Camera camera =
       frameCamera(framing.data(), uint32_t(framing.size() / 3), options.tileWidth * ss, options.tileHeight * ss, options.view);

@@ -42,7 +42,7 @@ Result<DecodedLevels> decodeLevelMeshes(const std::vector<ByteSpan>& levels, std
   for (uint32_t k = 0; k < levels.size(); ++k) {
     const ByteSpan& span = levels[k];
     const Status status = k == 0 ? decoder.decodeBase(span.data, span.size) : decoder.decodeNext(span.data, span.size);
-    if (!status) return status.withContext("level " + std::to_string(k));
+    if (!status) return status;  // the decoder names the level
     if (k == 0) {
       out.header = decoder.header();
       if (decoder.levelCount() != levels.size())

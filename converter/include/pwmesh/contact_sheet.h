@@ -16,11 +16,13 @@ namespace pwmesh {
 constexpr int kMinTileSide = 32;
 constexpr int kMaxTileSide = 2048;
 constexpr size_t kMaxContactSheetTiles = 256;
+constexpr uint64_t kMaxSheetPixels = uint64_t(40) << 20;  // ~120 MB of RGB: refuse bigger sheets
+constexpr int kMaxSamplesPerSide = 2048;  // supersampling is reduced for large tiles to stay below this
 
 struct ContactSheetOptions {
   int tileWidth = 320, tileHeight = 320;  // one level's picture, in pixels
   int maxColumns = 4;
-  int supersample = 3;  // samples per pixel along each axis, for smooth edges
+  int supersample = 3;  // samples per pixel along each axis, for smooth edges (fewer for large tiles)
   ViewOptions view;
   ShadingOptions shading;
   std::string title;    // a line above the grid, when not empty

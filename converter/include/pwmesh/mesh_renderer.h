@@ -50,7 +50,7 @@ struct ShadingOptions {
   float keyLight[3] = {-0.42f, 0.62f, 0.66f};  // direction towards the light, in camera space
   float fillLight = 0.22f;                 // a weak second light from the camera, keeps contours readable
   bool wireframe = false;
-  EdgeStyle edges{1.4f, {0.06f, 0.07f, 0.10f}, 0.55f};
+  EdgeStyle edges{1.4f, {0.06f, 0.07f, 0.10f}, 0.55f};  // width in samples (the contact sheet gives it in pixels)
 };
 
 // Draws the mesh. Both sides of every triangle are lit (open meshes look
