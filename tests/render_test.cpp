@@ -14,7 +14,9 @@
 #include "png_test_reader.h"
 #include "pwmesh/contact_sheet.h"
 #include "pwmesh/encoder.h"
+#include "pwmesh/gltf_converter.h"
 #include "pwmesh/level_meshes.h"
+#include "pwmesh/loader.h"
 #include "pwmesh/mesh_renderer.h"
 #include "pwmesh/png_writer.h"
 #include "pwmesh/scene_reader.h"
@@ -520,6 +522,62 @@ TEST(RenderCommand, LevelSpansFollowTheLevelTable) {
   EXPECT_EQ(some->totalBytes, f.stream.size());
   EXPECT_EQ(some->finalPositions.size(), size_t(3 * 48 * 24));
   EXPECT_FALSE(decodeLevelMeshes(*spans, {uint32_t(spans->size())}).isOk());
+}
+
+TEST(RenderCommand, DrawsAPrimitiveOfAConvertedGlb) {
+  const test::TestMesh torus = test::makeTorus(48, 24);
+  Scene scene;
+  scene.sourcePath = "torus";
+  scene.format = "obj";
+  Primitive primitive;
+  primitive.positions = torus.positions;
+  primitive.indices = torus.indices;
+  scene.primitives.push_back(primitive);
+  const test::TestMesh sphere = test::makeSphere(16, 32);
+  primitive.primitive = 1;
+  primitive.positions = sphere.positions;
+  primitive.indices = sphere.indices;
+  scene.primitives.push_back(primitive);
+  Result<ConvertResult> converted = convertScene(scene);
+  ASSERT_TRUE(converted.isOk()) << converted.status().message();
+  const std::string glb = test::tempPath("render_torus.glb");
+  writeFile(glb, converted->glb);
+
+  // The spans the loader gives are the converter's levels, byte for byte in size.
+  Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(glb);
+  ASSERT_TRUE(asset.isOk()) << asset.status().message();
+  ASSERT_EQ(asset->primitives().size(), 2u);
+  const std::vector<ConvertedLevel>& levels = converted->primitives[0].levels;
+  ASSERT_EQ(asset->primitives()[0].levels.size(), levels.size());
+  std::vector<ByteSpan> spans;
+  for (uint32_t k = 0; k < levels.size(); ++k) {
+    spans.push_back(asset->levelBytes(0, k));
+    EXPECT_EQ(spans.back().size, levels[k].bytes);
+  }
+  Result<DecodedLevels> decoded = decodeLevelMeshes(spans, {});
+  ASSERT_TRUE(decoded.isOk()) << decoded.status().message();
+  EXPECT_EQ(decoded->levels.back().vertexCount(), torus.vertexCount());
+
+  const std::string out = test::tempPath("render_glb.png");
+  std::string errors;
+  ASSERT_EQ(runTool("render " + glb + " " + out + " --levels 0,1 --size 96x96", &errors), 0) << errors;
+  const DecodedPng png = readPng(readFile(out));
+  ASSERT_TRUE(png.error.empty()) << png.error;
+  ContactSheetOptions options;
+  options.tileWidth = options.tileHeight = 96;
+  options.title = "title";
+  std::vector<LevelMesh> two(decoded->levels.begin(), decoded->levels.begin() + 2);
+  const ContactSheetLayout layout = layoutContactSheet(two, options);
+  EXPECT_EQ(png.height, layout.height);
+  for (const auto& tile : layout.tiles) EXPECT_GT(inkFraction(png, tile.x, tile.y, 96, 96), 0.08);
+  // The second primitive, the sphere, draws differently from the torus.
+  const std::string second = test::tempPath("render_glb_sphere.png");
+  ASSERT_EQ(runTool("render " + glb + " " + second + " --levels 0,1 --size 96x96 --primitive 1", &errors), 0) << errors;
+  const DecodedPng sphereSheet = readPng(readFile(second));
+  ASSERT_TRUE(sphereSheet.error.empty()) << sphereSheet.error;
+  EXPECT_FALSE(sphereSheet.rgb == png.rgb);
+  EXPECT_EQ(runTool("render " + glb + " " + out + " --primitive 2", &errors), 2);
+  EXPECT_NE(errors.find("progressive primitives 0..1"), std::string::npos) << errors;
 }
 
 TEST(RenderCommand, RendersASharedModel) {

@@ -1,15 +1,19 @@
 // pwmesh render IN OUT.png: a contact sheet of a progressive mesh, one shaded
 // picture per level with its vertex and triangle counts and cumulative size.
+// IN is a .pwm stream, a glTF asset converted with EXT_mesh_progressive_wavelet
+// (one of its primitives), or a mesh file, encoded here at Q=12.
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <string_view>
+#include <optional>
 
 #include "command.h"
 #include "pwmesh/bare_mesh.h"
 #include "pwmesh/contact_sheet.h"
 #include "pwmesh/encoder.h"
+#include "pwmesh/glb_container.h"
 #include "pwmesh/level_meshes.h"
+#include "pwmesh/loader.h"
 #include "pwmesh/png_writer.h"
 #include "pwmesh/scene_reader.h"
 #include "stream_file.h"
@@ -27,6 +31,7 @@ struct RenderArgs {
   bool flat = false;
   bool orthographic = false;
   std::string up = "+y";
+  uint32_t primitive = 0;
 };
 
 // "all" -> empty (every level); "0,3,7" -> {0, 3, 7}.
@@ -72,37 +77,56 @@ Status parseUpAxis(const std::string& text, ViewOptions& view) {
   return Status(StatusCode::InvalidArgument, "--up: expected one of +x -x +y -y +z -z, got '" + text + "'");
 }
 
-bool startsWith(const std::vector<uint8_t>& bytes, const char* magic) {
-  const size_t n = std::strlen(magic);
-  return bytes.size() >= n && std::memcmp(bytes.data(), magic, n) == 0;
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-constexpr std::string_view kExtensionName = "EXT_mesh_progressive_wavelet";
+// The levels to draw and whatever owns their bytes.
+struct RenderInput {
+  std::vector<uint8_t> stream;             // a .pwm file, or the stream a mesh file was encoded to
+  std::optional<ProgressiveAsset> asset;   // a converted glTF asset, which holds its level bytes
+  std::vector<ByteSpan> levels;
+  std::string part;                        // which primitive of a glTF asset, for the title
+};
 
-// A .gltf or .glb that uses the extension names it in its JSON.
-bool mentionsExtension(const std::vector<uint8_t>& bytes) {
-  const auto* begin = reinterpret_cast<const char*>(bytes.data());
-  return std::string_view(begin, bytes.size()).find(kExtensionName) != std::string_view::npos;
+Status takeStreamLevels(RenderInput& input, const std::string& path) {
+  Result<std::vector<ByteSpan>> spans = streamLevelSpans(input.stream.data(), input.stream.size());
+  if (!spans) return spans.status().withContext(path);
+  input.levels = std::move(*spans);
+  return Status::ok();
 }
 
-// The input as a stream in memory: a .pwm as it is; a mesh file encoded here.
-// A glTF asset carrying EXT_mesh_progressive_wavelet would give its level
-// bufferViews as the spans instead (see level_meshes.h).
-Result<std::vector<uint8_t>> streamOf(const std::string& path, const std::vector<uint8_t>& bytes) {
-  if (startsWith(bytes, "PWMW")) return bytes;
-  if (mentionsExtension(bytes))
-    return Status(StatusCode::Unsupported, path + ": glTF with " + std::string(kExtensionName) +
-                                               " is not supported by render yet; render the .pwm stream or the source mesh");
+// The level bytes of one progressive primitive of a converted glTF asset.
+Status takeGltfLevels(RenderInput& input, ProgressiveAsset asset, const std::string& path, uint32_t primitive) {
+  const PrimitiveInfo& info = asset.primitives()[primitive];
+  if (!info.supported())
+    return Status(StatusCode::UnsupportedVersion, path + ": primitive " + std::to_string(primitive) + " has extension version " +
+                                                      std::to_string(info.version) + "; this build reads " + std::to_string(kExtensionVersion));
+  for (uint32_t k = 0; k < info.levels.size(); ++k) {
+    const ByteSpan bytes = asset.levelBytes(primitive, k);
+    if (bytes.data == nullptr)
+      return Status(StatusCode::Truncated, path + ": the bytes of level " + std::to_string(k) + " are not in the file or beside it");
+    input.levels.push_back(bytes);
+  }
+  input.part = "mesh " + std::to_string(info.mesh) + " primitive " + std::to_string(info.primitive);
+  input.asset = std::move(asset);  // the spans point into its buffers, which move with it
+  return Status::ok();
+}
+
+// An OBJ, PLY, OFF or plain glTF mesh, encoded here as `pwmesh encode` would.
+Status encodeMeshFile(RenderInput& input, const std::string& path) {
   Result<Scene> scene = readScene(path);
   if (!scene) return scene.status();
   if (scene->primitives.size() != 1)
-    return Status(StatusCode::Unsupported, path + ": has " + std::to_string(scene->primitives.size()) + " triangle primitives; render takes one mesh");
+    return Status(StatusCode::Unsupported, path + ": has " + std::to_string(scene->primitives.size()) +
+                                               " triangle primitives; render takes one mesh (or a converted asset)");
   const BareMesh mesh = bareMeshOf(scene->primitives[0]);
   EncodeOptions options;
   options.quantBits = kRenderQuantBits;
   Result<EncodedStream> encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), options);
   if (!encoded) return encoded.status().withContext(path);
-  return std::move(encoded->bytes);
+  input.stream = std::move(encoded->bytes);
+  return takeStreamLevels(input, path);
 }
 
 void runRender(const RenderArgs& args, Context& ctx) {
@@ -117,23 +141,43 @@ void runRender(const RenderArgs& args, Context& ctx) {
 
   Result<std::vector<uint8_t>> bytes = readStreamFile(args.input);
   if (!bytes) return fail(ctx, bytes.status().message());
-  Result<std::vector<uint8_t>> stream = streamOf(args.input, *bytes);
-  if (!stream) return fail(ctx, stream.status().message());
-  Result<std::vector<ByteSpan>> spans = streamLevelSpans(stream->data(), stream->size());
-  if (!spans) return fail(ctx, args.input + ": " + spans.status().message());
-  if (!wanted->empty())
-    for (uint32_t k : *wanted)
-      if (k >= spans->size())
-        return fail(ctx, args.input + ": has levels 0.." + std::to_string(spans->size() - 1) + ", not " + std::to_string(k), kExitUsage);
-  Result<DecodedLevels> decoded = decodeLevelMeshes(*spans, *wanted);
+  RenderInput input;
+  Status read;
+  if (bytes->size() >= 4 && std::memcmp(bytes->data(), "PWMW", 4) == 0) {
+    input.stream = std::move(*bytes);
+    read = takeStreamLevels(input, args.input);
+  } else if (hasGlbMagic(bytes->data(), bytes->size()) || endsWith(args.input, ".gltf")) {
+    Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(args.input);
+    if (!asset) return fail(ctx, args.input + ": " + asset.status().message());
+    const size_t count = asset->primitives().size();
+    if (count == 0) {
+      read = encodeMeshFile(input, args.input);  // plain glTF: a mesh like any other
+    } else if (args.primitive >= count) {
+      return fail(ctx, args.input + ": has progressive primitives 0.." + std::to_string(count - 1) + ", not " + std::to_string(args.primitive),
+                  kExitUsage);
+    } else {
+      if (count > 1)
+        std::printf("%s: %zu progressive primitives; drawing %u (choose with --primitive)\n", args.input.c_str(), count, args.primitive);
+      read = takeGltfLevels(input, std::move(*asset), args.input, args.primitive);
+    }
+  } else {
+    read = encodeMeshFile(input, args.input);
+  }
+  if (!read) return fail(ctx, read.message());
+  const std::vector<ByteSpan>& spans = input.levels;
+  for (uint32_t k : *wanted)
+    if (k >= spans.size())
+      return fail(ctx, args.input + ": has levels 0.." + std::to_string(spans.size() - 1) + ", not " + std::to_string(k), kExitUsage);
+  Result<DecodedLevels> decoded = decodeLevelMeshes(spans, *wanted);
   if (!decoded) return fail(ctx, args.input + ": " + decoded.status().message());
 
-  options.title = std::filesystem::path(args.input).filename().string() + "   " + std::to_string(spans->size()) + " levels   Q" +
-                  std::to_string(decoded->header.grid.bits) + "   " + formatKilobytes(decoded->totalBytes) + " in all";
+  options.title = std::filesystem::path(args.input).filename().string() + (input.part.empty() ? "" : "  " + input.part) + "   " +
+                  std::to_string(spans.size()) + " levels   Q" + std::to_string(decoded->header.grid.bits) + "   " +
+                  formatKilobytes(decoded->totalBytes) + " in all";
   Result<RgbImage> sheet = renderContactSheet(*decoded, options);
   if (!sheet) return fail(ctx, args.input + ": " + sheet.status().message());
   if (Status s = writePngFile(args.output, *sheet); !s) return fail(ctx, s.message());
-  std::printf("%s: %zu of %zu levels -> %s (%d x %d)\n", args.input.c_str(), decoded->levels.size(), spans->size(), args.output.c_str(),
+  std::printf("%s: %zu of %zu levels -> %s (%d x %d)\n", args.input.c_str(), decoded->levels.size(), spans.size(), args.output.c_str(),
               sheet->width(), sheet->height());
 }
 
@@ -142,13 +186,15 @@ void runRender(const RenderArgs& args, Context& ctx) {
 void addRenderCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Draw a contact sheet of the levels of a .pwm stream (or of a mesh, encoded at Q=12) as PNG");
-  cmd->add_option("input", args->input, "input .pwm stream, or an OBJ, PLY or OFF mesh")->required();
+  cmd->add_option("input", args->input, "a .pwm stream, a converted .glb/.gltf, or an OBJ, PLY, OFF or plain glTF mesh")->required();
   cmd->add_option("output", args->output, "output .png")->required();
   cmd->add_option("--levels", args->levels, "levels to draw: all, or a list like 0,3,7")->capture_default_str();
   cmd->add_option("--size", args->size, "size of each level's picture, WxH pixels")->capture_default_str();
   cmd->add_flag("--wireframe", args->wireframe, "draw the triangle edges (clearest on coarse levels)");
   cmd->add_flag("--flat", args->flat, "flat shading: one colour per triangle");
   cmd->add_option("--up", args->up, "the model's up axis: +y (glTF), -y, +z, ...")->capture_default_str();
+  cmd->add_option("--primitive", args->primitive, "for a converted glTF asset: which progressive primitive (in document order)")
+      ->capture_default_str();
   cmd->add_flag("--ortho", args->orthographic, "orthographic view instead of perspective");
   cmd->callback([args, &ctx]() { runRender(*args, ctx); });
 }

@@ -1,7 +1,7 @@
 // The meshes of chosen levels of a progressive stream, decoded in order, with
 // what each cost to fetch. The level bytes come as one span per level, so the
 // same decoding serves a .pwm file (spans from its level table) and a glTF
-// asset (spans from the extension's level bufferViews).
+// asset (spans from the extension's level bufferViews, via ProgressiveAsset).
 #pragma once
 
 #include <cstddef>
@@ -9,15 +9,10 @@
 #include <vector>
 
 #include "pwmesh/codec/format.h"
+#include "pwmesh/loader.h"  // ByteSpan
 #include "pwmesh/status.h"
 
 namespace pwmesh {
-
-// A read-only range of bytes owned by someone else.
-struct ByteSpan {
-  const uint8_t* data = nullptr;
-  size_t size = 0;
-};
 
 struct LevelMesh {
   uint32_t level = 0;
