@@ -2,10 +2,8 @@
 // scripts/validate_extension_schema.mjs (ajv, draft 2020-12, from tools/node):
 // the spec's example must pass, hand-made invalid extension objects must not.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "node_tools.h"
 #include "pwmesh/codec/format.h"
 #include "test_paths.h"
 
@@ -28,32 +27,13 @@ std::string examplePath() {
   return test::sourceDir() + "/extension-spec/EXT_mesh_progressive_wavelet/examples/example.gltf.json";
 }
 
-struct ScriptRun {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr together
-};
-
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+using ScriptRun = test::CommandResult;
 
 // Runs the validator on `files`; `options` go first (e.g. "--rules").
 ScriptRun validate(const std::vector<std::string>& files, const std::string& options = "") {
-  static int counter = 0;
-  const std::string log = test::tempPath("extension_schema_" + std::to_string(counter++) + ".log");
-  std::string command = "node " + quoted(test::sourceDir() + "/scripts/validate_extension_schema.mjs") + " " + options;
-  for (const std::string& f : files) command += " " + quoted(f);
-  command += " > " + quoted(log) + " 2>&1";
-  const int status = std::system(command.c_str());
-  ScriptRun run;
-  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  run.output = text.str();
-  return run;
+  std::string command = "node " + test::shellQuote(test::sourceDir() + "/scripts/validate_extension_schema.mjs") + " " + options;
+  for (const std::string& f : files) command += " " + test::shellQuote(f);
+  return test::runCommand(command);
 }
 
 // The validator's lines about one file (each starts with "FILE:").
@@ -142,9 +122,9 @@ class ExtensionSchema : public ::testing::Test {
  protected:
   void SetUp() override {
     // Not a skip: without these the spec is untested. scripts/setup.sh installs them.
+    ASSERT_TRUE(test::nodeToolsInstalled());
     ASSERT_TRUE(fs::exists(test::sourceDir() + "/tools/node/node_modules/ajv/package.json"))
-        << "tools/node/node_modules is missing: run scripts/setup.sh (npm ci in tools/node)";
-    ASSERT_EQ(std::system("node --version > /dev/null 2>&1"), 0) << "node is not installed: run scripts/setup.sh";
+        << "ajv is missing from tools/node/node_modules: run scripts/setup.sh (npm ci in tools/node)";
     ASSERT_TRUE(fs::exists(examplePath()));
   }
 };
@@ -209,7 +189,7 @@ TEST_F(ExtensionSchema, StreamHeaderMustAgreeWithTheJson) {
 }
 
 // DISABLED: fails on the merged tree; see the issue note.
-TEST_F(ExtensionSchema, DISABLED_InvalidExtensionObjectsAreRejected) {
+TEST_F(ExtensionSchema, InvalidExtensionObjectsAreRejected) {
   struct Case {
     const char* name;
     void (*breakIt)(json& ext);
