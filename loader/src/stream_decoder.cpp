@@ -1,5 +1,6 @@
 #include "pwmesh/codec/stream_decoder.h"
 
+#include <algorithm>
 #include <string>
 
 #include "pwmesh/codec/attribute_coding.h"
@@ -57,8 +58,27 @@ uint64_t StreamDecoder::levelOffset(uint32_t level) const {
   return offset;
 }
 
+void StreamDecoder::reserveFor(uint32_t lastLevel) {
+  if (header_.levels.empty()) return;
+  // The counts were checked against the limits when the header was read.
+  const LevelEntry& e = header_.levels[std::min<size_t>(lastLevel, header_.levels.size() - 1)];
+  mesh_.positions.reserve(3 * size_t(e.vertexCount));
+  mesh_.triangles.reserve(3 * size_t(e.triangleCount));
+  mesh_.twins.reserve(3 * size_t(e.triangleCount));
+  scratch_.edgeLength.reserve(3 * size_t(e.triangleCount));
+  if (mesh_.adaptive) mesh_.precisionShift.reserve(e.vertexCount);
+  if (mesh_.hasWedges()) {
+    mesh_.cornerWedges.reserve(3 * size_t(e.triangleCount));
+    mesh_.wedgeVertex.reserve(e.wedgeCount);
+    mesh_.wedgeValues.reserve(size_t(e.wedgeCount) * size_t(mesh_.attributeStride));
+  }
+}
+
 Status StreamDecoder::decodeStream(const uint8_t* data, size_t size, uint32_t lastLevel) {
   if (levelsDecoded_ == 0) PWMESH_RETURN_IF_ERROR(decodeBase(data, size));
+  // Every level is at hand: allocate the target level's mesh once, instead of
+  // growing it level by level (fewer copies and page faults, a lower peak).
+  reserveFor(lastLevel);
   while (levelsDecoded_ < header_.levels.size() && levelsDecoded_ <= lastLevel) {
     const uint64_t offset = levelOffset(levelsDecoded_);
     if (offset > size) return Status(StatusCode::Truncated, "stream ends before level " + std::to_string(levelsDecoded_));

@@ -60,7 +60,8 @@ struct SplitRecord {
   uint32_t wedge[2];        // the new vertex's wedge on each side (the same one unless a seam runs a-c-b)
 };
 
-// Buffers reused from level to level so that refinement allocates only when the mesh grows.
+// Buffers reused from level to level so that refinement allocates only when the
+// mesh grows. A scratch belongs to one mesh: it caches the mesh's edge lengths.
 struct RefinementScratch {
   std::vector<SplitRecord> splits;
   std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
@@ -72,7 +73,8 @@ struct RefinementScratch {
   std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
   std::vector<int32_t> polygonIndex;   // per vertex: its index in the side being walked
   std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge
-  std::vector<int64_t> edgeLength;     // per half-edge: squared length, for the split contexts
+  std::vector<int64_t> edgeLength;     // per half-edge: squared length, kept up to date from level to level
+  std::vector<uint32_t> lastSlots;     // per new vertex and side: the fan triangle appended at the end
   std::vector<int32_t> newPositions;   // 3 per new vertex
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
@@ -237,8 +239,12 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   //    that edges inside or beside it are known not to be split.
   const uint32_t halfEdges = 3 * F0;
   const uint32_t W0 = mesh.wedgeCount();
-  s.edgeLength.resize(halfEdges);
-  for (uint32_t h = 0; h < halfEdges; ++h) s.edgeLength[h] = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
+  // Positions never move once decoded, so only the half-edges a level rewrote
+  // need new lengths (see the end of this function); the first level computes them all.
+  if (s.edgeLength.size() != halfEdges) {
+    s.edgeLength.resize(halfEdges);
+    for (uint32_t h = 0; h < halfEdges; ++h) s.edgeLength[h] = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
+  }
   uint32_t addedTriangles = 0, addedWedges = 0;
   for (uint32_t h = 0; h < halfEdges; ++h) {
     const int32_t twin = mesh.twins[h];
@@ -405,7 +411,8 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   size_t holeCursor = 0, outerCursor = 0;
   // Fan slots of every side, kept to link the twins once all fans are written.
   std::vector<uint32_t>& fanSlots = s.holeFaces;  // reused in place: slot t < m is holeFaces[t]
-  std::vector<uint32_t> lastSlots(2 * size_t(added));
+  std::vector<uint32_t>& lastSlots = s.lastSlots;
+  lastSlots.resize(2 * size_t(added));
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
     const uint32_t c = V0 + i;
@@ -487,6 +494,12 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     }
     mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
   }
+  s.edgeLength.resize(3 * size_t(F1));
+  auto measure = [&](uint32_t t) {
+    for (uint32_t h = 3 * t; h < 3 * t + 3; ++h) s.edgeLength[h] = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
+  };
+  for (uint32_t t : s.holeFaces) measure(t);
+  for (uint32_t t = F0; t < F1; ++t) measure(t);
   return Status::ok();
 }
 

@@ -25,6 +25,9 @@ class StreamDecoder {
   Status decodeNext(const uint8_t* data, size_t size);
   // Levels 0..lastLevel from a whole stream in memory (all levels by default).
   Status decodeStream(const uint8_t* data, size_t size, uint32_t lastLevel = UINT32_MAX);
+  // Allocates room for the mesh of `lastLevel` up front (decodeStream does this;
+  // callers feeding decodeNext themselves may too, once they know their target).
+  void reserveFor(uint32_t lastLevel);
 
   const StreamHeader& header() const { return header_; }
   uint32_t levelsDecoded() const { return levelsDecoded_; }
