@@ -69,6 +69,7 @@ struct RefinementScratch {
   std::vector<uint32_t> holeFaces;     // per side: the m coarse triangles it replaces, in walk order
   std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
   std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
+  std::vector<int64_t> outerLengths;   // per side: that half-edge's squared length
   std::vector<uint8_t> consumed;       // per coarse triangle: replaced in this level
   std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
   std::vector<int32_t> polygonIndex;   // per vertex: its index in the side being walked
@@ -96,13 +97,15 @@ struct NoOracle {
 
 namespace detail {
 
+constexpr uint32_t kNextCorner[3] = {1, 2, 0};
+
+inline int64_t squaredDistance(const int32_t* p, const int32_t* q) {
+  const int64_t dx = int64_t(p[0]) - q[0], dy = int64_t(p[1]) - q[1], dz = int64_t(p[2]) - q[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
 inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
-  int64_t s = 0;
-  for (int k = 0; k < 3; ++k) {
-    const int64_t d = int64_t(m.positions[3 * a + k]) - m.positions[3 * b + k];
-    s += d * d;
-  }
-  return s;
+  return squaredDistance(&m.positions[3 * size_t(a)], &m.positions[3 * size_t(b)]);
 }
 
 // The split-bit context of half-edge h (and its twin): is the edge strictly
@@ -110,25 +113,29 @@ inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
 // span the vertex that was removed), is it on the boundary, does a
 // neighbouring triangle already belong to a hole, and how long is it against
 // the other edges of its triangles. `length` holds every half-edge's squared length.
-inline int splitContext(const MeshState& m, const std::vector<uint8_t>& consumed, const std::vector<int64_t>& length,
-                        uint32_t h, int32_t twin) {
+inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int64_t* length, uint32_t h, int32_t twin) {
   const int64_t self = length[h];
   int64_t others = 0;
   int count = 0, longest = 0;
   bool nearHole = false;
-  auto addTriangle = [&](uint32_t e) {
-    const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
-    others += length[n] + length[p];
+  // Triangle `base` (its first half-edge), seen from its half-edge base + j.
+  auto addTriangle = [&](uint32_t base, uint32_t j) {
+    const uint32_t n = base + kNextCorner[j], p = base + kNextCorner[kNextCorner[j]];
+    const int64_t ln = length[n], lp = length[p];
+    others += ln + lp;
     count += 2;
-    if (self > length[n] && self > length[p]) ++longest;
-    for (uint32_t x : {n, p}) {
-      const int32_t t = m.twins[x];
-      if (t >= 0 && consumed[static_cast<uint32_t>(t) / 3]) nearHole = true;
-    }
+    longest += (self > ln && self > lp) ? 1 : 0;
+    const int32_t tn = twins[n], tp = twins[p];
+    nearHole |= (tn >= 0 && consumed[static_cast<uint32_t>(tn) / 3]) || (tp >= 0 && consumed[static_cast<uint32_t>(tp) / 3]);
   };
-  addTriangle(h);
-  if (twin >= 0) addTriangle(static_cast<uint32_t>(twin));
-  else ++longest;  // a boundary edge counts as longest on its missing side
+  const uint32_t hBase = h - h % 3;
+  addTriangle(hBase, h - hBase);
+  if (twin >= 0) {
+    const uint32_t t = static_cast<uint32_t>(twin), tBase = t - t % 3;
+    addTriangle(tBase, t - tBase);
+  } else {
+    ++longest;  // a boundary edge counts as longest on its missing side
+  }
   // self / mean(others), in tenths, against thresholds 0.8, 1.0, ..., 2.7.
   static constexpr int kTenths[kSplitLengthBuckets - 1] = {8, 10, 12, 14, 16, 18, 20, 23, 27};
   const int64_t scaled = self * count * 10;
@@ -247,11 +254,15 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
   uint32_t addedTriangles = 0, addedWedges = 0;
   for (uint32_t h = 0; h < halfEdges; ++h) {
+    if (s.consumed[h / 3]) {
+      h = h - h % 3 + 2;  // the rest of this triangle is inside a hole too
+      continue;
+    }
     const int32_t twin = mesh.twins[h];
     if (twin == kNonManifold) continue;
     if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
-    if (s.consumed[h / 3] || (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3])) continue;
-    const int context = detail::splitContext(mesh, s.consumed, s.edgeLength, h, twin);
+    if (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3]) continue;
+    const int context = detail::splitContext(mesh.twins.data(), s.consumed.data(), s.edgeLength.data(), h, twin);
     const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
     if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
 
@@ -407,6 +418,11 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   mesh.triangles.resize(3 * size_t(F1));
   mesh.twins.resize(3 * size_t(F1));
   if (mesh.hasWedges()) mesh.cornerWedges.resize(3 * size_t(F1));
+  // The fans' edge lengths: each outer edge keeps its old length (read before
+  // any slot is rewritten); only the spokes c-P(t) are new.
+  s.outerLengths.resize(s.outerEdges.size());
+  for (size_t k = 0; k < s.outerEdges.size(); ++k) s.outerLengths[k] = s.edgeLength[s.outerEdges[k]];
+  s.edgeLength.resize(3 * size_t(F1));
   uint32_t appended = F0;
   size_t holeCursor = 0, outerCursor = 0;
   // Fan slots of every side, kept to link the twins once all fans are written.
@@ -422,6 +438,8 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       const uint32_t* P = s.polygon.data() + r.sideBegin[side];
       const uint32_t last = appended++;
       lastSlots[2 * size_t(i) + side] = last;
+      const int32_t* pc = &s.newPositions[3 * size_t(i)];
+      int64_t spoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[0])]);
       for (int t = 0; t <= m; ++t) {
         const uint32_t slot = t < m ? fanSlots[holeCursor + size_t(t)] : last;
         uint32_t* tri = &mesh.triangles[3 * size_t(slot)];
@@ -436,6 +454,12 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
           cw[2] = pw[t + 1];
         }
         s.oldToNew[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
+        const int64_t nextSpoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[t + 1])]);
+        int64_t* length = &s.edgeLength[3 * size_t(slot)];
+        length[0] = spoke;
+        length[1] = s.outerLengths[outerCursor + size_t(t)];
+        length[2] = nextSpoke;
+        spoke = nextSpoke;
       }
       holeCursor += size_t(m);
       outerCursor += size_t(m) + 1;
@@ -494,12 +518,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     }
     mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
   }
-  s.edgeLength.resize(3 * size_t(F1));
-  auto measure = [&](uint32_t t) {
-    for (uint32_t h = 3 * t; h < 3 * t + 3; ++h) s.edgeLength[h] = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
-  };
-  for (uint32_t t : s.holeFaces) measure(t);
-  for (uint32_t t = F0; t < F1; ++t) measure(t);
   return Status::ok();
 }
 
