@@ -72,7 +72,6 @@ struct RefinementScratch {
   std::vector<int64_t> outerLengths;   // per side: that half-edge's squared length
   std::vector<uint8_t> consumed;       // per coarse triangle: replaced in this level
   std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
-  std::vector<int32_t> polygonIndex;   // per vertex: its index in the side being walked
   std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge
   std::vector<int64_t> edgeLength;     // per half-edge: squared length, kept up to date from level to level
   std::vector<uint32_t> lastSlots;     // per new vertex and side: the fan triangle appended at the end
@@ -144,74 +143,71 @@ inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int
   return ((longest * 2 + (twin < 0 ? 1 : 0)) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
 }
 
-// The half-edge of triangle `t` running u->w, or -1.
-inline int32_t findHalfEdge(const MeshState& m, uint32_t t, uint32_t u, uint32_t w) {
-  for (uint32_t h = 3 * t; h < 3 * t + 3; ++h)
-    if (m.from(h) == u && m.to(h) == w) return static_cast<int32_t>(h);
-  return -1;
-}
+inline uint32_t nextInTriangle(uint32_t h) { return h - h % 3 + kNextCorner[h % 3]; }
+inline uint32_t prevInTriangle(uint32_t h) { return h - h % 3 + kNextCorner[kNextCorner[h % 3]]; }
 
 // Walks the zig-zag strip of m triangles behind half-edge `start` (a->b), as
 // the encoder built it: P(m+1) = a, P0 = b, and the strip alternates between
 // the two ends. Fills the polygon, the hole triangles and the outer edges.
+//
+// Triangle k of the strip is entered through the edge P(hi)->P(lo) and adds
+// its third vertex z at lo+1 (odd k) or hi-1 (even k). Its edge P(lo)->z or
+// z->P(hi) is the polygon edge there; the other is crossed into triangle k+1,
+// or, in the last triangle, is the polygon edge that closes the side.
 inline bool walkSide(const MeshState& mesh, RefinementScratch& s, uint32_t start, int m) {
   const size_t base = s.polygon.size();
+  const size_t outerBase = s.outerEdges.size();
   s.polygon.resize(base + static_cast<size_t>(m) + 2);
+  s.outerEdges.resize(outerBase + static_cast<size_t>(m) + 1);
   uint32_t* P = s.polygon.data() + base;
-  P[m + 1] = mesh.from(start);
-  P[0] = mesh.to(start);
+  uint32_t* outer = s.outerEdges.data() + outerBase;
+  const bool wedges = mesh.hasWedges();
+  if (wedges) s.polygonWedges.resize(s.polygon.size());
+  uint32_t* W = wedges ? s.polygonWedges.data() + base : nullptr;
+
+  const uint32_t startNext = nextInTriangle(start), startPrev = prevInTriangle(start);
+  P[m + 1] = mesh.triangles[start];
+  P[0] = mesh.triangles[startNext];
+  P[m] = mesh.triangles[startPrev];
+  if (wedges) {
+    W[m + 1] = mesh.cornerWedges[start];
+    W[0] = mesh.cornerWedges[startNext];
+    W[m] = mesh.cornerWedges[startPrev];
+  }
   uint32_t current = start / 3;
-  P[m] = mesh.triangles[prevHalfEdge(start)];
-  const size_t facesBase = s.holeFaces.size();
   s.holeFaces.push_back(current);
   s.consumed[current] = 1;
+  outer[m] = startPrev;             // x->a
+  uint32_t crossing = startNext;    // b->x: crossed next, or the last polygon edge when m = 1
   int lo = 0, hi = m;
   for (int step = 1; step < m; ++step) {
-    const int32_t h = findHalfEdge(mesh, current, P[lo], P[hi]);
-    if (h < 0) return false;
-    const int32_t t = mesh.twins[static_cast<uint32_t>(h)];
+    const int32_t t = mesh.twins[crossing];
     if (t < 0) return false;
-    const uint32_t next = static_cast<uint32_t>(t) / 3;
+    const uint32_t entry = static_cast<uint32_t>(t);
+    const uint32_t next = entry / 3;
     if (s.consumed[next]) return false;
-    const uint32_t third = mesh.triangles[prevHalfEdge(static_cast<uint32_t>(t))];
-    if (step % 2 == 1) P[++lo] = third;
-    else P[--hi] = third;
     s.holeFaces.push_back(next);
     s.consumed[next] = 1;
+    const uint32_t entryNext = nextInTriangle(entry), entryPrev = prevInTriangle(entry);
+    const int z = step % 2 == 1 ? ++lo : --hi;
+    P[z] = mesh.triangles[entryPrev];
+    if (wedges) W[z] = mesh.cornerWedges[entryPrev];
+    if (step % 2 == 1) {
+      outer[lo - 1] = entryNext;  // P(lo-1) -> z
+      crossing = entryPrev;       // z -> P(hi)
+    } else {
+      outer[hi] = entryPrev;      // z -> P(hi+1)
+      crossing = entryNext;       // P(lo) -> z
+    }
     current = next;
   }
+  outer[lo] = crossing;  // the last triangle's remaining edge P(lo) -> P(lo+1)
   // Every polygon vertex is distinct (a and b are checked by the caller's stamp).
   for (int i = 1; i <= m; ++i) {
     if (s.vertexStamp[P[i]] == s.stamp) return false;
     s.vertexStamp[P[i]] = s.stamp;
   }
-  // Find the old half-edge of each polygon edge P(t)->P(t+1) among the hole triangles.
-  for (int i = 0; i <= m + 1; ++i) s.polygonIndex[P[i]] = i;
-  const size_t outerBase = s.outerEdges.size();
-  s.outerEdges.resize(outerBase + static_cast<size_t>(m) + 1, UINT32_MAX);
-  for (size_t f = facesBase; f < s.holeFaces.size(); ++f) {
-    for (uint32_t h = 3 * s.holeFaces[f]; h < 3 * s.holeFaces[f] + 3; ++h) {
-      const int32_t i = s.polygonIndex[mesh.from(h)];
-      const int32_t j = s.polygonIndex[mesh.to(h)];
-      if (j == i + 1) {
-        uint32_t& slot = s.outerEdges[outerBase + static_cast<size_t>(i)];
-        if (slot != UINT32_MAX) return false;
-        slot = h;
-      }
-    }
-  }
-  for (size_t i = outerBase; i < s.outerEdges.size(); ++i) {
-    if (s.outerEdges[i] == UINT32_MAX) return false;
-    s.outerTwins.push_back(mesh.twins[s.outerEdges[i]]);
-  }
-  if (mesh.hasWedges()) {
-    // Each polygon vertex's wedge on this side, read off any hole corner at it.
-    s.polygonWedges.resize(s.polygon.size());
-    for (size_t f = facesBase; f < s.holeFaces.size(); ++f)
-      for (uint32_t c = 3 * s.holeFaces[f]; c < 3 * s.holeFaces[f] + 3; ++c)
-        s.polygonWedges[base + size_t(s.polygonIndex[mesh.triangles[c]])] = mesh.cornerWedges[c];
-  }
-  for (int i = 0; i <= m + 1; ++i) s.polygonIndex[P[i]] = -1;
+  for (int i = 0; i <= m; ++i) s.outerTwins.push_back(mesh.twins[outer[i]]);
   return true;
 }
 
@@ -240,7 +236,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   s.outerTwins.clear();
   s.consumed.assign(F0, 0);
   if (s.vertexStamp.size() < V0) s.vertexStamp.resize(V0, 0);
-  s.polygonIndex.assign(V0, -1);  // also clears what a failed walk left behind
 
   // 1. Connectivity: split bits and side sizes, walking each hole right away so
   //    that edges inside or beside it are known not to be split.
