@@ -159,7 +159,7 @@ TEST_F(ExtensionSchema, StreamHeaderMustAgreeWithTheJson) {
   struct Case {
     const char* name;
     void (*breakIt)(codec::StreamHeader& h);
-    const char* expected;
+    std::string expected;
   };
   const Case cases[] = {
       {"header_length", [](codec::StreamHeader& h) { h.levels[1].byteLength += 1; },
@@ -172,7 +172,8 @@ TEST_F(ExtensionSchema, StreamHeaderMustAgreeWithTheJson) {
          h.attributes[0].normalized = true;
        },
        "does not match the stream's descriptor"},
-      {"header_version", [](codec::StreamHeader& h) { h.versionMajor = 2; }, "the stream is version 2"},
+      {"header_version", [](codec::StreamHeader& h) { h.versionMajor = codec::kVersionMajor + 1; },
+       "the stream is version " + std::to_string(codec::kVersionMajor + 1)},
   };
   std::vector<std::string> paths;
   for (const Case& c : cases) {

@@ -192,7 +192,7 @@ TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
       const json& primitive = doc["meshes"][size_t(mesh)]["primitives"][size_t(prim)];
       ASSERT_TRUE(primitive.contains("extensions") && primitive["extensions"].contains(kProgressiveExtension));
       const json& ext = primitive["extensions"][kProgressiveExtension];
-      EXPECT_EQ(ext["version"], 1);
+      EXPECT_EQ(ext["version"], codec::kVersionMajor);
       ++progressive;
       const DecodedPrimitive decoded = decodeFromViews(out, ext, &lastEnd);
       ASSERT_FALSE(decoded.levels.empty());

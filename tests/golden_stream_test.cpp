@@ -18,7 +18,7 @@
 namespace pwmesh {
 namespace {
 
-std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v1/" + name; }
+std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v2/" + name; }
 
 std::vector<uint8_t> readAll(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -38,7 +38,7 @@ void checkGolden(const std::string& name, const test::TestMesh& mesh, const Enco
 
   codec::StreamDecoder decoder;
   ASSERT_TRUE(decoder.decodeStream(golden.data(), golden.size()).isOk());
-  EXPECT_EQ(decoder.header().versionMajor, 1);
+  EXPECT_EQ(decoder.header().versionMajor, codec::kVersionMajor);
   GridMesh source{quantizePositions(mesh.positions.data(), mesh.vertexCount(), decoder.header().grid), mesh.indices};
   Status same = checkSameOnGrid(source, {decoder.mesh().positions, decoder.mesh().triangles});
   EXPECT_TRUE(same.isOk()) << same.message();
@@ -63,6 +63,20 @@ TEST(GoldenStream, AdaptiveSphere) {
     std::ofstream(goldenPath("sphere_adaptive.pwm"), std::ios::binary)
         .write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
   EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
+}
+
+// Streams of an older major version stay in tests/golden/v1. This decoder
+// must refuse them as an unknown version, not as corrupt data or a crash.
+TEST(GoldenStream, OlderMajorVersionIsRefusedAsUnsupported) {
+  for (const char* name : {"torus_q12.pwm", "grid_q10_wgc.pwm", "sphere_adaptive.pwm"}) {
+    SCOPED_TRACE(name);
+    const std::vector<uint8_t> old = readAll(test::sourceDir() + "/tests/golden/v1/" + name);
+    ASSERT_GT(old.size(), 6u);
+    EXPECT_EQ(old[4], 1) << "tests/golden/v1 holds version-1 streams";
+    codec::StreamDecoder decoder;
+    const Status status = decoder.decodeStream(old.data(), old.size());
+    EXPECT_EQ(status.code(), StatusCode::UnsupportedVersion) << status.message();
+  }
 }
 
 }  // namespace

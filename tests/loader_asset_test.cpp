@@ -125,11 +125,12 @@ TEST(LoaderAsset, DataUriBuffersAreDecoded) {
 
 TEST(LoaderAsset, UnknownVersionIsListedButNotDecoded) {
   Fixture f;
-  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &f.sphere, 2}}).glb();
+  const uint32_t unknown = kExtensionVersion + 1;
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &f.sphere, unknown}}).glb();
   Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size());
   ASSERT_TRUE(asset.isOk()) << asset.status().message();
   ASSERT_EQ(asset->primitives().size(), 1u);
-  EXPECT_EQ(asset->primitives()[0].version, 2u);
+  EXPECT_EQ(asset->primitives()[0].version, unknown);
   EXPECT_FALSE(asset->primitives()[0].supported());
   Result<ProgressiveMesh> mesh = asset->createMesh(0);
   ASSERT_FALSE(mesh.isOk());
@@ -200,10 +201,12 @@ TEST(LoaderAsset, ExtensionJsonAloneGivesTheSameLevels) {
     offset += mesh->level(k).byteLength;
   }
   EXPECT_FALSE(ProgressiveMesh::fromExtensionJson("{").isOk());
-  EXPECT_FALSE(ProgressiveMesh::fromExtensionJson("{\"version\":1}").isOk());
-  Result<ProgressiveMesh> v2 = ProgressiveMesh::fromExtensionJson("{\"version\":2}");
-  ASSERT_FALSE(v2.isOk());
-  EXPECT_EQ(v2.status().code(), StatusCode::UnsupportedVersion);
+  // A known version without levels is malformed; an unknown one is reported as such.
+  const std::string known = std::to_string(kExtensionVersion), unknown = std::to_string(kExtensionVersion + 1);
+  EXPECT_FALSE(ProgressiveMesh::fromExtensionJson("{\"version\":" + known + "}").isOk());
+  Result<ProgressiveMesh> later = ProgressiveMesh::fromExtensionJson("{\"version\":" + unknown + "}");
+  ASSERT_FALSE(later.isOk());
+  EXPECT_EQ(later.status().code(), StatusCode::UnsupportedVersion);
 }
 
 }  // namespace

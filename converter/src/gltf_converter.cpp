@@ -347,7 +347,7 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   for (size_t i = 0; i < encoded.size(); ++i) {
     const PrimitiveLevels& levels = encoded[i];
     const ConvertedPrimitive& s = levels.summary;
-    Json ext = {{"version", 1}, {"levels", Json::array()}, {"attributes", Json::object()}};
+    Json ext = {{"version", codec::kVersionMajor}, {"levels", Json::array()}, {"attributes", Json::object()}};
     for (size_t k = 0; k < s.levels.size(); ++k) {
       const ConvertedLevel& level = s.levels[k];
       const int view = builder.addBufferView(levels.stream.data() + levels.levelOffsets[k], level.bytes, 0, 0, 1);

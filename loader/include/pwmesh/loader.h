@@ -44,7 +44,7 @@ constexpr const char* kExtensionName = "EXT_mesh_progressive_wavelet";
 // The extension's `version` this loader decodes (the bitstream major version).
 // Primitives with another version are listed but cannot be decoded: use the
 // primitive's fallback accessors instead.
-constexpr uint32_t kExtensionVersion = 1;
+constexpr uint32_t kExtensionVersion = codec::kVersionMajor;
 
 // Caps on what a stream may declare; checked before any allocation.
 using DecodeLimits = codec::DecodeLimits;

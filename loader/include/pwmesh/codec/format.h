@@ -16,7 +16,7 @@
 namespace pwmesh::codec {
 
 constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
-constexpr uint8_t kVersionMajor = 1;  // a decoder refuses other majors
+constexpr uint8_t kVersionMajor = 2;  // a decoder refuses other majors (2: side sizes coded step by step)
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision

@@ -30,6 +30,10 @@ namespace pwmesh::codec {
 constexpr int kSplitLengthBuckets = 10;
 constexpr int kSplitContexts = 3 * 2 * 2 * kSplitLengthBuckets;  // longest-edge class x boundary x near-a-hole x length
 constexpr int kApexClasses = 5;
+constexpr int kSideKinds = 5;         // first side (interior, boundary edge), second side after m = 1, 2, 3+
+constexpr int kSideSteps = 4;         // the walk's step: 1, 2, 3, 4+
+constexpr int kSideLengthBuckets = 5; // the crossed edge's length against the split edge's
+constexpr int kSideContexts = kSideKinds * kSideSteps * kSideLengthBuckets * 4;  // x longest in each triangle
 constexpr int kCoefficientScaleBuckets = 16;
 constexpr int kCoefficientAxisContexts = 9;  // the axis's share of the normal x the earlier axes' magnitude
 constexpr int kAttributeScaleBuckets = 8;
@@ -41,10 +45,8 @@ constexpr int kPredictorCentroidQuarters[kPredictorCount] = {0, 2, 3, 4};
 // so decoding level k needs levels 0..k-1 first (as it must anyway).
 struct RefinementModels {
   BitModel split[kSplitContexts];
-  // Side sizes: the first by boundary or not, the second by the first's size.
-  FrequencyModel firstSide[2] = {FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
-  FrequencyModel secondSide[4] = {FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices),
-                                  FrequencyModel(kMaxSideVertices), FrequencyModel(kMaxSideVertices)};
+  // Side sizes, one "the strip goes on" bit per step of the walk (see walkSide).
+  BitModel sideMore[kSideContexts];
   IntegerModel coefficient[kCoefficientScaleBuckets * kCoefficientAxisContexts];
   std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
   // Adaptive precision: a new vertex's shift, by the smaller of its parents' shifts.
@@ -146,69 +148,108 @@ inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int
 inline uint32_t nextInTriangle(uint32_t h) { return h - h % 3 + kNextCorner[h % 3]; }
 inline uint32_t prevInTriangle(uint32_t h) { return h - h % 3 + kNextCorner[kNextCorner[h % 3]]; }
 
-// Walks the zig-zag strip of m triangles behind half-edge `start` (a->b), as
-// the encoder built it: P(m+1) = a, P0 = b, and the strip alternates between
-// the two ends. Fills the polygon, the hole triangles and the outer edges.
+// The context of the bit that says whether a side's strip goes on across
+// edge `crossing` after `step` triangles. The strip's inner edges are
+// diagonals of the removed vertex's ring, about as long as the split edge;
+// the ring's own edges, where the strip stops, are about half as long.
+inline bool longestInTriangle(const int64_t* length, uint32_t h) {
+  return length[h] > length[nextInTriangle(h)] && length[h] > length[prevInTriangle(h)];
+}
+
+inline int sideContext(int kind, int step, const int64_t* length, uint32_t crossing, uint32_t across, uint32_t split) {
+  static constexpr int kTwentieths[kSideLengthBuckets - 1] = {5, 9, 14, 20};  // ratio of squared lengths
+  int bucket = 0;
+  while (bucket < kSideLengthBuckets - 1 && length[crossing] * 20 >= length[split] * kTwentieths[bucket]) ++bucket;
+  const int longest = (longestInTriangle(length, crossing) ? 2 : 0) + (longestInTriangle(length, across) ? 1 : 0);
+  return ((kind * kSideSteps + std::min(step, kSideSteps) - 1) * kSideLengthBuckets + bucket) * 4 + longest;
+}
+
+// Walks the zig-zag strip behind half-edge `start` (a->b), as the encoder
+// built it, reading its size m as it goes: P(m+1) = a, P0 = b, and the strip
+// alternates between the two ends. Appends the polygon, the hole triangles
+// and the outer edges; returns m, or 0 when the strip does not fit the mesh.
 //
 // Triangle k of the strip is entered through the edge P(hi)->P(lo) and adds
 // its third vertex z at lo+1 (odd k) or hi-1 (even k). Its edge P(lo)->z or
 // z->P(hi) is the polygon edge there; the other is crossed into triangle k+1,
-// or, in the last triangle, is the polygon edge that closes the side.
-inline bool walkSide(const MeshState& mesh, RefinementScratch& s, uint32_t start, int m) {
-  const size_t base = s.polygon.size();
-  const size_t outerBase = s.outerEdges.size();
-  s.polygon.resize(base + static_cast<size_t>(m) + 2);
-  s.outerEdges.resize(outerBase + static_cast<size_t>(m) + 1);
-  uint32_t* P = s.polygon.data() + base;
-  uint32_t* outer = s.outerEdges.data() + outerBase;
+// or, in the last triangle, is the polygon edge that closes the side. Where
+// the strip cannot go on (a boundary, a triangle already in a hole, the
+// largest m) no bit is coded. `knownM` is the encoder's answer.
+template <class Coder>
+int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, RefinementScratch& s, uint32_t start,
+             int kind, int knownM) {
+  // The two ends of the polygon, built inwards: front = P0, P1, ... and back =
+  // P(m+1), P(m), ...; the same for wedges and for the outer edges.
+  uint32_t front[kMaxSideVertices + 2], back[kMaxSideVertices + 2];
+  uint32_t frontWedge[kMaxSideVertices + 2], backWedge[kMaxSideVertices + 2];
+  uint32_t frontOuter[kMaxSideVertices + 1], backOuter[kMaxSideVertices + 1];
+  int nf = 0, nb = 0, nfo = 0, nbo = 0;
   const bool wedges = mesh.hasWedges();
-  if (wedges) s.polygonWedges.resize(s.polygon.size());
-  uint32_t* W = wedges ? s.polygonWedges.data() + base : nullptr;
 
-  const uint32_t startNext = nextInTriangle(start), startPrev = prevInTriangle(start);
-  P[m + 1] = mesh.triangles[start];
-  P[0] = mesh.triangles[startNext];
-  P[m] = mesh.triangles[startPrev];
-  if (wedges) {
-    W[m + 1] = mesh.cornerWedges[start];
-    W[0] = mesh.cornerWedges[startNext];
-    W[m] = mesh.cornerWedges[startPrev];
-  }
   uint32_t current = start / 3;
+  if (s.consumed[current]) return 0;
   s.holeFaces.push_back(current);
   s.consumed[current] = 1;
-  outer[m] = startPrev;             // x->a
-  uint32_t crossing = startNext;    // b->x: crossed next, or the last polygon edge when m = 1
-  int lo = 0, hi = m;
-  for (int step = 1; step < m; ++step) {
+  const uint32_t startNext = nextInTriangle(start), startPrev = prevInTriangle(start);
+  back[nb] = mesh.triangles[start];
+  backWedge[nb++] = wedges ? mesh.cornerWedges[start] : 0;
+  front[nf] = mesh.triangles[startNext];
+  frontWedge[nf++] = wedges ? mesh.cornerWedges[startNext] : 0;
+  back[nb] = mesh.triangles[startPrev];
+  backWedge[nb++] = wedges ? mesh.cornerWedges[startPrev] : 0;
+  backOuter[nbo++] = startPrev;   // x->a
+  uint32_t crossing = startNext;  // b->x
+  int m = 1;
+  for (;; ++m) {
     const int32_t t = mesh.twins[crossing];
-    if (t < 0) return false;
+    if (m >= kMaxSideVertices || t < 0 || s.consumed[static_cast<uint32_t>(t) / 3]) break;
+    BitModel& model = models.sideMore[sideContext(kind, m, s.edgeLength.data(), crossing, static_cast<uint32_t>(t), start)];
+    if (!coder.codeBit(model, Coder::kIsEncoder && knownM > m ? 1 : 0)) break;
     const uint32_t entry = static_cast<uint32_t>(t);
-    const uint32_t next = entry / 3;
-    if (s.consumed[next]) return false;
-    s.holeFaces.push_back(next);
-    s.consumed[next] = 1;
+    current = entry / 3;
+    s.holeFaces.push_back(current);
+    s.consumed[current] = 1;
     const uint32_t entryNext = nextInTriangle(entry), entryPrev = prevInTriangle(entry);
-    const int z = step % 2 == 1 ? ++lo : --hi;
-    P[z] = mesh.triangles[entryPrev];
-    if (wedges) W[z] = mesh.cornerWedges[entryPrev];
-    if (step % 2 == 1) {
-      outer[lo - 1] = entryNext;  // P(lo-1) -> z
-      crossing = entryPrev;       // z -> P(hi)
+    const uint32_t z = mesh.triangles[entryPrev];
+    const uint32_t zWedge = wedges ? mesh.cornerWedges[entryPrev] : 0;
+    if (m % 2 == 1) {
+      front[nf] = z;
+      frontWedge[nf++] = zWedge;
+      frontOuter[nfo++] = entryNext;  // P(lo-1) -> z
+      crossing = entryPrev;           // z -> P(hi)
     } else {
-      outer[hi] = entryPrev;      // z -> P(hi+1)
-      crossing = entryNext;       // P(lo) -> z
+      back[nb] = z;
+      backWedge[nb++] = zWedge;
+      backOuter[nbo++] = entryPrev;   // z -> P(hi+1)
+      crossing = entryNext;           // P(lo) -> z
     }
-    current = next;
   }
-  outer[lo] = crossing;  // the last triangle's remaining edge P(lo) -> P(lo+1)
+  frontOuter[nfo++] = crossing;  // the last triangle's remaining edge P(lo) -> P(lo+1)
+  if (Coder::kIsEncoder && m != knownM) return 0;
+
+  const size_t base = s.polygon.size();
+  s.polygon.resize(base + static_cast<size_t>(m) + 2);
+  uint32_t* P = s.polygon.data() + base;
+  for (int i = 0; i < nf; ++i) P[i] = front[i];
+  for (int i = 0; i < nb; ++i) P[m + 1 - i] = back[i];
+  if (wedges) {
+    s.polygonWedges.resize(s.polygon.size());
+    uint32_t* W = s.polygonWedges.data() + base;
+    for (int i = 0; i < nf; ++i) W[i] = frontWedge[i];
+    for (int i = 0; i < nb; ++i) W[m + 1 - i] = backWedge[i];
+  }
+  const size_t outerBase = s.outerEdges.size();
+  s.outerEdges.resize(outerBase + static_cast<size_t>(m) + 1);
+  uint32_t* outer = s.outerEdges.data() + outerBase;
+  for (int i = 0; i < nfo; ++i) outer[i] = frontOuter[i];
+  for (int i = 0; i < nbo; ++i) outer[m - i] = backOuter[i];
   // Every polygon vertex is distinct (a and b are checked by the caller's stamp).
   for (int i = 1; i <= m; ++i) {
-    if (s.vertexStamp[P[i]] == s.stamp) return false;
+    if (s.vertexStamp[P[i]] == s.stamp) return 0;
     s.vertexStamp[P[i]] = s.stamp;
   }
   for (int i = 0; i <= m; ++i) s.outerTwins.push_back(mesh.twins[outer[i]]);
-  return true;
+  return m;
 }
 
 inline int coefficientClass(int32_t v) {
@@ -264,11 +305,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     SplitRecord r{};
     r.firstHalfEdge = h;
     r.secondHalfEdge = twin;
-    const int first = 1 + coder.codeSymbol(models.firstSide[twin < 0 ? 0 : 1], answer.firstSide - 1);
-    int second = 0;
-    if (twin >= 0) second = 1 + coder.codeSymbol(models.secondSide[std::min(first, 4) - 1], answer.secondSide - 1);
-    if (first > kMaxSideVertices || second > kMaxSideVertices) return corrupt("side size out of range");
-
     ++s.stamp;
     if (s.stamp == 0) {  // wrapped: clear the stamps once every 4 billion splits
       std::fill(s.vertexStamp.begin(), s.vertexStamp.end(), 0);
@@ -277,12 +313,16 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     s.vertexStamp[mesh.from(h)] = s.stamp;
     s.vertexStamp[mesh.to(h)] = s.stamp;
     r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
+    const int first = detail::walkSide(coder, models, mesh, s, h, twin < 0 ? 1 : 0, answer.firstSide);
+    if (first == 0) return corrupt("a split edge's strip does not match the mesh");
     r.sideCount[0] = static_cast<uint8_t>(first);
-    if (!detail::walkSide(mesh, s, h, first)) return corrupt("a split edge's strip does not match the mesh");
     r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
+    int second = 0;
+    if (twin >= 0) {
+      second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), 1 + std::min(first, 3), answer.secondSide);
+      if (second == 0) return corrupt("a split edge's strip does not match the mesh");
+    }
     r.sideCount[1] = static_cast<uint8_t>(second);
-    if (twin >= 0 && !detail::walkSide(mesh, s, static_cast<uint32_t>(twin), second))
-      return corrupt("a split edge's strip does not match the mesh");
     addedTriangles += twin >= 0 ? 2 : 1;
     if (mesh.hasWedges()) {
       // A seam runs a-c-b when the coarse edge a-b already is one: the corners
