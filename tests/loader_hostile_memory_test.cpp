@@ -1,0 +1,226 @@
+// Hostile streams cannot make the loader allocate much more than the output
+// they declare. Every operator new of this test process is counted (the output
+// buffers, the codec's working state, std containers), not only what goes
+// through the allocation callback, so this executable replaces operator new.
+#include <gtest/gtest.h>
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "loader_test_assets.h"
+#include "pwmesh/loader.h"
+
+// ---- Live and peak heap bytes, as malloc_usable_size counts them.
+namespace {
+std::atomic<size_t> gLiveBytes{0}, gPeakBytes{0};
+void* track(void* p) {
+  if (!p) return p;
+  const size_t live = gLiveBytes += malloc_usable_size(p);
+  size_t peak = gPeakBytes.load();
+  while (live > peak && !gPeakBytes.compare_exchange_weak(peak, live)) {
+  }
+  return p;
+}
+void* alignedMalloc(size_t n, size_t alignment) {
+  if (alignment <= alignof(std::max_align_t)) return std::malloc(n ? n : 1);
+  return std::aligned_alloc(alignment, (n + alignment - 1) / alignment * alignment);
+}
+void* allocateOrThrow(size_t n, size_t alignment) {
+  void* p = track(alignedMalloc(n, alignment));
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+void untrack(void* p) {
+  if (p) gLiveBytes -= malloc_usable_size(p);
+  std::free(p);
+}
+}  // namespace
+
+void* operator new(size_t n) { return allocateOrThrow(n, 0); }
+void* operator new[](size_t n) { return allocateOrThrow(n, 0); }
+void* operator new(size_t n, std::align_val_t a) { return allocateOrThrow(n, size_t(a)); }
+void* operator new[](size_t n, std::align_val_t a) { return allocateOrThrow(n, size_t(a)); }
+void* operator new(size_t n, const std::nothrow_t&) noexcept { return track(alignedMalloc(n, 0)); }
+void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return track(alignedMalloc(n, size_t(a))); }
+void operator delete(void* p) noexcept { untrack(p); }
+void operator delete[](void* p) noexcept { untrack(p); }
+void operator delete(void* p, size_t) noexcept { untrack(p); }
+void operator delete[](void* p, size_t) noexcept { untrack(p); }
+void operator delete(void* p, std::align_val_t) noexcept { untrack(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { untrack(p); }
+void operator delete(void* p, size_t, std::align_val_t) noexcept { untrack(p); }
+void operator delete[](void* p, size_t, std::align_val_t) noexcept { untrack(p); }
+
+namespace pwmesh {
+namespace {
+
+// The heap's peak above what was live when the window opened.
+struct HeapWindow {
+  size_t base = gLiveBytes.load();
+  HeapWindow() { gPeakBytes = base; }
+  size_t peak() const { return gPeakBytes.load() - base; }
+};
+
+// The allocation callback, counting what it is asked for.
+struct CountingAllocator {
+  size_t live = 0, peak = 0, calls = 0;
+  static void* allocate(void* user, size_t bytes, size_t alignment) {
+    auto* self = static_cast<CountingAllocator*>(user);
+    self->live += bytes;
+    self->peak = std::max(self->peak, self->live);
+    ++self->calls;
+    return ::operator new(bytes, std::align_val_t(alignment), std::nothrow);
+  }
+  static void deallocate(void* user, void* p, size_t bytes) {
+    static_cast<CountingAllocator*>(user)->live -= bytes;
+    ::operator delete(p, std::align_val_t(16));
+  }
+  Allocator allocator() { return {&allocate, &deallocate, this}; }
+};
+
+// What the loader's output for a level takes: positions and every attribute as
+// floats per glTF vertex, three uint32 indices per triangle.
+size_t declaredOutputBytes(const codec::StreamHeader& h, size_t level) {
+  size_t perVertex = 12;
+  for (const codec::AttributeDescriptor& a : h.attributes) perVertex += 4 * size_t(a.components);
+  return size_t(h.levels[level].wedgeCount) * perVertex + size_t(h.levels[level].triangleCount) * 12;
+}
+
+struct Hostile {
+  EncodedStream stream;
+  codec::StreamHeader header;
+};
+
+// A stream whose level 0 is a real base mesh and whose later levels declare
+// growth as fast as the header rules allow (each added vertex may add two
+// triangles and a wedge, up to three vertices per existing triangle), up to
+// `targetVertices`; every later level is `levelBytes` of noise.
+Hostile makeHostile(const EncodedStream& real, uint32_t targetVertices, uint32_t levelBytes) {
+  Hostile h;
+  Result<codec::StreamHeader> header = codec::readStreamHeader(real.bytes.data(), real.bytes.size());
+  if (!header) return h;
+  h.header = *header;
+  const size_t payload = real.levels[0].bytes - header->headerBytes;
+  h.header.levels.resize(1);
+  const bool wedges = !h.header.attributes.empty();
+  while (h.header.levels.back().vertexCount < targetVertices && h.header.levels.size() < codec::kMaxLevels) {
+    const codec::LevelEntry p = h.header.levels.back();
+    const uint32_t added = uint32_t(std::min<uint64_t>(3ull * p.triangleCount, targetVertices - p.vertexCount));
+    codec::LevelEntry e;
+    e.vertexCount = p.vertexCount + added;
+    e.triangleCount = p.triangleCount + 2 * added;
+    e.wedgeCount = wedges ? p.wedgeCount + 2 * added : e.vertexCount;
+    e.byteLength = levelBytes;
+    h.header.levels.push_back(e);
+  }
+  std::vector<uint8_t>& bytes = h.stream.bytes;
+  bytes = codec::writeStreamHeader(h.header, payload);
+  bytes.insert(bytes.end(), real.bytes.begin() + ptrdiff_t(header->headerBytes), real.bytes.begin() + ptrdiff_t(real.levels[0].bytes));
+  uint32_t noise = 12345;
+  for (size_t k = 1; k < h.header.levels.size(); ++k)
+    for (uint32_t i = 0; i < levelBytes; ++i) {
+      noise = noise * 1664525u + 1013904223u;
+      bytes.push_back(uint8_t(noise >> 24));
+    }
+  h.stream.attributes = h.header.attributes;
+  for (const codec::LevelEntry& e : h.header.levels) {
+    EncodedLevel l;
+    l.vertices = e.vertexCount;
+    l.triangles = e.triangleCount;
+    l.bytes = e.byteLength;
+    h.stream.levels.push_back(l);
+  }
+  return h;
+}
+
+constexpr uint32_t kTargetVertices = 400000;
+// What a decode may take on the heap beyond its output: the codec's working
+// state, about as large again, and the loader's bookkeeping.
+constexpr size_t kHeapFactor = 3;
+constexpr size_t kSlackBytes = 1 << 20;
+
+void checkHostile(const EncodedStream& real) {
+  const Hostile h = makeHostile(real, kTargetVertices, 256);
+  ASSERT_GE(h.header.levels.size(), 3u);
+  const size_t last = h.header.levels.size() - 1;
+  const size_t declared = declaredOutputBytes(h.header, last);
+  ASSERT_GT(declared, size_t(8) << 20) << "the hostile stream must declare a large mesh";
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &h.stream}}).glb();
+  ASSERT_LT(glb.size(), size_t(64) << 10) << "a small file";
+
+  CountingAllocator counter;
+  LoaderOptions options;
+  options.allocator = counter.allocator();
+  Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size(), options);
+  ASSERT_TRUE(asset.isOk()) << asset.status().message();
+
+  // decodeTo(last) sizes the output for the last level up front; the noise then fails to decode.
+  {
+    const HeapWindow window;
+    Result<ProgressiveMesh> mesh = asset->createMesh(0);
+    ASSERT_TRUE(mesh.isOk());
+    Status st = mesh->decodeTo(uint32_t(last));
+    ASSERT_FALSE(st.isOk());
+    EXPECT_TRUE(st.code() == StatusCode::Corrupt || st.code() == StatusCode::Truncated) << st.message();
+    EXPECT_FALSE(st.message().empty());
+    ASSERT_GE(mesh->decodedLevels(), 1u) << "the real base mesh decodes";
+    ASSERT_LT(mesh->decodedLevels(), mesh->levelCount());
+    const MeshView v = mesh->view();
+    EXPECT_EQ(v.vertexCount, mesh->level(mesh->decodedLevels() - 1).vertexCount);
+    for (size_t i = 0; i < 3 * size_t(v.triangleCount); ++i) ASSERT_LT(v.indices[i], v.vertexCount);
+    EXPECT_LE(counter.peak, declared + declaredOutputBytes(h.header, 0)) << "output: the last level's buffers, plus the base's while they move";
+    EXPECT_LE(window.peak(), kHeapFactor * declared + kSlackBytes) << "heap peak " << window.peak() << " for " << declared << " declared";
+  }
+  EXPECT_EQ(counter.live, 0u);
+
+  // decodeNext takes only what the level it decodes declares.
+  {
+    const HeapWindow window;
+    Result<ProgressiveMesh> mesh = asset->createMesh(0);
+    ASSERT_TRUE(mesh.isOk());
+    ASSERT_TRUE(mesh->decodeNext(asset->levelBytes(0, 0)).isOk());
+    Status st = mesh->decodeNext(asset->levelBytes(0, 1));
+    ASSERT_FALSE(st.isOk());
+    EXPECT_EQ(mesh->decodedLevels(), 1u);
+    EXPECT_EQ(mesh->view().vertexCount, mesh->level(0).vertexCount);
+    const size_t declaredNext = declaredOutputBytes(h.header, 1);
+    EXPECT_LE(window.peak(), kHeapFactor * declaredNext + kSlackBytes)
+        << "heap peak " << window.peak() << " for level 1's " << declaredNext << " declared bytes";
+  }
+
+  // Limits set to what the engine expects refuse the file before any output exists.
+  options.limits.maxVertices = kTargetVertices / 2;
+  counter.calls = 0;
+  Result<ProgressiveAsset> limited = ProgressiveAsset::fromBytes(glb.data(), glb.size(), options);
+  ASSERT_FALSE(limited.isOk());
+  EXPECT_EQ(limited.status().code(), StatusCode::LimitExceeded);
+  EXPECT_EQ(counter.calls, 0u);
+}
+
+TEST(LoaderHostileMemory, FastGrowthWithoutAttributes) { checkHostile(test::encodeTestMesh(test::makeTorus(24, 12))); }
+TEST(LoaderHostileMemory, FastGrowthWithAttributes) { checkHostile(test::encodeAttributedMesh(test::makeAttributedTorus(24, 12))); }
+
+// An honest stream, for scale: decoding every level stays within the factor
+// the hostile checks allow.
+TEST(LoaderHostileMemory, HonestStreamStaysWithinTheSameFactor) {
+  const EncodedStream s = test::encodeAttributedMesh(test::makeAttributedTorus(96, 48));
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
+  Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size());
+  ASSERT_TRUE(asset.isOk());
+  Result<codec::StreamHeader> header = codec::readStreamHeader(s.bytes.data(), s.bytes.size());
+  ASSERT_TRUE(header.isOk());
+  const HeapWindow window;
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk());
+  ASSERT_TRUE(mesh->decodeTo(mesh->levelCount() - 1).isOk());
+  const size_t declared = declaredOutputBytes(*header, header->levels.size() - 1);
+  EXPECT_LE(window.peak(), kHeapFactor * declared + kSlackBytes) << "heap peak " << window.peak() << " for " << declared;
+  EXPECT_GT(window.peak(), declared) << "the output alone is this big";
+}
+
+}  // namespace
+}  // namespace pwmesh
