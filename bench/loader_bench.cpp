@@ -4,6 +4,9 @@
 // positions, the converter's attribute bits), decoded from the in-memory .glb:
 //   * BM_DecodeAll: createMesh + decodeTo(last), every level (triangles/s of the
 //     final mesh);
+//   * BM_CodecOnly: codec::StreamDecoder::decodeStream on the same bytes, the
+//     codec without the loader's output buffers (the loader's own cost is the
+//     difference);
 //   * BM_DecodeLastLevel: decodeNext of the last level alone, the levels before
 //     it decoded outside the timing;
 //   * BM_DracoDecode_cl7 / _cl10: Draco 1.5.5 decoding the same primitive at the
@@ -38,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/draco_baseline.h"
 #include "pwmesh/gltf_converter.h"
 #include "pwmesh/loader.h"
@@ -122,6 +126,7 @@ struct LevelRecord {
 struct Model {
   std::string file, name, error;  // error: why the model is skipped
   std::vector<uint8_t> glb;
+  std::vector<uint8_t> stream;  // the levels' bytes back to back
   uint64_t streamBytes = 0;
   uint32_t vertices = 0, triangles = 0;  // the last level (glTF vertices)
   size_t vertexStride = 12;              // output bytes per vertex: positions and every attribute as floats
@@ -182,6 +187,7 @@ void buildModel(Model& m) {
     r.appendedVertices = d.appendedVertices.count;
     r.bytes = bytes.size;
     m.streamBytes += bytes.size;
+    m.stream.insert(m.stream.end(), bytes.data, bytes.data + bytes.size);
     m.levels.push_back(std::move(r));
   }
   const pwmesh::MeshView v = mesh->view();
@@ -220,6 +226,17 @@ void BM_DecodeAll(benchmark::State& state, const char* file) {
   }
   state.counters["triangles/s"] = benchmark::Counter(double(m.triangles), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["levels"] = double(m.levels.size());
+}
+
+void BM_CodecOnly(benchmark::State& state, const char* file) {
+  const Model& m = model(file);
+  if (!m.ok()) return state.SkipWithError(m.error.c_str());
+  for (auto _ : state) {
+    pwmesh::codec::StreamDecoder decoder;
+    if (!decoder.decodeStream(m.stream.data(), m.stream.size())) return state.SkipWithError("decode failed");
+    benchmark::DoNotOptimize(decoder.mesh().triangles.data());
+  }
+  state.counters["triangles/s"] = benchmark::Counter(double(m.triangles), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_DecodeLastLevel(benchmark::State& state, const char* file) {
@@ -425,24 +442,25 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
   std::fprintf(out, "### Decode throughput (M triangles/s of the final mesh) against libdraco %s, same run\n\n",
                pwmesh::draco_baseline::version().c_str());
   std::fprintf(out, "| model | attributes | triangles | levels | pwmesh kB | Draco cl7 / cl10 kB | pwmesh all levels ms | M tri/s | "
-                    "last level alone ms | Draco cl7 ms | M tri/s | Draco cl10 ms | M tri/s | pwmesh / cl7 | pwmesh / cl10 | first pixel µs |\n");
-  std::fprintf(out, "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
+                    "codec alone ms | last level alone ms | Draco cl7 ms | M tri/s | Draco cl10 ms | M tri/s | pwmesh / cl7 | pwmesh / cl10 | first pixel µs |\n");
+  std::fprintf(out, "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
   for (const char* file : kModels) {
     const Model& m = model(file);
     if (!m.ok()) {
-      std::fprintf(out, "| %s | skipped: %s |||||||||||||||\n", m.name.c_str(), m.error.c_str());
+      std::fprintf(out, "| %s | skipped: %s ||||||||||||||||\n", m.name.c_str(), m.error.c_str());
       continue;
     }
     const Sample* all = rep.find("BM_DecodeAll/" + m.name);
+    const Sample* codec = rep.find("BM_CodecOnly/" + m.name);
     const Sample* last = rep.find("BM_DecodeLastLevel/" + m.name);
     const Sample* cl7 = rep.find("BM_DracoDecode_cl7/" + m.name);
     const Sample* cl10 = rep.find("BM_DracoDecode_cl10/" + m.name);
     const Sample* first = rep.find("BM_TimeToFirstPixel/" + m.name);
     const double ours = counterOf(all, "triangles/s");
-    std::fprintf(out, "| %s | %s | %u | %zu | %.1f | %.1f / %.1f | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", m.name.c_str(),
+    std::fprintf(out, "| %s | %s | %u | %zu | %.1f | %.1f / %.1f | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", m.name.c_str(),
                  m.attributes.empty() ? "—" : m.attributes.c_str(), m.triangles, m.levels.size(), double(m.streamBytes) / 1e3,
                  double(m.draco[0].size()) / 1e3, double(m.draco[1].size()) / 1e3, timeOf(all, 1e3).c_str(), mtps(all).c_str(),
-                 timeOf(last, 1e3).c_str(), timeOf(cl7, 1e3).c_str(), mtps(cl7).c_str(), timeOf(cl10, 1e3).c_str(), mtps(cl10).c_str(),
+                 timeOf(codec, 1e3).c_str(), timeOf(last, 1e3).c_str(), timeOf(cl7, 1e3).c_str(), mtps(cl7).c_str(), timeOf(cl10, 1e3).c_str(), mtps(cl10).c_str(),
                  ratio(ours, counterOf(cl7, "triangles/s")).c_str(), ratio(ours, counterOf(cl10, "triangles/s")).c_str(),
                  timeOf(first, 1e6, "%.0f").c_str());
   }
@@ -517,15 +535,19 @@ int main(int argc, char** argv) {
   std::string command = "loader_bench", markdownPath;
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--markdown=", 11) == 0) {
+      markdownPath = argv[i] + 11;
+      continue;
+    }
     if (i > 0) command += std::string(" ") + argv[i];
-    if (std::strncmp(argv[i], "--markdown=", 11) == 0) markdownPath = argv[i] + 11;
-    else args.push_back(argv[i]);
+    args.push_back(argv[i]);
   }
   int count = int(args.size());
   const std::string loadBefore = loadAverage();
   for (const char* file : kModels) {
     const std::string name = std::string(file).substr(0, std::string(file).find('.'));
     benchmark::RegisterBenchmark(("BM_DecodeAll/" + name).c_str(), BM_DecodeAll, file)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_CodecOnly/" + name).c_str(), BM_CodecOnly, file)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_DecodeLastLevel/" + name).c_str(), BM_DecodeLastLevel, file)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, file, 0)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, file, 1)->Unit(benchmark::kMillisecond);
