@@ -2,6 +2,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -12,7 +15,9 @@ std::string dataPath(const std::string& name) { return sourceDir() + "/tests/dat
 std::string samplePath(const std::string& name) { return sourceDir() + "/samples/" + name; }
 
 std::string tempPath(const std::string& name) {
-  fs::path dir = fs::path(PWMESH_BINARY_DIR) / "test-output";
+  // One folder per process: ctest runs the tests of one executable in
+  // parallel processes, which must not write each other's files.
+  fs::path dir = fs::path(PWMESH_BINARY_DIR) / "test-output" / std::to_string(getpid());
   fs::create_directories(dir);
   return (dir / name).string();
 }

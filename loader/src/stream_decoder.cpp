@@ -49,6 +49,13 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
     return status.withContext("level " + std::to_string(level));
   }
   ++levelsDecoded_;
+  // After the last level only the mesh (and the list of rewritten slots) is
+  // needed: give the working buffers back.
+  if (levelsDecoded_ == header_.levels.size()) {
+    std::vector<uint32_t> rewritten = std::move(scratch_.holeFaces);
+    scratch_ = RefinementScratch();
+    scratch_.holeFaces = std::move(rewritten);
+  }
   return Status::ok();
 }
 
@@ -65,7 +72,6 @@ void StreamDecoder::reserveFor(uint32_t lastLevel) {
   mesh_.positions.reserve(3 * size_t(e.vertexCount));
   mesh_.triangles.reserve(3 * size_t(e.triangleCount));
   mesh_.twins.reserve(3 * size_t(e.triangleCount));
-  scratch_.edgeLength.reserve(3 * size_t(e.triangleCount));
   if (mesh_.adaptive) mesh_.precisionShift.reserve(e.vertexCount);
   if (mesh_.hasWedges()) {
     mesh_.cornerWedges.reserve(3 * size_t(e.triangleCount));
