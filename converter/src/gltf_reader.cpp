@@ -423,6 +423,58 @@ Status readPrimitives(const GltfSource& source, Scene* scene, std::vector<GltfPa
   return Status::ok();
 }
 
+// ---- what tinygltf is given -------------------------------------------------------
+
+// glTF allows an accessor without a bufferView (it reads as zeros), and
+// `pwmesh convert --fallback none` writes primitives whose indices are such an
+// accessor, but tinygltf refuses those. tinygltf is only asked for buffer and
+// image bytes, so it gets a copy of the JSON without those `indices`; the
+// document we keep and read geometry from is unchanged. Returns false if no
+// primitive needed it.
+bool dropIndicesWithoutData(Json& document) {
+  const Json* accessors = gltf_json::findArray(document, "accessors");
+  if (!accessors || !gltf_json::findArray(document, "meshes")) return false;
+  bool changed = false;
+  for (Json& mesh : document["meshes"]) {
+    if (!mesh.is_object() || !gltf_json::findArray(mesh, "primitives")) continue;
+    for (Json& primitive : mesh["primitives"]) {
+      uint64_t index = 0;
+      if (!primitive.is_object() || !gltf_json::has(primitive, "indices") || !gltf_json::asUint(primitive["indices"], &index) ||
+          index >= accessors->size())
+        continue;
+      const Json& accessor = (*accessors)[static_cast<size_t>(index)];
+      if (accessor.is_object() && !gltf_json::has(accessor, "bufferView")) {
+        primitive.erase("indices");
+        changed = true;
+      }
+    }
+  }
+  return changed;
+}
+
+// The GLB with its JSON chunk replaced by `json` and every other chunk as it was.
+std::vector<uint8_t> glbWithJson(const std::vector<uint8_t>& glb, const std::string& json) {
+  auto le32 = [&](size_t at) {
+    return uint32_t(glb[at]) | uint32_t(glb[at + 1]) << 8 | uint32_t(glb[at + 2]) << 16 | uint32_t(glb[at + 3]) << 24;
+  };
+  const size_t rest = kGlbHeaderSize + kGlbChunkHeaderSize + le32(kGlbHeaderSize);  // parseGlb checked it
+  const size_t end = std::min<size_t>(glb.size(), le32(8));
+  std::string padded = json;
+  while (padded.size() % 4) padded.push_back(' ');
+  std::vector<uint8_t> out;
+  auto put32 = [&](uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  put32(kGlbMagic);
+  put32(kGlbVersion);
+  put32(static_cast<uint32_t>(kGlbHeaderSize + kGlbChunkHeaderSize + padded.size() + (end > rest ? end - rest : 0)));
+  put32(static_cast<uint32_t>(padded.size()));
+  put32(kGlbChunkJson);
+  out.insert(out.end(), padded.begin(), padded.end());
+  if (end > rest) out.insert(out.end(), glb.begin() + static_cast<std::ptrdiff_t>(rest), glb.begin() + static_cast<std::ptrdiff_t>(end));
+  return out;
+}
+
 // ---- the reader -----------------------------------------------------------------
 
 Result<Scene> readGltfUnchecked(const std::string& path) {
@@ -467,13 +519,21 @@ Result<Scene> readGltfUnchecked(const std::string& path) {
   capture.images.resize(gltf_json::arraySize(document, "images"));
   capture.loaded.assign(capture.images.size(), false);
   loader.SetImageLoader(&captureImage, &capture);
+  const std::vector<uint8_t>* tinygltfBytes = &bytes;
+  std::vector<uint8_t> patched;
+  if (Json copy = document; dropIndicesWithoutData(copy)) {
+    const std::string json = copy.dump();
+    patched = source->binary ? glbWithJson(bytes, json) : std::vector<uint8_t>(json.begin(), json.end());
+    tinygltfBytes = &patched;
+    tinygltfLength = static_cast<uint32_t>(patched.size());
+  }
   tinygltf::Model model;
   std::string err, warn;
   const bool loaded =
       source->binary
-          ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), tinygltfLength, source->directory)
-          : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                       static_cast<unsigned int>(bytes.size()), source->directory);
+          ? loader.LoadBinaryFromMemory(&model, &err, &warn, tinygltfBytes->data(), tinygltfLength, source->directory)
+          : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(tinygltfBytes->data()),
+                                       static_cast<unsigned int>(tinygltfBytes->size()), source->directory);
   if (!loaded) {
     const StatusCode code = err.find("File not found") != std::string::npos || err.find("File read error") != std::string::npos
                                 ? StatusCode::IoError

@@ -49,6 +49,8 @@ nlohmann::json topologyJson(const MeshTopology& t) {
           {"isolatedVertices", t.isolatedVertices}};
 }
 
+constexpr const char* kProgressiveExtensionName = "EXT_mesh_progressive_wavelet";
+
 // An EXT_mesh_progressive_wavelet primitive's level table, or null.
 nlohmann::json progressiveJson(const Scene& scene, const Primitive& p) {
   if (!scene.gltf) return nullptr;
@@ -72,7 +74,18 @@ nlohmann::json progressiveJson(const Scene& scene, const Primitive& p) {
                       {"bytes", bytes},
                       {"error", l.value("error", 0.0)}});
   }
-  return {{"levels", levels}, {"bytes", total}};
+  // What the primitive's plain accessors hold: the base level, the full mesh, or no data.
+  std::string fallback = "none";
+  try {
+    const nlohmann::json& position = d.at("accessors").at(d.at("meshes").at(size_t(p.mesh)).at("primitives").at(size_t(p.primitive))
+                                                             .at("attributes").at("POSITION").get<size_t>());
+    const uint64_t count = position.value("count", uint64_t(0));
+    if (position.contains("bufferView"))
+      fallback = !levels.empty() && count == levels.back()["vertices"].get<uint64_t>() ? "full" : "base";
+  } catch (const nlohmann::json::exception&) {
+    fallback = "?";
+  }
+  return {{"levels", levels}, {"bytes", total}, {"fallback", fallback}};
 }
 
 nlohmann::json sceneJson(const Scene& scene) {
@@ -137,6 +150,20 @@ std::string sceneText(const Scene& scene) {
       sep = ", ";
     });
     out << "\n";
+    const nlohmann::json progressive = progressiveJson(scene, p);
+    if (!progressive.is_null()) {
+      out << "  " << kProgressiveExtensionName << ": " << plural(progressive["levels"].size(), "level", "levels") << ", "
+          << progressive["bytes"].get<uint64_t>() << " bytes, fallback " << progressive["fallback"].get<std::string>()
+          << "\n";
+      for (size_t k = 0; k < progressive["levels"].size(); ++k) {
+        const nlohmann::json& l = progressive["levels"][k];
+        out << "    level " << k << ": " << plural(l["vertices"].get<uint64_t>(), "vertex", "vertices")
+            << ", " << plural(l["triangles"].get<uint64_t>(), "triangle", "triangles") << ", " << l["bytes"].get<uint64_t>()
+            << " bytes, error " << l["error"].get<double>() << "\n";
+      }
+    }
+    // Without fallback data the accessors read as zeros: no geometry to describe.
+    if (!progressive.is_null() && progressive["fallback"] == "none") continue;
     if (s.hasBounds) {
       out << "  bbox: min (" << s.boundsMin[0] << ", " << s.boundsMin[1] << ", " << s.boundsMin[2] << "), max ("
           << s.boundsMax[0] << ", " << s.boundsMax[1] << ", " << s.boundsMax[2] << ")\n";
