@@ -56,6 +56,14 @@ int GlbBuilder::addBufferViewWithJson(nlohmann::json view, const uint8_t* data, 
   return static_cast<int>(views.size() - 1);
 }
 
+int GlbBuilder::addExternalBufferView(const std::string& uri, size_t size) {
+  nlohmann::json& views = bufferViews(document_);
+  // The buffer index is set in finish(), once it is known whether a BIN chunk comes first.
+  views.push_back({{"buffer", 0}, {"byteLength", size}});
+  external_.push_back({uri, size, views.size() - 1});
+  return static_cast<int>(views.size() - 1);
+}
+
 Result<int> GlbBuilder::addAccessor(const AccessorSpec& spec) {
   const int components = componentCountOf(spec.type);
   if (components == 0) return errorStatus(StatusCode::InvalidArgument, "accessor type '" + spec.type + "' is not valid");
@@ -102,12 +110,15 @@ Result<int> GlbBuilder::addAccessor(const AccessorSpec& spec) {
 }
 
 Result<std::vector<uint8_t>> GlbBuilder::finish() {
-  if (bin_.empty()) {
-    document_.erase("buffers");
-  } else {
-    // One buffer, no uri: in a GLB that is the BIN chunk.
-    document_["buffers"] = nlohmann::json::array({nlohmann::json{{"byteLength", bin_.size()}}});
+  nlohmann::json buffers = nlohmann::json::array();
+  // A buffer without uri, first: in a GLB that is the BIN chunk.
+  if (!bin_.empty()) buffers.push_back({{"byteLength", bin_.size()}});
+  for (const ExternalBuffer& e : external_) {
+    document_["bufferViews"][e.view]["buffer"] = buffers.size();
+    buffers.push_back({{"uri", e.uri}, {"byteLength", e.size}});
   }
+  if (buffers.empty()) document_.erase("buffers");
+  else document_["buffers"] = std::move(buffers);
   std::string json;
   try {
     json = document_.dump();

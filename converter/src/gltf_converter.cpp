@@ -287,6 +287,24 @@ std::string primitiveName(int mesh, int primitive) {
   return "mesh " + std::to_string(mesh) + " primitive " + std::to_string(primitive);
 }
 
+// A file name as a relative URI reference: everything but unreserved characters
+// percent-encoded, so that no name can be read as a scheme, a query or a path.
+std::string percentEncoded(const std::string& name) {
+  static const char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  for (const unsigned char c : name) {
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (alnum || c == '-' || c == '.' || c == '_' || c == '~') {
+      out.push_back(static_cast<char>(c));
+    } else {
+      out.push_back('%');
+      out.push_back(kHex[c >> 4]);
+      out.push_back(kHex[c & 15]);
+    }
+  }
+  return out;
+}
+
 Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options) {
   ConvertResult result;
   const GltfSource source = scene.gltf ? *scene.gltf : syntheticSource(scene);
@@ -297,7 +315,11 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   // Encode first: a primitive the codec refuses stays as it was.
   std::vector<PrimitiveLevels> encoded;
   std::set<std::pair<int, int>> replaced;
+  uint64_t trianglesDone = 0, trianglesTotal = 0;
+  for (const Primitive& p : scene.primitives) trianglesTotal += p.triangleCount();
   for (size_t i = 0; i < scene.primitives.size(); ++i) {
+    if (options.progress) options.progress(trianglesDone, trianglesTotal);
+    trianglesDone += scene.primitives[i].triangleCount();
     Primitive primitive = scene.primitives[i];
     if (!scene.gltf) {
       primitive.mesh = 0;
@@ -325,6 +347,8 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
     encoded.push_back(std::move(*levels));
   }
 
+  if (options.progress) options.progress(trianglesTotal, trianglesTotal);
+
   std::vector<bool> keep;
   const std::set<uint64_t> freed = planDrops(source, replaced, keep);
   GlbBuilder builder(documentWithoutBinary(source));
@@ -350,7 +374,18 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
     Json ext = {{"version", codec::kVersionMajor}, {"levels", Json::array()}, {"attributes", Json::object()}};
     for (size_t k = 0; k < s.levels.size(); ++k) {
       const ConvertedLevel& level = s.levels[k];
-      const int view = builder.addBufferView(levels.stream.data() + levels.levelOffsets[k], level.bytes, 0, 0, 1);
+      const uint8_t* bytes = levels.stream.data() + levels.levelOffsets[k];
+      int view = 0;
+      if (options.splitLevels) {
+        ConvertedFile file;
+        file.name = levelFileName(options.splitLevelsStem, s.mesh, s.primitive, k);
+        file.uri = percentEncoded(file.name);
+        file.bytes.assign(bytes, bytes + level.bytes);
+        view = builder.addExternalBufferView(file.uri, file.bytes.size());
+        result.levelFiles.push_back(std::move(file));
+      } else {
+        view = builder.addBufferView(bytes, level.bytes, 0, 0, 1);
+      }
       ext["levels"].push_back({{"bufferView", view},
                                {"vertexCount", level.vertices},
                                {"triangleCount", level.triangles},
@@ -455,6 +490,10 @@ Result<std::vector<uint8_t>> exportLevel(const GltfSource& source, uint32_t want
 }
 
 }  // namespace
+
+std::string levelFileName(const std::string& stem, int mesh, int primitive, size_t level) {
+  return stem + "_m" + std::to_string(mesh) + "_p" + std::to_string(primitive) + "_level" + std::to_string(level) + ".bin";
+}
 
 Result<std::vector<uint8_t>> exportProgressiveLevel(const GltfSource& source, uint32_t level) {
   try {

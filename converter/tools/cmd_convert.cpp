@@ -1,6 +1,10 @@
 // pwmesh convert IN OUT.glb: every triangle primitive becomes an
 // EXT_mesh_progressive_wavelet stream inside one GLB.
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -14,12 +18,46 @@
 namespace pwmesh::cli {
 namespace {
 
+// A progress bar on stderr, drawn only when stderr is a terminal and the work
+// has taken longer than `delaySeconds` (short conversions print nothing).
+class ProgressBar {
+ public:
+  ProgressBar(bool enabled, double delaySeconds)
+      : enabled_(enabled && isatty(STDERR_FILENO)), delay_(delaySeconds), start_(std::chrono::steady_clock::now()) {}
+  ~ProgressBar() { clear(); }
+
+  void update(uint64_t done, uint64_t total) {
+    if (!enabled_ || total == 0) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (!shown_ && elapsed < delay_) return;
+    shown_ = true;
+    const int width = 30, filled = static_cast<int>(width * done / total);
+    std::fprintf(stderr, "\rpwmesh: converting [%s%s] %3d%%", std::string(size_t(filled), '#').c_str(),
+                 std::string(size_t(width - filled), ' ').c_str(), static_cast<int>(100 * done / total));
+    std::fflush(stderr);
+  }
+  // Erases the bar so that what follows starts on a clean line.
+  void clear() {
+    if (!shown_) return;
+    std::fprintf(stderr, "\r%60s\r", "");
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+  double delay_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 struct ConvertArgs {
   std::string input, output;
   ConvertOptions options;
   std::string fallback = "base";
   bool json = false;
   bool quiet = false;
+  double progressDelay = 1.0;  // seconds of work before the progress bar appears
 };
 
 // Draco at the same quantization, for scale: the whole primitive, attributes included.
@@ -52,12 +90,27 @@ void runConvert(ConvertArgs& args, Context& ctx) {
   else if (args.fallback == "none") args.options.fallback = FallbackMode::None;
   else return fail(ctx, "--fallback must be base, full or none, not '" + args.fallback + "'", kExitUsage);
 
+  const std::filesystem::path output(args.output);
+  args.options.splitLevelsStem = output.stem().string();
+
   Result<Scene> scene = readScene(args.input);
   if (!scene) return fail(ctx, scene.status().message());
+  ProgressBar bar(!args.quiet, args.progressDelay);
+  args.options.progress = [&bar](uint64_t done, uint64_t total) { bar.update(done, total); };
   Result<ConvertResult> converted = convertScene(*scene, args.options);
+  bar.clear();
   if (!converted) return fail(ctx, args.input + ": " + converted.status().message());
   Status written = writeStreamFile(args.output, converted->glb);
   if (!written) return fail(ctx, written.message());
+  size_t outputSize = converted->glb.size();
+  std::vector<std::string> levelFiles;
+  for (const ConvertedFile& file : converted->levelFiles) {
+    const std::string path = (output.parent_path() / file.name).string();
+    Status levelWritten = writeStreamFile(path, file.bytes);
+    if (!levelWritten) return fail(ctx, levelWritten.message());
+    outputSize += file.bytes.size();
+    levelFiles.push_back(path);
+  }
   Result<std::vector<uint8_t>> inputBytes = readStreamFile(args.input);
   size_t inputSize = inputBytes ? inputBytes->size() : 0;
   if (scene->gltf && !scene->gltf->binary) inputSize += externalBytes(*scene->gltf);
@@ -71,7 +124,8 @@ void runConvert(ConvertArgs& args, Context& ctx) {
     j["input"] = args.input;
     j["output"] = args.output;
     j["inputBytes"] = inputSize;
-    j["outputBytes"] = converted->glb.size();
+    j["outputBytes"] = outputSize;  // the GLB and, with --split-levels, the level files
+    j["levelFiles"] = levelFiles;
     j["fallback"] = args.fallback;
     j["primitives"] = nlohmann::json::array();
     for (size_t i = 0; i < converted->primitives.size(); ++i) {
@@ -99,7 +153,7 @@ void runConvert(ConvertArgs& args, Context& ctx) {
   for (const std::string& w : converted->warnings) std::fprintf(stderr, "pwmesh: warning: %s\n", w.c_str());
   if (args.quiet) return;
   std::printf("%s -> %s: %zu -> %zu bytes, %zu progressive primitives, %zu passed through\n", args.input.c_str(),
-              args.output.c_str(), inputSize, converted->glb.size(), converted->primitives.size(), converted->passedThrough.size());
+              args.output.c_str(), inputSize, outputSize, converted->primitives.size(), converted->passedThrough.size());
   for (size_t i = 0; i < converted->primitives.size(); ++i) {
     const ConvertedPrimitive& p = converted->primitives[i];
     std::printf("mesh %d primitive %d: %u vertices, %u triangles, %zu attributes\n", p.mesh, p.primitive, p.sourceVertices,
@@ -133,13 +187,17 @@ void addConvertCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--quant-weights", o.quantWeights, "WEIGHTS_n bits (default 8)")->check(CLI::Range(1, 24));
   cmd->add_option("--quant-generic", o.quantGeneric, "non-integer custom attribute bits (default 12)")->check(CLI::Range(1, 24));
   cmd->add_option("--fallback", args->fallback, "what plain accessors hold: base (level 0, default), full or none");
+  cmd->add_flag("--split-levels", o.splitLevels,
+                "write each level to its own .bin next to the output (OUT_m<mesh>_p<primitive>_level<k>.bin)");
   cmd->add_flag("--wgc", o.encode.wgc, "Wavelet Geometric Criterion: keep sharp features in coarse levels");
   cmd->add_option("--base-vertices", o.encode.baseVertices, "stop simplifying at this many vertices");
   cmd->add_flag("--adaptive", o.encode.adaptive, "per-vertex adaptive precision; --quant is then the maximum precision");
   cmd->add_option("--threshold", o.encode.threshold, "adaptive: squared quantized nearest-neighbour distance to keep")
       ->check(CLI::Range(1, 1 << 30));
   cmd->add_flag("--json", args->json, "print a JSON report");
-  cmd->add_flag("--quiet", args->quiet, "print only warnings and errors");
+  cmd->add_flag("--quiet", args->quiet, "print only warnings and errors (and no progress bar)");
+  // For tests: the progress bar's delay (it is drawn only on a terminal).
+  cmd->add_option("--progress-delay", args->progressDelay, "")->group("");
   cmd->callback([args, &ctx]() { runConvert(*args, ctx); });
 }
 

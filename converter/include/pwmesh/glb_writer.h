@@ -60,19 +60,32 @@ class GlbBuilder {
   int addBufferViewWithJson(nlohmann::json view, const uint8_t* data, size_t size, size_t alignment = 4,
                             size_t phase = 0);
 
+  // A bufferView covering the whole of a new buffer that lives outside the GLB,
+  // in a file at `uri` (relative to the GLB) holding `size` bytes; the caller
+  // writes that file. Returns the view's index. finish() lists such buffers
+  // after the BIN chunk's, in call order.
+  int addExternalBufferView(const std::string& uri, size_t size);
+
   // Appends an accessor and returns its index. Checks that the bufferView
   // exists, that the data lies inside it and that the start of the data and
   // the byteStride are multiples of the component size.
   Result<int> addAccessor(const AccessorSpec& spec);
 
   // The GLB file: header, JSON chunk padded with spaces, BIN chunk (if any
-  // bytes were added) padded with zeros. Sets document()["buffers"] to the one
-  // BIN buffer, or removes it when there is no binary data.
+  // bytes were added) padded with zeros. Sets document()["buffers"] to the BIN
+  // buffer (when there is binary data) followed by the external buffers, or
+  // removes it when there are none.
   Result<std::vector<uint8_t>> finish();
 
  private:
   nlohmann::json document_;
   std::vector<uint8_t> bin_;
+  struct ExternalBuffer {
+    std::string uri;
+    size_t size = 0;
+    size_t view = 0;  // the bufferView that covers it
+  };
+  std::vector<ExternalBuffer> external_;
 };
 
 }  // namespace pwmesh

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ struct ConvertOptions {
   int quantWeights = 8;
   int quantGeneric = 12;  // custom attributes that are not exact integers
   FallbackMode fallback = FallbackMode::Base;
+  // --split-levels: every level goes into a .bin file of its own instead of the
+  // BIN chunk, named levelFileName(splitLevelsStem, ...) (see below); the GLB
+  // refers to them by relative URI, one buffer per level.
+  bool splitLevels = false;
+  std::string splitLevelsStem = "levels";  // the output's file name without extension
+  // Called after each primitive is encoded with the triangles done so far and
+  // in all, for a progress display; may be empty.
+  std::function<void(uint64_t done, uint64_t total)> progress;
   // Area samples per direction for each level's Hausdorff error: enough to be
   // stable, few enough that many levels stay cheap.
   uint64_t errorSamples = 20000;
@@ -60,8 +69,16 @@ struct ConvertedPrimitive {
   std::vector<codec::AttributeDescriptor> attributes;
 };
 
+// A file the GLB refers to, written next to it.
+struct ConvertedFile {
+  std::string name;  // the file name, without a directory
+  std::string uri;   // as the GLB's buffer writes it (name, percent-encoded)
+  std::vector<uint8_t> bytes;
+};
+
 struct ConvertResult {
   std::vector<uint8_t> glb;
+  std::vector<ConvertedFile> levelFiles;  // --split-levels: one per level, in buffer order
   std::vector<ConvertedPrimitive> primitives;
   std::vector<GltfPassThroughPrimitive> passedThrough;
   std::vector<std::string> warnings;
@@ -69,6 +86,9 @@ struct ConvertResult {
 
 // The codec descriptor (kind, bits, output componentType) a glTF attribute gets.
 codec::AttributeDescriptor attributeDescriptorFor(const VertexAttribute& attribute, const ConvertOptions& options);
+
+// The file name of one level with --split-levels: "<stem>_m<mesh>_p<primitive>_level<level>.bin".
+std::string levelFileName(const std::string& stem, int mesh, int primitive, size_t level);
 
 Result<ConvertResult> convertScene(const Scene& scene, const ConvertOptions& options = {});
 
