@@ -4,7 +4,8 @@
 // upload.
 //
 //   stream_levels model.glb                   one .glb, read in ranges
-//   stream_levels --split-levels model.gltf   a .gltf with one .bin file per level
+//   stream_levels --split-levels model.glb    levels in .bin files of their own
+//                                             (pwmesh convert --split-levels; a .gltf works too)
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -31,26 +32,17 @@ static uint64_t fileSize(const std::string& path) {
 int main(int argc, char** argv) {
   const bool splitLevels = argc == 3 && std::strcmp(argv[1], "--split-levels") == 0;
   if (argc != 2 && !splitLevels) {
-    std::fprintf(stderr, "usage: stream_levels model.glb | stream_levels --split-levels model.gltf\n");
+    std::fprintf(stderr, "usage: stream_levels model.glb | stream_levels --split-levels model.glb|model.gltf\n");
     return 2;
   }
   const std::string path = argv[argc - 1];
   const std::string directory = path.substr(0, path.find_last_of('/') + 1);
 
-  // 1. The document: for a .glb its first 20 bytes say how long the JSON is;
-  //    a .gltf is fetched whole (it is only JSON).
-  std::vector<uint8_t> document;
-  if (splitLevels) {
-    document = fetchRange(path, 0, fileSize(path));
-  } else {
-    const std::vector<uint8_t> header = fetchRange(path, 0, 20);
-    pwmesh::Result<uint64_t> jsonEnd = pwmesh::glbPrefixSize(header.data(), header.size());
-    if (!jsonEnd) {
-      std::fprintf(stderr, "stream_levels: %s: %s\n", path.c_str(), jsonEnd.status().message().c_str());
-      return 1;
-    }
-    document = fetchRange(path, 0, *jsonEnd);
-  }
+  // 1. The document: a .glb's first 20 bytes say how long its JSON is (the
+  //    levels come after it); a .gltf is only JSON and is fetched whole.
+  std::vector<uint8_t> document = fetchRange(path, 0, 20);
+  pwmesh::Result<uint64_t> jsonEnd = pwmesh::glbPrefixSize(document.data(), document.size());
+  document = fetchRange(path, 0, jsonEnd ? *jsonEnd : fileSize(path));
   pwmesh::Result<pwmesh::ProgressiveAsset> asset = pwmesh::ProgressiveAsset::fromBytes(document.data(), document.size());
   if (!asset) {
     std::fprintf(stderr, "stream_levels: %s: %s\n", path.c_str(), asset.status().message().c_str());
@@ -71,7 +63,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "stream_levels: level %u is not in a file of its own\n", k);
         return 1;
       }
-      // An empty uri means the .glb itself; otherwise a file next to the .gltf.
+      // An empty uri means the .glb itself; otherwise a file next to it (the
+      // loader has refused URIs that are absolute or climb out with "..").
       const std::string source = level.uri.empty() ? path : directory + level.uri;
       const std::vector<uint8_t> bytes = fetchRange(source, level.byteOffset, level.byteLength);
       pwmesh::Status status = mesh->decodeNext(bytes.data(), bytes.size());

@@ -1,6 +1,7 @@
 // ProgressiveAsset: finds the progressive primitives of a glTF document and
 // resolves each level's bufferView to a byte range in the .glb, an external
 // .bin or a data: URI.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <new>
@@ -21,7 +22,9 @@ struct HeldLevel {
   bool complete = false;
 };
 
-Result<std::vector<uint8_t>> readFile(const std::string& path) {
+// The file's bytes, at most maxBytes of them (an external buffer is read only
+// as far as its declared byteLength, however large the file).
+Result<std::vector<uint8_t>> readFile(const std::string& path, uint64_t maxBytes = UINT64_MAX) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return Status(StatusCode::IoError, path + ": cannot open");
   std::vector<uint8_t> bytes;
@@ -29,7 +32,7 @@ Result<std::vector<uint8_t>> readFile(const std::string& path) {
   const long size = ok ? std::ftell(f) : -1;
   ok = ok && size >= 0 && std::fseek(f, 0, SEEK_SET) == 0;
   if (ok) {
-    bytes.resize(static_cast<size_t>(size));
+    bytes.resize(static_cast<size_t>(std::min<uint64_t>(static_cast<uint64_t>(size), maxBytes)));
     ok = std::fread(bytes.data(), 1, bytes.size(), f) == bytes.size();
   }
   std::fclose(f);
@@ -53,6 +56,23 @@ std::string uriToPath(const std::string& uri) {
 }
 
 Status parseError(const std::string& where, const std::string& what) { return Status(StatusCode::ParseError, where + ": " + what); }
+
+// Only plain relative references name level files: no scheme or drive (':'),
+// no absolute path, no backslash, no ".." segment. A document then cannot make
+// the loader (or a client following LevelInfo::uri) read outside its directory.
+Status checkRelativeUri(const std::string& uri, const std::string& where) {
+  const std::string path = uriToPath(uri);
+  bool parent = false;
+  for (size_t start = 0; start <= path.size();) {
+    size_t end = path.find('/', start);
+    if (end == std::string::npos) end = path.size();
+    parent = parent || path.compare(start, end - start, "..") == 0;
+    start = end + 1;
+  }
+  if (path.empty() || path[0] == '/' || parent || path.find_first_of(std::string(":\\\0", 3)) != std::string::npos)
+    return parseError(where, "uri '" + uri + "' is not a relative path inside the asset's directory");
+  return Status::ok();
+}
 
 struct AssetContents {
   LoaderOptions options;
@@ -160,13 +180,14 @@ class AssetBuilder {
     level.byteOffset = viewOffset;
     if (text.rfind("data:", 0) == 0) {
       level.uri = "data:";
-      Result<Bytes> decoded = external(b, text, true);
+      Result<Bytes> decoded = external(b, text, true, **bufferLength);
       if (!decoded) return decoded.status().withContext(bufferName);
       held.file = *decoded;
     } else {
+      PWMESH_RETURN_IF_ERROR(checkRelativeUri(text, bufferName));
       level.uri = text;
       if (!directory_) return held;  // the caller fetches it
-      Result<Bytes> file = external(b, text, false);
+      Result<Bytes> file = external(b, text, false, **bufferLength);
       if (!file) return held;  // missing or unreadable: those levels are not at hand
       held.file = *file;
     }
@@ -183,13 +204,13 @@ class AssetBuilder {
   }
 
   // A buffer's bytes from a data: URI or a file next to the document, read once.
-  Result<Bytes> external(uint32_t buffer, const std::string& uri, bool isData) {
+  Result<Bytes> external(uint32_t buffer, const std::string& uri, bool isData, uint64_t byteLength) {
     auto cached = cache_.find(buffer);
     if (cached != cache_.end()) {
       if (cached->second.isOk()) return cached->second;
       return cached->second.status();
     }
-    Result<std::vector<uint8_t>> bytes = isData ? detail::decodeDataUri(uri) : readFile(std::string(directory_) + uriToPath(uri));
+    Result<std::vector<uint8_t>> bytes = isData ? detail::decodeDataUri(uri) : readFile(std::string(directory_) + uriToPath(uri), byteLength);
     Result<Bytes> result = bytes ? Result<Bytes>(std::make_shared<const std::vector<uint8_t>>(std::move(*bytes)))
                                  : Result<Bytes>(bytes.status());
     cache_.emplace(buffer, result);
