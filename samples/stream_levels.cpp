@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
       const std::vector<uint8_t> bytes = fetchRange(source, level.byteOffset, level.byteLength);
       pwmesh::Status status = mesh->decodeNext(bytes.data(), bytes.size());
       if (!status) {
-        std::fprintf(stderr, "stream_levels: %s\n", status.message().c_str());
+        std::fprintf(stderr, "stream_levels: %s: level %u: %s\n", source.c_str(), k, status.message().c_str());
         return 1;
       }
       // What an engine uploads: the new vertices, the rewritten and the new triangles.

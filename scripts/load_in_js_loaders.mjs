@@ -30,7 +30,14 @@ try {
   const threeRoot = path.join(path.dirname(require.resolve('three')), '..');
   three = await import(path.join(threeRoot, 'build/three.module.js'));
   ({ GLTFLoader } = await import(path.join(threeRoot, 'examples/jsm/loaders/GLTFLoader.js')));
-  globalThis.self ??= globalThis;  // GLTFLoader reaches URL through `self`, as in a browser
+  // Browser globals three.js uses: `self` (for URL) and ProgressEvent (FileLoader).
+  globalThis.self ??= globalThis;
+  globalThis.ProgressEvent ??= class ProgressEvent extends Event {
+    constructor(type, init = {}) {
+      super(type);
+      Object.assign(this, init);
+    }
+  };
 } catch (e) {
   console.error(`load_in_js_loaders: cannot load the node tools (run scripts/setup.sh): ${e.message}`);
   process.exit(2);

@@ -165,7 +165,7 @@ TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
     const test::CommandResult validation = test::validateGltf(outPath);
     EXPECT_EQ(validation.exitCode, 0) << validation.output;
 
-    // Read the GLB directly: readGltf (tinygltf) refuses accessors without a bufferView (--fallback none).
+    // Read the GLB directly, as a loader would (readGltf reads it too: see convert_outputs_test).
     const GltfSource out = glbSource(converted->glb);
     const json& doc = out.document;
     if (converted->primitives.empty()) {  // nothing to encode (MorphStressTest): the document only passes through

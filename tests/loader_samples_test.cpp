@@ -146,5 +146,39 @@ TEST(LoaderSamples, ConvertedGlbDecodesThroughTheLoader) {
   EXPECT_EQ(countLines(out, "  range "), size_t(last) + 1) << out;
 }
 
+// The converter's --split-levels output: stream_levels reads one file per
+// level and reaches the same meshes as from the single .glb.
+TEST(LoaderSamples, StreamLevelsReadsTheConvertersLevelFiles) {
+  REQUIRE_SAMPLE("stream_levels");
+  if (!fs::exists(test::pwmeshTool())) GTEST_SKIP() << "pwmesh tool not built";
+  const std::string dir = test::tempPath("loader_samples_split");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string out, single, split;
+  for (const char* flags : {"", " --split-levels"}) {
+    const std::string glb = dir + (*flags ? "/split.glb" : "/single.glb");
+    ASSERT_EQ(run(test::pwmeshTool() + " convert --quiet" + flags + " " + test::samplePath("Fox.glb") + " " + glb, out), 0) << out;
+  }
+  ASSERT_EQ(run(sampleTool("stream_levels") + " " + dir + "/single.glb", single), 0) << single;
+  ASSERT_EQ(run(sampleTool("stream_levels") + " --split-levels " + dir + "/split.glb", split), 0) << split;
+  Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(dir + "/split.glb");
+  ASSERT_TRUE(asset.isOk()) << asset.status().message();
+  const size_t levels = asset->primitives().at(0).levels.size();
+  EXPECT_GT(levels, 1u);
+  EXPECT_EQ(countLines(split, "  range 0+"), levels) << "every level starts at byte 0 of its own file:\n" << split;
+  auto afterArrow = [](const std::string& text) {
+    std::string lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+      if (line.find("->") != std::string::npos) lines += line.substr(line.find("->")) + "\n";
+    return lines;
+  };
+  EXPECT_EQ(afterArrow(single), afterArrow(split));
+  // Without its level files, the sample says which one is missing.
+  fs::remove(dir + "/split_m0_p0_level1.bin");
+  EXPECT_EQ(run(sampleTool("stream_levels") + " --split-levels " + dir + "/split.glb", out), 1) << out;
+  EXPECT_NE(out.find("split_m0_p0_level1.bin"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace pwmesh
