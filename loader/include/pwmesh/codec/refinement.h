@@ -98,8 +98,6 @@ struct NoOracle {
 
 namespace detail {
 
-constexpr uint32_t kNextCorner[3] = {1, 2, 0};
-
 inline int64_t squaredDistance(const int32_t* p, const int32_t* q) {
   const int64_t dx = int64_t(p[0]) - q[0], dy = int64_t(p[1]) - q[1], dz = int64_t(p[2]) - q[2];
   return dx * dx + dy * dy + dz * dz;
@@ -119,9 +117,9 @@ inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int
   int64_t others = 0;
   int count = 0, longest = 0;
   bool nearHole = false;
-  // Triangle `base` (its first half-edge), seen from its half-edge base + j.
-  auto addTriangle = [&](uint32_t base, uint32_t j) {
-    const uint32_t n = base + kNextCorner[j], p = base + kNextCorner[kNextCorner[j]];
+  // The triangle of half-edge e: its two other edges.
+  auto addTriangle = [&](uint32_t e) {
+    const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
     const int64_t ln = length[n], lp = length[p];
     others += ln + lp;
     count += 2;
@@ -129,11 +127,9 @@ inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int
     const int32_t tn = twins[n], tp = twins[p];
     nearHole |= (tn >= 0 && consumed[static_cast<uint32_t>(tn) / 3]) || (tp >= 0 && consumed[static_cast<uint32_t>(tp) / 3]);
   };
-  const uint32_t hBase = h - h % 3;
-  addTriangle(hBase, h - hBase);
+  addTriangle(h);
   if (twin >= 0) {
-    const uint32_t t = static_cast<uint32_t>(twin), tBase = t - t % 3;
-    addTriangle(tBase, t - tBase);
+    addTriangle(static_cast<uint32_t>(twin));
   } else {
     ++longest;  // a boundary edge counts as longest on its missing side
   }
@@ -145,15 +141,13 @@ inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int
   return ((longest * 2 + (twin < 0 ? 1 : 0)) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
 }
 
-inline uint32_t nextInTriangle(uint32_t h) { return h - h % 3 + kNextCorner[h % 3]; }
-inline uint32_t prevInTriangle(uint32_t h) { return h - h % 3 + kNextCorner[kNextCorner[h % 3]]; }
 
 // The context of the bit that says whether a side's strip goes on across
 // edge `crossing` after `step` triangles. The strip's inner edges are
 // diagonals of the removed vertex's ring, about as long as the split edge;
 // the ring's own edges, where the strip stops, are about half as long.
 inline bool longestInTriangle(const int64_t* length, uint32_t h) {
-  return length[h] > length[nextInTriangle(h)] && length[h] > length[prevInTriangle(h)];
+  return length[h] > length[nextHalfEdge(h)] && length[h] > length[prevHalfEdge(h)];
 }
 
 inline int sideContext(int kind, int step, const int64_t* length, uint32_t crossing, uint32_t across, uint32_t split) {
@@ -190,7 +184,7 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   if (s.consumed[current]) return 0;
   s.holeFaces.push_back(current);
   s.consumed[current] = 1;
-  const uint32_t startNext = nextInTriangle(start), startPrev = prevInTriangle(start);
+  const uint32_t startNext = nextHalfEdge(start), startPrev = prevHalfEdge(start);
   back[nb] = mesh.triangles[start];
   backWedge[nb++] = wedges ? mesh.cornerWedges[start] : 0;
   front[nf] = mesh.triangles[startNext];
@@ -209,7 +203,7 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
     current = entry / 3;
     s.holeFaces.push_back(current);
     s.consumed[current] = 1;
-    const uint32_t entryNext = nextInTriangle(entry), entryPrev = prevInTriangle(entry);
+    const uint32_t entryNext = nextHalfEdge(entry), entryPrev = prevHalfEdge(entry);
     const uint32_t z = mesh.triangles[entryPrev];
     const uint32_t zWedge = wedges ? mesh.cornerWedges[entryPrev] : 0;
     if (m % 2 == 1) {
