@@ -359,7 +359,7 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
     }
     entry.triangleCount = mesh.triangleCount() + addedTriangles;
     entry.wedgeCount = mesh.wedgeCount() + addedWedges;
-    Status status = codec::refineLevel(coder, oracle, models, scratch, mesh, out.grid, entry, maxima);
+    Status status = codec::refineLevel(coder, oracle, models, scratch, mesh, out.grid, entry, maxima, p == 0);
     if (!status) return Status(StatusCode::Internal, "encoder could not replay its own analysis: " + status.message());
     if (oracle.order.size() != removed.size())
       return Status(StatusCode::Internal, "encoder lost vertices between analysis and coding");

@@ -47,6 +47,12 @@ struct ProgressiveMesh::State {
     return Status::ok();
   }
 
+  // decodeTo: the output and the decoder's own mesh, sized once for the target.
+  Status reserveTarget(uint32_t level) {
+    decoder.reserveFor(level);
+    return reserveFor(level);
+  }
+
   // Level 0's header must describe the same levels as the extension JSON.
   Status checkHeader(const uint8_t* data, size_t size) {
     Result<codec::StreamHeader> header = codec::readStreamHeader(data, size, options.limits);
@@ -256,7 +262,7 @@ Status ProgressiveMesh::decodeTo(uint32_t target) {
     status = Status(StatusCode::InvalidArgument, "this mesh has no byte source: pass each level to decodeNext");
   } else {
     // Reserve the output for the target once, rather than growing per level.
-    if (decodedLevels() <= target && decodedLevels() > 0) status = s.reserveFor(target);
+    if (decodedLevels() <= target && decodedLevels() > 0) status = s.reserveTarget(target);
     while (status && decodedLevels() <= target) {
       const uint32_t k = decodedLevels();
       const ByteSpan bytes = s.levelSource(k);
@@ -267,7 +273,7 @@ Status ProgressiveMesh::decodeTo(uint32_t target) {
         break;
       }
       status = s.decodeLevel(bytes.data, static_cast<size_t>(s.info.levels[k].byteLength));
-      if (status && k == 0 && target > 0) status = s.reserveFor(target);
+      if (status && k == 0 && target > 0) status = s.reserveTarget(target);
     }
   }
   s.endDelta();

@@ -38,23 +38,28 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
   if (size < entry.byteLength)
     return Status(StatusCode::Truncated, "level " + std::to_string(level) + " needs " + std::to_string(entry.byteLength) +
                                              " bytes, got " + std::to_string(size));
+  // Streaming level by level: grow the mesh geometrically (never past the
+  // last level's declared size), so it is copied a few times, not per level.
+  if (mesh_.triangles.capacity() < 3 * size_t(entry.triangleCount)) reserveFor(growthTarget(level));
   RangeDecoder coder(data, entry.byteLength);
   NoOracle oracle;
   // Refinement checks everything before it touches the mesh; the models are
   // restored on failure so a retry with good bytes decodes the same.
   RefinementModels saved = models_;
-  Status status = refineLevel(coder, oracle, models_, scratch_, mesh_, header_.grid, entry, attributeMaxima_);
+  const bool finalLevel = level + 1 == header_.levels.size();
+  Status status = refineLevel(coder, oracle, models_, scratch_, mesh_, header_.grid, entry, attributeMaxima_, finalLevel);
   if (!status) {
     models_ = saved;
     return status.withContext("level " + std::to_string(level));
   }
   ++levelsDecoded_;
   // After the last level only the mesh (and the list of rewritten slots) is
-  // needed: give the working buffers back.
-  if (levelsDecoded_ == header_.levels.size()) {
+  // needed: give the working buffers, and the twins only refinement walks, back.
+  if (finalLevel) {
     std::vector<uint32_t> rewritten = std::move(scratch_.holeFaces);
     scratch_ = RefinementScratch();
     scratch_.holeFaces = std::move(rewritten);
+    mesh_.twins = {};
   }
   return Status::ok();
 }
@@ -63,6 +68,13 @@ uint64_t StreamDecoder::levelOffset(uint32_t level) const {
   uint64_t offset = 0;
   for (uint32_t i = 0; i < level && i < header_.levels.size(); ++i) offset += header_.levels[i].byteLength;
   return offset;
+}
+
+uint32_t StreamDecoder::growthTarget(uint32_t level) const {
+  const uint64_t wanted = uint64_t(header_.levels[level].triangleCount) * 3 / 2;
+  uint32_t target = level;
+  while (target + 1 < header_.levels.size() && header_.levels[target].triangleCount < wanted) ++target;
+  return target;
 }
 
 void StreamDecoder::reserveFor(uint32_t lastLevel) {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "pwmesh/codec/edge_lengths.h"
 #include "pwmesh/codec/entropy_models.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/codec/integer_coder.h"
@@ -72,10 +73,13 @@ struct RefinementScratch {
   std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
   std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
   std::vector<int64_t> outerLengths;   // per side: that half-edge's squared length
+  // The two per-triangle and per-half-edge maps below are all clear between
+  // levels except where the last level's holeFaces and outerEdges point, and
+  // are cleared there, not whole: a level costs what it changes.
   std::vector<uint8_t> consumed;       // per coarse triangle: replaced in this level
+  std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge, else -1
   std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
-  std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge
-  std::vector<int64_t> edgeLength;     // per half-edge: squared length, kept up to date from level to level
+  EdgeLengths edgeLength;              // per half-edge: squared length, kept up to date from level to level
   std::vector<uint32_t> lastSlots;     // per new vertex and side: the fan triangle appended at the end
   std::vector<int32_t> newPositions;   // 3 per new vertex
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
@@ -112,15 +116,16 @@ inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
 // span the vertex that was removed), is it on the boundary, does a
 // neighbouring triangle already belong to a hole, and how long is it against
 // the other edges of its triangles. `length` holds every half-edge's squared length.
-inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int64_t* length, uint32_t h, int32_t twin) {
-  const int64_t self = length[h];
+template <class Length>
+inline int splitContext(const int32_t* twins, const uint8_t* consumed, const Length* length, uint32_t h, int32_t twin) {
+  const int64_t self = static_cast<int64_t>(length[h]);
   int64_t others = 0;
   int count = 0, longest = 0;
   bool nearHole = false;
   // The triangle of half-edge e: its two other edges.
   auto addTriangle = [&](uint32_t e) {
     const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
-    const int64_t ln = length[n], lp = length[p];
+    const int64_t ln = static_cast<int64_t>(length[n]), lp = static_cast<int64_t>(length[p]);
     others += ln + lp;
     count += 2;
     longest += (self > ln && self > lp) ? 1 : 0;
@@ -146,14 +151,17 @@ inline int splitContext(const int32_t* twins, const uint8_t* consumed, const int
 // edge `crossing` after `step` triangles. The strip's inner edges are
 // diagonals of the removed vertex's ring, about as long as the split edge;
 // the ring's own edges, where the strip stops, are about half as long.
-inline bool longestInTriangle(const int64_t* length, uint32_t h) {
+template <class Length>
+inline bool longestInTriangle(const Length* length, uint32_t h) {
   return length[h] > length[nextHalfEdge(h)] && length[h] > length[prevHalfEdge(h)];
 }
 
-inline int sideContext(int kind, int step, const int64_t* length, uint32_t crossing, uint32_t across, uint32_t split) {
+template <class Length>
+inline int sideContext(int kind, int step, const Length* length, uint32_t crossing, uint32_t across, uint32_t split) {
   static constexpr int kTwentieths[kSideLengthBuckets - 1] = {5, 9, 14, 20};  // ratio of squared lengths
   int bucket = 0;
-  while (bucket < kSideLengthBuckets - 1 && length[crossing] * 20 >= length[split] * kTwentieths[bucket]) ++bucket;
+  const int64_t crossed = static_cast<int64_t>(length[crossing]) * 20, splitLength = static_cast<int64_t>(length[split]);
+  while (bucket < kSideLengthBuckets - 1 && crossed >= splitLength * kTwentieths[bucket]) ++bucket;
   const int longest = (longestInTriangle(length, crossing) ? 2 : 0) + (longestInTriangle(length, across) ? 1 : 0);
   return ((kind * kSideSteps + std::min(step, kSideSteps) - 1) * kSideLengthBuckets + bucket) * 4 + longest;
 }
@@ -169,9 +177,9 @@ inline int sideContext(int kind, int step, const int64_t* length, uint32_t cross
 // or, in the last triangle, is the polygon edge that closes the side. Where
 // the strip cannot go on (a boundary, a triangle already in a hole, the
 // largest m) no bit is coded. `knownM` is the encoder's answer.
-template <class Coder>
-int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, RefinementScratch& s, uint32_t start,
-             int kind, int knownM) {
+template <class Coder, class Length>
+int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, RefinementScratch& s, const Length* lengths,
+             uint32_t start, int kind, int knownM) {
   // The two ends of the polygon, built inwards: front = P0, P1, ... and back =
   // P(m+1), P(m), ...; the same for wedges and for the outer edges.
   uint32_t front[kMaxSideVertices + 2], back[kMaxSideVertices + 2];
@@ -197,7 +205,7 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   for (;; ++m) {
     const int32_t t = mesh.twins[crossing];
     if (m >= kMaxSideVertices || t < 0 || s.consumed[static_cast<uint32_t>(t) / 3]) break;
-    BitModel& model = models.sideMore[sideContext(kind, m, s.edgeLength.data(), crossing, static_cast<uint32_t>(t), start)];
+    BitModel& model = models.sideMore[sideContext(kind, m, lengths, crossing, static_cast<uint32_t>(t), start)];
     if (!coder.codeBit(model, Coder::kIsEncoder && knownM > m ? 1 : 0)) break;
     const uint32_t entry = static_cast<uint32_t>(t);
     current = entry / 3;
@@ -253,23 +261,30 @@ inline int coefficientClass(int32_t v) {
 
 }  // namespace detail
 
-// Reads (or, for the encoder, writes) one refinement level and applies it to
-// `mesh`. On failure `mesh` is unchanged: the topology is only touched once
-// every symbol of the level has been read and checked.
-template <class Coder, class Oracle>
-Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
-                   const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima) {
+namespace detail {
+
+// refineLevel's body, for one width of the stored edge lengths.
+template <class Length, class Coder, class Oracle>
+Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
+                       const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima,
+                       bool finalLevel) {
+  std::vector<Length>& lengths = s.edgeLength.of<Length>();
   const uint32_t V0 = mesh.vertexCount();
   const uint32_t F0 = mesh.triangleCount();
   auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
 
+  // Clear what the previous level (or a failed attempt at this one) marked.
+  for (uint32_t t : s.holeFaces)
+    if (t < s.consumed.size()) s.consumed[t] = 0;
+  for (uint32_t h : s.outerEdges)
+    if (h < s.oldToNew.size()) s.oldToNew[h] = -1;
   s.splits.clear();
   s.polygon.clear();
   s.polygonWedges.clear();
   s.holeFaces.clear();
   s.outerEdges.clear();
   s.outerTwins.clear();
-  s.consumed.assign(F0, 0);
+  s.consumed.resize(F0, 0);
   if (s.vertexStamp.size() < V0) s.vertexStamp.resize(V0, 0);
 
   // 1. Connectivity: split bits and side sizes, walking each hole right away so
@@ -278,9 +293,9 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   const uint32_t W0 = mesh.wedgeCount();
   // Positions never move once decoded, so only the half-edges a level rewrote
   // need new lengths (see the end of this function); the first level computes them all.
-  if (s.edgeLength.size() != halfEdges) {
-    s.edgeLength.resize(halfEdges);
-    for (uint32_t h = 0; h < halfEdges; ++h) s.edgeLength[h] = detail::squaredLength(mesh, mesh.from(h), mesh.to(h));
+  if (lengths.size() != halfEdges) {
+    lengths.resize(halfEdges);
+    for (uint32_t h = 0; h < halfEdges; ++h) lengths[h] = static_cast<Length>(detail::squaredLength(mesh, mesh.from(h), mesh.to(h)));
   }
   uint32_t addedTriangles = 0, addedWedges = 0;
   for (uint32_t h = 0; h < halfEdges; ++h) {
@@ -292,7 +307,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     if (twin == kNonManifold) continue;
     if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
     if (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3]) continue;
-    const int context = detail::splitContext(mesh.twins.data(), s.consumed.data(), s.edgeLength.data(), h, twin);
+    const int context = detail::splitContext(mesh.twins.data(), s.consumed.data(), lengths.data(), h, twin);
     const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
     if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
 
@@ -307,13 +322,13 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     s.vertexStamp[mesh.from(h)] = s.stamp;
     s.vertexStamp[mesh.to(h)] = s.stamp;
     r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
-    const int first = detail::walkSide(coder, models, mesh, s, h, twin < 0 ? 1 : 0, answer.firstSide);
+    const int first = detail::walkSide(coder, models, mesh, s, lengths.data(), h, twin < 0 ? 1 : 0, answer.firstSide);
     if (first == 0) return corrupt("a split edge's strip does not match the mesh");
     r.sideCount[0] = static_cast<uint8_t>(first);
     r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
     int second = 0;
     if (twin >= 0) {
-      second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), 1 + std::min(first, 3), answer.secondSide);
+      second = detail::walkSide(coder, models, mesh, s, lengths.data(), static_cast<uint32_t>(twin), 1 + std::min(first, 3), answer.secondSide);
       if (second == 0) return corrupt("a split edge's strip does not match the mesh");
     }
     r.sideCount[1] = static_cast<uint8_t>(second);
@@ -337,7 +352,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
                    " triangles, but its table entry says otherwise");
 
   // Every polygon edge whose twin lies in another hole must be on that hole's polygon too.
-  s.oldToNew.assign(halfEdges, -1);
+  s.oldToNew.resize(halfEdges, -1);
   for (uint32_t h : s.outerEdges) s.oldToNew[h] = -2;  // mark: is an outer edge
   for (int32_t t : s.outerTwins)
     if (t >= 0 && s.consumed[static_cast<uint32_t>(t) / 3] && s.oldToNew[static_cast<uint32_t>(t)] != -2)
@@ -449,9 +464,15 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   if (mesh.hasWedges()) mesh.cornerWedges.resize(3 * size_t(F1));
   // The fans' edge lengths: each outer edge keeps its old length (read before
   // any slot is rewritten); only the spokes c-P(t) are new.
-  s.outerLengths.resize(s.outerEdges.size());
-  for (size_t k = 0; k < s.outerEdges.size(); ++k) s.outerLengths[k] = s.edgeLength[s.outerEdges[k]];
-  s.edgeLength.resize(3 * size_t(F1));
+  const bool keepLengths = !finalLevel;
+  if (keepLengths) {
+    s.outerLengths.resize(s.outerEdges.size());
+    for (size_t k = 0; k < s.outerEdges.size(); ++k) s.outerLengths[k] = static_cast<int64_t>(lengths[s.outerEdges[k]]);
+    lengths.resize(3 * size_t(F1));
+  } else {
+    s.edgeLength.release();
+    s.outerLengths = {};
+  }
   uint32_t appended = F0;
   size_t holeCursor = 0, outerCursor = 0;
   // Fan slots of every side, kept to link the twins once all fans are written.
@@ -468,7 +489,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       const uint32_t last = appended++;
       lastSlots[2 * size_t(i) + side] = last;
       const int32_t* pc = &s.newPositions[3 * size_t(i)];
-      int64_t spoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[0])]);
+      int64_t spoke = keepLengths ? detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[0])]) : 0;
       for (int t = 0; t <= m; ++t) {
         const uint32_t slot = t < m ? fanSlots[holeCursor + size_t(t)] : last;
         uint32_t* tri = &mesh.triangles[3 * size_t(slot)];
@@ -483,12 +504,14 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
           cw[2] = pw[t + 1];
         }
         s.oldToNew[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
-        const int64_t nextSpoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[t + 1])]);
-        int64_t* length = &s.edgeLength[3 * size_t(slot)];
-        length[0] = spoke;
-        length[1] = s.outerLengths[outerCursor + size_t(t)];
-        length[2] = nextSpoke;
-        spoke = nextSpoke;
+        if (keepLengths) {
+          const int64_t nextSpoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[t + 1])]);
+          Length* length = &lengths[3 * size_t(slot)];
+          length[0] = static_cast<Length>(spoke);
+          length[1] = static_cast<Length>(s.outerLengths[outerCursor + size_t(t)]);
+          length[2] = static_cast<Length>(nextSpoke);
+          spoke = nextSpoke;
+        }
       }
       holeCursor += size_t(m);
       outerCursor += size_t(m) + 1;
@@ -548,6 +571,21 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
   }
   return Status::ok();
+}
+
+}  // namespace detail
+
+// Reads (or, for the encoder, writes) one refinement level and applies it to
+// `mesh`. On failure `mesh` is unchanged: the topology is only touched once
+// every symbol of the level has been read and checked. After the `finalLevel`
+// no context is needed again, so its edge lengths are dropped, not updated.
+template <class Coder, class Oracle>
+Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
+                   const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima,
+                   bool finalLevel = false) {
+  if (grid.bits <= kNarrowEdgeLengthMaxBits)
+    return detail::refineLevelWith<uint32_t>(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
+  return detail::refineLevelWith<uint64_t>(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
 }
 
 }  // namespace pwmesh::codec

@@ -34,6 +34,8 @@ class StreamDecoder {
   uint32_t levelCount() const { return static_cast<uint32_t>(header_.levels.size()); }
   // Byte offset of a level within the stream.
   uint64_t levelOffset(uint32_t level) const;
+  // The mesh of the last decoded level. Its twins are released after the
+  // stream's final level, since only refinement needs them.
   const MeshState& mesh() const { return mesh_; }
   std::vector<float> positionsAsFloat() const;
   // Attribute `index` of every wedge as floats (dequantized, decoded from
@@ -45,6 +47,9 @@ class StreamDecoder {
   const std::vector<uint32_t>& rewrittenTriangles() const { return scratch_.holeFaces; }
 
  private:
+  // The level to reserve for when level `level` outgrows the mesh: about 1.5 x its size.
+  uint32_t growthTarget(uint32_t level) const;
+
   DecodeLimits limits_;
   StreamHeader header_;
   std::vector<int32_t> attributeMaxima_;
