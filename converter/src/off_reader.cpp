@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "file_bytes.h"
+#include "pwmesh/file_io.h"
 #include "pwmesh/scene_reader.h"
 #include "single_mesh_scene.h"
 #include "text_cursor.h"

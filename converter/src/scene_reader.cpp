@@ -7,7 +7,7 @@
 #include <cctype>
 #include <string_view>
 
-#include "file_bytes.h"
+#include "pwmesh/file_io.h"
 
 namespace pwmesh {
 namespace {
