@@ -73,11 +73,10 @@ struct RefinementScratch {
   std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
   std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
   std::vector<int64_t> outerLengths;   // per side: that half-edge's squared length
-  // The two per-triangle and per-half-edge maps below are all clear between
-  // levels except where the last level's holeFaces and outerEdges point, and
-  // are cleared there, not whole: a level costs what it changes.
-  std::vector<uint8_t> consumed;       // per coarse triangle: replaced in this level
-  std::vector<int32_t> oldToNew;       // per old half-edge on a polygon: its new half-edge, else -1
+  // Per coarse triangle: bit 0, replaced in this level; bit 1 + k, its half-edge
+  // k is an outer edge of its hole. All clear between levels except at the
+  // last level's holeFaces, and cleared there, not whole: a level costs what it changes.
+  std::vector<uint8_t> consumed;
   std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
   EdgeLengths edgeLength;              // per half-edge: squared length, kept up to date from level to level
   std::vector<uint32_t> lastSlots;     // per new vertex and side: the fan triangle appended at the end
@@ -276,8 +275,6 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
   // Clear what the previous level (or a failed attempt at this one) marked.
   for (uint32_t t : s.holeFaces)
     if (t < s.consumed.size()) s.consumed[t] = 0;
-  for (uint32_t h : s.outerEdges)
-    if (h < s.oldToNew.size()) s.oldToNew[h] = -1;
   s.splits.clear();
   s.polygon.clear();
   s.polygonWedges.clear();
@@ -352,10 +349,10 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
                    " triangles, but its table entry says otherwise");
 
   // Every polygon edge whose twin lies in another hole must be on that hole's polygon too.
-  s.oldToNew.resize(halfEdges, -1);
-  for (uint32_t h : s.outerEdges) s.oldToNew[h] = -2;  // mark: is an outer edge
+  auto outerBit = [](uint32_t h) { return static_cast<uint8_t>(2u << (h % 3)); };
+  for (uint32_t h : s.outerEdges) s.consumed[h / 3] |= outerBit(h);
   for (int32_t t : s.outerTwins)
-    if (t >= 0 && s.consumed[static_cast<uint32_t>(t) / 3] && s.oldToNew[static_cast<uint32_t>(t)] != -2)
+    if (t >= 0 && s.consumed[static_cast<uint32_t>(t) / 3] && !(s.consumed[static_cast<uint32_t>(t) / 3] & outerBit(static_cast<uint32_t>(t))))
       return corrupt("holes of one level overlap");
 
   // 2. Geometry: a prediction from the ring plus a coded detail coefficient.
@@ -475,6 +472,8 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
   }
   uint32_t appended = F0;
   size_t holeCursor = 0, outerCursor = 0;
+  // From here on the old twins of the holes' half-edges live in outerTwins, so
+  // mesh.twins of an old outer edge is free to say which new half-edge replaced it.
   // Fan slots of every side, kept to link the twins once all fans are written.
   std::vector<uint32_t>& fanSlots = s.holeFaces;  // reused in place: slot t < m is holeFaces[t]
   std::vector<uint32_t>& lastSlots = s.lastSlots;
@@ -503,7 +502,7 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
           cw[1] = pw[t];
           cw[2] = pw[t + 1];
         }
-        s.oldToNew[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
+        mesh.twins[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
         if (keepLengths) {
           const int64_t nextSpoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[t + 1])]);
           Length* length = &lengths[3 * size_t(slot)];
@@ -517,6 +516,9 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
       outerCursor += size_t(m) + 1;
     }
   }
+  // An outer edge whose old twin was in a hole too now meets that twin's replacement.
+  for (int32_t& old : s.outerTwins)
+    if (old >= 0 && s.consumed[static_cast<uint32_t>(old) / 3]) old = mesh.twins[static_cast<uint32_t>(old)];
   holeCursor = 0;
   outerCursor = 0;
   for (uint32_t i = 0; i < added; ++i) {
@@ -534,15 +536,12 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
           mesh.twins[3 * slot + 2] = static_cast<int32_t>(3 * nextSlot);
           mesh.twins[3 * nextSlot] = static_cast<int32_t>(3 * slot + 2);
         }
-        // Outer edge P(t) -> P(t+1): its old twin, or the new half-edge that replaced it.
-        const int32_t old = s.outerTwins[outerCursor + size_t(t)];
+        // Outer edge P(t) -> P(t+1) and its twin, both ways (a twin in another
+        // fan gets the same link from that fan's side).
+        const int32_t twin = s.outerTwins[outerCursor + size_t(t)];
         const uint32_t self = 3 * slot + 1;
-        if (old >= 0 && s.consumed[static_cast<uint32_t>(old) / 3]) {
-          mesh.twins[self] = s.oldToNew[static_cast<uint32_t>(old)];
-        } else {
-          mesh.twins[self] = old;
-          if (old >= 0) mesh.twins[static_cast<uint32_t>(old)] = static_cast<int32_t>(self);
-        }
+        mesh.twins[self] = twin;
+        if (twin >= 0) mesh.twins[static_cast<uint32_t>(twin)] = static_cast<int32_t>(self);
       }
       firstSlot[side] = slotOf(0);
       lastSlot[side] = slotOf(m);
