@@ -312,10 +312,7 @@ size_t ProgressiveMesh::memoryBytes() const {
   const State& s = *state_;
   size_t n = s.positions.capacityBytes() + s.quantizedPositions.capacityBytes() + s.indices.capacityBytes();
   for (const auto& a : s.attributes) n += a.capacityBytes();
-  const codec::MeshState& m = s.decoder.mesh();
-  n += 4 * (m.positions.capacity() + m.triangles.capacity() + m.twins.capacity() + m.cornerWedges.capacity() +
-            m.wedgeVertex.capacity() + m.wedgeValues.capacity());
-  return n + 4 * s.rewritten.capacity();
+  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity();
 }
 
 const AttributeView* MeshView::findAttribute(std::string_view name) const {

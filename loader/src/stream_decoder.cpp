@@ -80,7 +80,13 @@ uint32_t StreamDecoder::growthTarget(uint32_t level) const {
 void StreamDecoder::reserveFor(uint32_t lastLevel) {
   if (header_.levels.empty()) return;
   // The counts were checked against the limits when the header was read.
-  const LevelEntry& e = header_.levels[std::min<size_t>(lastLevel, header_.levels.size() - 1)];
+  const uint32_t last = static_cast<uint32_t>(std::min<size_t>(lastLevel, header_.levels.size() - 1));
+  const LevelEntry& e = header_.levels[last];
+  // Edge lengths are kept for the contexts of every level but the stream's final one.
+  if (last > 0) {
+    const uint32_t withLengths = last + 1 == header_.levels.size() ? last - 1 : last;
+    scratch_.edgeLength.reserve(header_.grid.bits, 3 * size_t(header_.levels[withLengths].triangleCount));
+  }
   mesh_.positions.reserve(3 * size_t(e.vertexCount));
   mesh_.triangles.reserve(3 * size_t(e.triangleCount));
   mesh_.twins.reserve(3 * size_t(e.triangleCount));
@@ -103,6 +109,25 @@ Status StreamDecoder::decodeStream(const uint8_t* data, size_t size, uint32_t la
     PWMESH_RETURN_IF_ERROR(decodeNext(data + offset, size - static_cast<size_t>(offset)));
   }
   return Status::ok();
+}
+
+namespace {
+template <class T>
+size_t capacityBytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+size_t StreamDecoder::memoryBytes() const {
+  const MeshState& m = mesh_;
+  const RefinementScratch& s = scratch_;
+  size_t n = capacityBytes(m.positions) + capacityBytes(m.triangles) + capacityBytes(m.twins) + capacityBytes(m.cornerWedges) +
+             capacityBytes(m.wedgeVertex) + capacityBytes(m.wedgeValues) + capacityBytes(m.precisionShift);
+  n += capacityBytes(s.splits) + capacityBytes(s.polygon) + capacityBytes(s.polygonWedges) + capacityBytes(s.holeFaces) +
+       capacityBytes(s.outerEdges) + capacityBytes(s.outerTwins) + capacityBytes(s.consumed) + capacityBytes(s.vertexStamp) +
+       capacityBytes(s.edgeLength.narrow) + capacityBytes(s.edgeLength.wide) + capacityBytes(s.lastSlots) +
+       capacityBytes(s.newPositions) + capacityBytes(s.newWedgeValues) + capacityBytes(s.newShifts);
+  return n + sizeof(RefinementModels) + models_.attribute.size() * sizeof(IntegerModel);
 }
 
 std::vector<float> StreamDecoder::attributeAsFloat(size_t index) const {

@@ -20,6 +20,11 @@ struct EdgeLengths {
 
   template <class Length>
   std::vector<Length>& of();
+  // Room for n lengths of a grid of `bits` bits (the width refineLevel will use).
+  void reserve(int bits, size_t n) {
+    if (bits <= kNarrowEdgeLengthMaxBits) narrow.reserve(n);
+    else wide.reserve(n);
+  }
   void release() {
     narrow = {};
     wide = {};

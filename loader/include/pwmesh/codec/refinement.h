@@ -72,7 +72,6 @@ struct RefinementScratch {
   std::vector<uint32_t> holeFaces;     // per side: the m coarse triangles it replaces, in walk order
   std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
   std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
-  std::vector<int64_t> outerLengths;   // per side: that half-edge's squared length
   // Per coarse triangle: bit 0, replaced in this level; bit 1 + k, its half-edge
   // k is an outer edge of its hole. All clear between levels except at the
   // last level's holeFaces, and cleared there, not whole: a level costs what it changes.
@@ -459,17 +458,11 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
   mesh.triangles.resize(3 * size_t(F1));
   mesh.twins.resize(3 * size_t(F1));
   if (mesh.hasWedges()) mesh.cornerWedges.resize(3 * size_t(F1));
-  // The fans' edge lengths: each outer edge keeps its old length (read before
-  // any slot is rewritten); only the spokes c-P(t) are new.
+  // The fans' edge lengths, for the next level (computed from the positions:
+  // the old slots they would be copied from are being rewritten).
   const bool keepLengths = !finalLevel;
-  if (keepLengths) {
-    s.outerLengths.resize(s.outerEdges.size());
-    for (size_t k = 0; k < s.outerEdges.size(); ++k) s.outerLengths[k] = static_cast<int64_t>(lengths[s.outerEdges[k]]);
-    lengths.resize(3 * size_t(F1));
-  } else {
-    s.edgeLength.release();
-    s.outerLengths = {};
-  }
+  if (keepLengths) lengths.resize(3 * size_t(F1));
+  else s.edgeLength.release();
   uint32_t appended = F0;
   size_t holeCursor = 0, outerCursor = 0;
   // From here on the old twins of the holes' half-edges live in outerTwins, so
@@ -507,7 +500,7 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
           const int64_t nextSpoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[t + 1])]);
           Length* length = &lengths[3 * size_t(slot)];
           length[0] = static_cast<Length>(spoke);
-          length[1] = static_cast<Length>(s.outerLengths[outerCursor + size_t(t)]);
+          length[1] = static_cast<Length>(detail::squaredLength(mesh, P[t], P[t + 1]));
           length[2] = static_cast<Length>(nextSpoke);
           spoke = nextSpoke;
         }

@@ -45,6 +45,8 @@ class StreamDecoder {
   // slots of the triangles it replaced, reused by the first triangles of each
   // new fan). Its other triangles were appended. Empty after decodeBase.
   const std::vector<uint32_t>& rewrittenTriangles() const { return scratch_.holeFaces; }
+  // Heap bytes held now: the mesh and the working buffers kept between levels.
+  size_t memoryBytes() const;
 
  private:
   // The level to reserve for when level `level` outgrows the mesh: about 1.5 x its size.
