@@ -33,6 +33,21 @@ void expectValidLevel(const codec::MeshState& m, bool sourceIsManifold) {
   for (const auto& [edge, count] : directed) EXPECT_EQ(count, 1) << "directed edge used twice";
 }
 
+// The twins a refinement keeps up to date (released after the final level):
+// each pairs two half-edges that run between the same vertices in opposite directions.
+void expectConsistentTwins(const codec::MeshState& m) {
+  if (m.twins.empty()) return;
+  ASSERT_EQ(m.twins.size(), m.triangles.size());
+  for (uint32_t h = 0; h < m.twins.size(); ++h) {
+    const int32_t t = m.twins[h];
+    if (t < 0) continue;
+    ASSERT_LT(static_cast<size_t>(t), m.twins.size());
+    EXPECT_EQ(m.twins[static_cast<uint32_t>(t)], static_cast<int32_t>(h));
+    EXPECT_EQ(m.from(h), m.to(static_cast<uint32_t>(t)));
+    EXPECT_EQ(m.to(h), m.from(static_cast<uint32_t>(t)));
+  }
+}
+
 void roundTrip(const TestMesh& mesh, const EncodeOptions& options, bool manifold, const char* name) {
   SCOPED_TRACE(name);
   Result<EncodedStream> encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options);
@@ -51,6 +66,8 @@ void roundTrip(const TestMesh& mesh, const EncodeOptions& options, bool manifold
     EXPECT_EQ(decoder.mesh().vertexCount(), s.levels[level].vertices);
     EXPECT_EQ(decoder.mesh().triangleCount(), s.levels[level].triangles);
     expectValidLevel(decoder.mesh(), manifold);
+    if (level + 1 < decoder.levelCount()) expectConsistentTwins(decoder.mesh());
+    else EXPECT_TRUE(decoder.mesh().twins.empty()) << "twins are released after the final level";
   }
   Status same = checkSameOnGrid(sourceOnGrid(mesh, s), decodedMesh(decoder));
   EXPECT_TRUE(same.isOk()) << same.message();
@@ -66,6 +83,15 @@ TEST(ProgressiveCodec, LosslessOnGeneratedMeshes) {
   several.append(test::makeSphere(8, 12));
   roundTrip(several, options, true, "several components");
   roundTrip(test::makeNonManifoldBook(3, 8), options, false, "non-manifold book");
+}
+
+// Edge lengths are kept in 32 bits up to Q = 15 and in 64 bits above: both must decode exactly.
+TEST(ProgressiveCodec, LosslessOnBothSidesOfTheEdgeLengthWidth) {
+  for (int q : {8, 15, 16, 20}) {
+    EncodeOptions options;
+    options.quantBits = q;
+    roundTrip(test::makeTorus(40, 24), options, true, ("torus at Q=" + std::to_string(q)).c_str());
+  }
 }
 
 TEST(ProgressiveCodec, SimplifiesIntoSeveralLevels) {
