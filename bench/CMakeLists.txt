@@ -3,6 +3,8 @@ file(GLOB PWMESH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_b
 foreach(src ${PWMESH_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  # tests/ for counting_heap.h, the heap accounting shared with the memory tests.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE pwmesh_converter TinyGLTF::TinyGLTF pwmesh_draco_baseline benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE PWMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   pwmesh_target_defaults(${name})

@@ -25,11 +25,9 @@
 // --markdown writes the tables of scripts/loader_report.sh (medians, Draco ratios).
 #include <benchmark/benchmark.h>
 
-#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -47,48 +45,8 @@
 #include "pwmesh/loader.h"
 #include "pwmesh/scene_reader.h"
 
-// ---- Heap accounting: every operator new in this process goes through here,
-// counted by malloc_usable_size (what the block really takes, at least what
-// was asked for).
-namespace {
-std::atomic<size_t> gLiveBytes{0}, gPeakBytes{0};
-void* track(void* p) {
-  if (!p) return p;
-  const size_t live = gLiveBytes += malloc_usable_size(p);
-  size_t peak = gPeakBytes.load();
-  while (live > peak && !gPeakBytes.compare_exchange_weak(peak, live)) {
-  }
-  return p;
-}
-void untrack(void* p) {
-  if (p) gLiveBytes -= malloc_usable_size(p);
-  std::free(p);
-}
-void* alignedMalloc(size_t n, size_t alignment) {
-  if (alignment <= alignof(std::max_align_t)) return std::malloc(n ? n : 1);
-  return std::aligned_alloc(alignment, (n + alignment - 1) / alignment * alignment);
-}
-void* allocateOrThrow(size_t n, size_t alignment) {
-  void* p = alignedMalloc(n, alignment);
-  if (!p) throw std::bad_alloc();
-  return track(p);
-}
-}  // namespace
-
-void* operator new(size_t n) { return allocateOrThrow(n, 0); }
-void* operator new[](size_t n) { return allocateOrThrow(n, 0); }
-void* operator new(size_t n, std::align_val_t a) { return allocateOrThrow(n, size_t(a)); }
-void* operator new[](size_t n, std::align_val_t a) { return allocateOrThrow(n, size_t(a)); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { return track(alignedMalloc(n, 0)); }
-void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return track(alignedMalloc(n, size_t(a))); }
-void operator delete(void* p) noexcept { untrack(p); }
-void operator delete[](void* p) noexcept { untrack(p); }
-void operator delete(void* p, size_t) noexcept { untrack(p); }
-void operator delete[](void* p, size_t) noexcept { untrack(p); }
-void operator delete(void* p, std::align_val_t) noexcept { untrack(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { untrack(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { untrack(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { untrack(p); }
+// Heap accounting: every operator new in this process is counted (counting_heap.h).
+#include "counting_heap.h"
 
 namespace {
 
@@ -99,21 +57,7 @@ std::string sharedModel(const std::string& name) {
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
 
-// The loader's allocation callback, counting the bytes it is asked for.
-struct CountingAllocator {
-  size_t live = 0, peak = 0;
-  static void* allocate(void* user, size_t bytes, size_t alignment) {
-    auto* self = static_cast<CountingAllocator*>(user);
-    self->live += bytes;
-    self->peak = std::max(self->peak, self->live);
-    return ::operator new(bytes, std::align_val_t(alignment), std::nothrow);
-  }
-  static void deallocate(void* user, void* p, size_t bytes) {
-    static_cast<CountingAllocator*>(user)->live -= bytes;
-    ::operator delete(p, std::align_val_t(16));
-  }
-  pwmesh::Allocator allocator() { return {&allocate, &deallocate, this}; }
-};
+using pwmesh::test::CountingAllocator;
 
 // ---- Per model: the converted .glb, its Draco twins, and each level's index buffer and delta.
 struct LevelRecord {
@@ -356,8 +300,7 @@ MemoryRecord measureMemory(const Model& m) {
   options.allocator = counter.allocator();
   pwmesh::Result<pwmesh::ProgressiveAsset> asset = assetOf(m, options);
   for (int streaming = 0; streaming < 2; ++streaming) {
-    const size_t base = gLiveBytes.load();
-    gPeakBytes = base;
+    const pwmesh::test::HeapWindow window;
     counter.peak = counter.live;
     {
       pwmesh::Result<pwmesh::ProgressiveMesh> mesh = asset->createMesh(0);
@@ -365,12 +308,12 @@ MemoryRecord measureMemory(const Model& m) {
       if (streaming) {
         for (uint32_t k = 0; k < mesh->levelCount(); ++k)
           if (!mesh->decodeNext(asset->levelBytes(0, k))) return r;
-        r.streamHeapPeak = gPeakBytes.load() - base;
+        r.streamHeapPeak = window.peak();
       } else {
         if (!mesh->decodeTo(mesh->levelCount() - 1)) return r;
-        r.heapPeak = gPeakBytes.load() - base;
+        r.heapPeak = window.peak();
         r.outputPeak = counter.peak;
-        r.held = gLiveBytes.load() - base;
+        r.held = window.held();
         r.memoryBytes = mesh->memoryBytes();
       }
     }

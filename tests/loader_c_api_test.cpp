@@ -104,7 +104,7 @@ TEST(LoaderCApi, ExtensionObjectWithCallbackAndQuantizedPositions) {
   const std::string ext = a.json["meshes"][0]["primitives"][0]["extensions"][kExtensionName].dump();
   pwmesh_options options;
   pwmesh_options_init(&options);
-  options.position_format = PWMESH_POSITIONS_UINT16;
+  options.output_format = PWMESH_OUTPUT_QUANTIZED;
   pwmesh_mesh* mesh = nullptr;
   ASSERT_EQ(pwmesh_mesh_open_extension(ext.data(), ext.size(), &Source::get, &source, &options, &mesh), PWMESH_OK);
   const uint32_t last = pwmesh_mesh_level_count(mesh) - 1;
@@ -114,15 +114,86 @@ TEST(LoaderCApi, ExtensionObjectWithCallbackAndQuantizedPositions) {
   pwmesh_mesh_view view;
   pwmesh_mesh_get_view(mesh, &view);
   EXPECT_EQ(view.positions, nullptr);
-  ASSERT_NE(view.quantized_positions, nullptr);
-  EXPECT_EQ(view.bits, 12);
-  EXPECT_GT(view.scale, 0.0f);
+  ASSERT_NE(view.quantized_positions.data, nullptr);
+  EXPECT_EQ(view.quantized_positions.bits, 12);
+  EXPECT_EQ(view.quantized_positions.component_type, 5123);
+  EXPECT_EQ(view.quantized_positions.components, 3u);
+  EXPECT_EQ(view.quantized_positions.stride, 4u);
+  EXPECT_EQ(view.quantized_positions.encoding, PWMESH_ENCODING_LINEAR);
+  EXPECT_GT(view.quantized_positions.scale[0], 0.0f);
+  const auto* q = static_cast<const uint16_t*>(view.quantized_positions.data);
+  for (uint32_t v = 0; v < view.vertex_count; ++v) {
+    EXPECT_LE(q[4 * v], 4095);
+    EXPECT_EQ(q[4 * v + 3], 0);
+  }
   // The last level's bytes arrive: decode_next takes them.
   const auto& lastView = a.json["bufferViews"].back();
   const uint8_t* bytes = a.bin.data() + lastView["byteOffset"].get<size_t>();
   EXPECT_EQ(pwmesh_mesh_decode_next(mesh, bytes, lastView["byteLength"].get<size_t>()), PWMESH_OK) << pwmesh_mesh_error(mesh);
   EXPECT_STREQ(pwmesh_mesh_error(mesh), "");
   pwmesh_mesh_destroy(mesh);
+}
+
+// PWMESH_OUTPUT_QUANTIZED through the C API: positions and a Linear attribute
+// dequantize to what PWMESH_OUTPUT_FLOAT32 gives, normals come as octahedral integers.
+TEST(LoaderCApi, QuantizedOutputDequantizesToTheFloatOutput) {
+  const EncodedStream s = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12));
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
+  pwmesh_options options;
+  pwmesh_options_init(&options);
+  EXPECT_EQ(options.output_format, PWMESH_OUTPUT_FLOAT32);
+  pwmesh_mesh* meshes[2] = {nullptr, nullptr};
+  for (int quantized = 0; quantized < 2; ++quantized) {
+    options.output_format = quantized ? PWMESH_OUTPUT_QUANTIZED : PWMESH_OUTPUT_FLOAT32;
+    pwmesh_asset* asset = nullptr;
+    ASSERT_EQ(pwmesh_asset_open_bytes(glb.data(), glb.size(), &options, &asset), PWMESH_OK) << pwmesh_asset_error(asset);
+    ASSERT_EQ(pwmesh_asset_create_mesh(asset, 0, &meshes[quantized]), PWMESH_OK);
+    pwmesh_asset_destroy(asset);
+    ASSERT_EQ(pwmesh_mesh_decode_to(meshes[quantized], 2), PWMESH_OK) << pwmesh_mesh_error(meshes[quantized]);
+  }
+  pwmesh_mesh_view fv, qv;
+  pwmesh_mesh_get_view(meshes[0], &fv);
+  pwmesh_mesh_get_view(meshes[1], &qv);
+  ASSERT_EQ(qv.vertex_count, fv.vertex_count);
+  EXPECT_EQ(fv.quantized_positions.data, nullptr);
+  EXPECT_EQ(qv.positions, nullptr);
+  ASSERT_NE(qv.quantized_positions.data, nullptr);
+  const auto* qp = static_cast<const uint16_t*>(qv.quantized_positions.data);
+  for (uint32_t v = 0; v < qv.vertex_count; ++v)
+    for (int k = 0; k < 3; ++k)
+      ASSERT_FLOAT_EQ(float(qp[4 * v + k]) * qv.quantized_positions.scale[k] + qv.quantized_positions.offset[k], fv.positions[3 * v + k]);
+
+  pwmesh_attribute_view fa, qa;
+  const int uv = pwmesh_mesh_find_attribute(meshes[1], "TEXCOORD_0");
+  ASSERT_GE(uv, 0);
+  ASSERT_EQ(pwmesh_mesh_get_attribute(meshes[0], uint32_t(uv), &fa), PWMESH_OK);
+  ASSERT_EQ(pwmesh_mesh_get_attribute(meshes[1], uint32_t(uv), &qa), PWMESH_OK);
+  EXPECT_EQ(qa.data, nullptr);
+  ASSERT_NE(qa.quantized.data, nullptr);
+  EXPECT_EQ(qa.quantized.encoding, PWMESH_ENCODING_LINEAR);
+  EXPECT_EQ(qa.quantized.component_type, 5123) << "12-bit texture coordinates";
+  ASSERT_EQ(qa.quantized.stride, 2u);
+  const auto* quv = static_cast<const uint16_t*>(qa.quantized.data);
+  for (uint32_t v = 0; v < qv.vertex_count; ++v)
+    for (int c = 0; c < 2; ++c) {
+      ASSERT_LE(quv[2 * v + c], 4095);
+      ASSERT_FLOAT_EQ(float(quv[2 * v + c]) * qa.quantized.scale[c] + qa.quantized.offset[c], fa.data[2 * v + c]);
+    }
+
+  const int normal = pwmesh_mesh_find_attribute(meshes[1], "NORMAL");
+  ASSERT_GE(normal, 0);
+  ASSERT_EQ(pwmesh_mesh_get_attribute(meshes[1], uint32_t(normal), &qa), PWMESH_OK);
+  EXPECT_EQ(qa.quantized.encoding, PWMESH_ENCODING_OCTAHEDRAL);
+  EXPECT_EQ(qa.quantized.components, 2u);
+  EXPECT_EQ(qa.quantized.bits, 10);
+
+  // The delta is the same in both formats.
+  pwmesh_mesh_delta fd, qd;
+  pwmesh_mesh_get_delta(meshes[0], &fd);
+  pwmesh_mesh_get_delta(meshes[1], &qd);
+  EXPECT_EQ(0, std::memcmp(&fd.appended_vertices_first, &qd.appended_vertices_first, 4 * sizeof(uint32_t)));
+  EXPECT_EQ(fd.rewritten_triangle_count, qd.rewritten_triangle_count);
+  for (pwmesh_mesh* m : meshes) pwmesh_mesh_destroy(m);
 }
 
 TEST(LoaderCApi, FailuresLeaveAHandleWithTheMessage) {

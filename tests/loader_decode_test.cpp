@@ -189,39 +189,6 @@ TEST(LoaderDecode, LevelForErrorPicksTheCoarsestLevelWithinTheError) {
   EXPECT_EQ(mesh->levelForError(-1.0f), n - 1);
 }
 
-TEST(LoaderDecode, QuantizedPositionsDequantizeToTheFloats) {
-  Streams s;
-  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.attributed}}).glb();
-  LoaderOptions options;
-  options.positionFormat = PositionFormat::UInt16;
-  Result<ProgressiveAsset> asset = assetOf(glb, options);
-  Result<ProgressiveAsset> floats = assetOf(glb);
-  ASSERT_TRUE(asset.isOk() && floats.isOk());
-  Result<ProgressiveMesh> q = asset->createMesh(0), f = floats->createMesh(0);
-  ASSERT_TRUE(q.isOk() && f.isOk());
-  ASSERT_TRUE(q->decodeTo(2).isOk());
-  ASSERT_TRUE(f->decodeTo(2).isOk());
-  const MeshView qv = q->view(), fv = f->view();
-  ASSERT_EQ(qv.vertexCount, fv.vertexCount);
-  EXPECT_EQ(qv.positions, nullptr);
-  ASSERT_NE(qv.quantizedPositions, nullptr);
-  EXPECT_EQ(qv.quantization.bits, 12);
-  for (uint32_t v = 0; v < qv.vertexCount; ++v) {
-    EXPECT_EQ(qv.quantizedPositions[4 * v + 3], 0);
-    for (int k = 0; k < 3; ++k)
-      ASSERT_FLOAT_EQ(qv.quantization.origin[k] + float(qv.quantizedPositions[4 * v + k]) * qv.quantization.scale, fv.positions[3 * v + k]);
-  }
-  // More than 16 bits cannot be held in uint16.
-  const EncodedStream wide = test::encodeTestMesh(test::makeTorus(16, 8), 18);
-  const std::vector<uint8_t> wideGlb = test::makeTestAsset({{0, &wide}}).glb();
-  Result<ProgressiveAsset> wideAsset = assetOf(wideGlb, options);
-  ASSERT_TRUE(wideAsset.isOk());
-  Result<ProgressiveMesh> wideMesh = wideAsset->createMesh(0);
-  ASSERT_TRUE(wideMesh.isOk());
-  Status st = wideMesh->decodeTo(0);
-  EXPECT_EQ(st.code(), StatusCode::Unsupported) << st.message();
-}
-
 // Counts what goes through the user allocator.
 struct CountingAllocator {
   size_t live = 0, peak = 0, calls = 0;

@@ -4,86 +4,23 @@
 // through the allocation callback, so this executable replaces operator new.
 #include <gtest/gtest.h>
 
-#include <malloc.h>
-
 #include <algorithm>
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cmath>
 
+#include "counting_heap.h"
 #include "loader_test_assets.h"
 #include "pwmesh/loader.h"
-
-// ---- Live and peak heap bytes, as malloc_usable_size counts them.
-namespace {
-std::atomic<size_t> gLiveBytes{0}, gPeakBytes{0};
-void* track(void* p) {
-  if (!p) return p;
-  const size_t live = gLiveBytes += malloc_usable_size(p);
-  size_t peak = gPeakBytes.load();
-  while (live > peak && !gPeakBytes.compare_exchange_weak(peak, live)) {
-  }
-  return p;
-}
-void* alignedMalloc(size_t n, size_t alignment) {
-  if (alignment <= alignof(std::max_align_t)) return std::malloc(n ? n : 1);
-  return std::aligned_alloc(alignment, (n + alignment - 1) / alignment * alignment);
-}
-void* allocateOrThrow(size_t n, size_t alignment) {
-  void* p = track(alignedMalloc(n, alignment));
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-void untrack(void* p) {
-  if (p) gLiveBytes -= malloc_usable_size(p);
-  std::free(p);
-}
-}  // namespace
-
-void* operator new(size_t n) { return allocateOrThrow(n, 0); }
-void* operator new[](size_t n) { return allocateOrThrow(n, 0); }
-void* operator new(size_t n, std::align_val_t a) { return allocateOrThrow(n, size_t(a)); }
-void* operator new[](size_t n, std::align_val_t a) { return allocateOrThrow(n, size_t(a)); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { return track(alignedMalloc(n, 0)); }
-void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return track(alignedMalloc(n, size_t(a))); }
-void operator delete(void* p) noexcept { untrack(p); }
-void operator delete[](void* p) noexcept { untrack(p); }
-void operator delete(void* p, size_t) noexcept { untrack(p); }
-void operator delete[](void* p, size_t) noexcept { untrack(p); }
-void operator delete(void* p, std::align_val_t) noexcept { untrack(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { untrack(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { untrack(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { untrack(p); }
 
 namespace pwmesh {
 namespace {
 
-// The heap's peak above what was live when the window opened.
-struct HeapWindow {
-  size_t base = gLiveBytes.load();
-  HeapWindow() { gPeakBytes = base; }
-  size_t peak() const { return gPeakBytes.load() - base; }
-};
-
-// The allocation callback, counting what it is asked for.
-struct CountingAllocator {
-  size_t live = 0, peak = 0, calls = 0;
-  static void* allocate(void* user, size_t bytes, size_t alignment) {
-    auto* self = static_cast<CountingAllocator*>(user);
-    self->live += bytes;
-    self->peak = std::max(self->peak, self->live);
-    ++self->calls;
-    return ::operator new(bytes, std::align_val_t(alignment), std::nothrow);
-  }
-  static void deallocate(void* user, void* p, size_t bytes) {
-    static_cast<CountingAllocator*>(user)->live -= bytes;
-    ::operator delete(p, std::align_val_t(16));
-  }
-  Allocator allocator() { return {&allocate, &deallocate, this}; }
-};
+using test::CountingAllocator;
+using test::HeapWindow;
 
 // What the loader's output for a level takes: positions and every attribute as
-// floats per glTF vertex, three uint32 indices per triangle.
+// floats per glTF vertex, three uint32 indices per triangle. The Quantized
+// output format never takes more (at most 4 bytes per coded integer, padding
+// included).
 size_t declaredOutputBytes(const codec::StreamHeader& h, size_t level) {
   size_t perVertex = 12;
   for (const codec::AttributeDescriptor& a : h.attributes) perVertex += 4 * size_t(a.components);
@@ -143,7 +80,7 @@ constexpr uint32_t kTargetVertices = 400000;
 constexpr size_t kHeapFactor = 3;
 constexpr size_t kSlackBytes = 1 << 20;
 
-void checkHostile(const EncodedStream& real) {
+void checkHostile(const EncodedStream& real, OutputFormat format = OutputFormat::Float32) {
   const Hostile h = makeHostile(real, kTargetVertices, 256);
   ASSERT_GE(h.header.levels.size(), 3u);
   const size_t last = h.header.levels.size() - 1;
@@ -155,6 +92,7 @@ void checkHostile(const EncodedStream& real) {
   CountingAllocator counter;
   LoaderOptions options;
   options.allocator = counter.allocator();
+  options.outputFormat = format;
   Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size(), options);
   ASSERT_TRUE(asset.isOk()) << asset.status().message();
 
@@ -203,6 +141,9 @@ void checkHostile(const EncodedStream& real) {
 
 TEST(LoaderHostileMemory, FastGrowthWithoutAttributes) { checkHostile(test::encodeTestMesh(test::makeTorus(24, 12))); }
 TEST(LoaderHostileMemory, FastGrowthWithAttributes) { checkHostile(test::encodeAttributedMesh(test::makeAttributedTorus(24, 12))); }
+TEST(LoaderHostileMemory, FastGrowthWithAttributesQuantizedOutput) {
+  checkHostile(test::encodeAttributedMesh(test::makeAttributedTorus(24, 12)), OutputFormat::Quantized);
+}
 
 // An honest stream, for scale: decoding every level stays within the factor
 // the hostile checks allow.
@@ -220,6 +161,38 @@ TEST(LoaderHostileMemory, HonestStreamStaysWithinTheSameFactor) {
   const size_t declared = declaredOutputBytes(*header, header->levels.size() - 1);
   EXPECT_LE(window.peak(), kHeapFactor * declared + kSlackBytes) << "heap peak " << window.peak() << " for " << declared;
   EXPECT_GT(window.peak(), declared) << "the output alone is this big";
+}
+
+// decodeNext level by level: the output buffers grow by half at a time, not
+// once per level, and never past the last level's declared size.
+TEST(LoaderHostileMemory, DecodeNextGrowsGeometricallyUpToTheDeclaredSize) {
+  const EncodedStream s = test::encodeAttributedMesh(test::makeAttributedTorus(96, 48));
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
+  Result<codec::StreamHeader> header = codec::readStreamHeader(s.bytes.data(), s.bytes.size());
+  ASSERT_TRUE(header.isOk());
+  const size_t levels = header->levels.size(), buffers = 2 + header->attributes.size();  // positions, indices, attributes
+  ASSERT_GE(levels, 8u);
+  CountingAllocator counter;
+  LoaderOptions options;
+  options.allocator = counter.allocator();
+  Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size(), options);
+  ASSERT_TRUE(asset.isOk());
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh.isOk());
+  for (uint32_t k = 0; k < levels; ++k) {
+    ASSERT_TRUE(mesh->decodeNext(asset->levelBytes(0, k)).isOk());
+    EXPECT_LE(counter.live, declaredOutputBytes(*header, levels - 1)) << "level " << k;
+    EXPECT_LE(counter.live, declaredOutputBytes(*header, k) * 3 / 2 + 64) << "level " << k;
+    EXPECT_GE(mesh->memoryBytes(), counter.live) << "memoryBytes counts capacity";
+  }
+  // Growing by half at least, a buffer is allocated at most log1.5(last / base) + 1
+  // times; growing exactly, once per level.
+  const double growth = std::max(double(header->levels.back().wedgeCount) / header->levels[0].wedgeCount,
+                                 double(header->levels.back().triangleCount) / header->levels[0].triangleCount);
+  const size_t perBuffer = size_t(std::ceil(std::log(growth) / std::log(1.5))) + 1;
+  EXPECT_LE(counter.calls, buffers * perBuffer) << counter.calls << " allocations for " << levels << " levels";
+  EXPECT_LT(counter.calls, buffers * levels) << counter.calls << " allocations for " << levels << " levels";
+  EXPECT_EQ(counter.live, declaredOutputBytes(*header, levels - 1)) << "the last level fills the declared size exactly";
 }
 
 }  // namespace

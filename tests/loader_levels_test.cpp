@@ -82,25 +82,6 @@ TEST(LoaderLevels, DecodeToEachLevelEqualsDecodingItsLevelsOneByOne) {
   }
 }
 
-// Runs a command; returns its exit code and what it printed (stdout and stderr).
-int run(const std::string& command, std::string& output) {
-  output.clear();
-  std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return -1;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-size_t countLines(const std::string& text, const std::string& prefix) {
-  std::istringstream in(text);
-  size_t n = 0;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind(prefix, 0) == 0) ++n;
-  return n;
-}
 
 TEST(LoaderLevels, StreamLevelsOnATruncatedFileStopsAfterTheLastCompleteLevel) {
   const std::string tool = std::string(PWMESH_BINARY_DIR) + "/samples/stream_levels";
@@ -117,22 +98,22 @@ TEST(LoaderLevels, StreamLevelsOnATruncatedFileStopsAfterTheLastCompleteLevel) {
   // The whole file: every level.
   const std::string full = dir + "/whole.glb";
   ASSERT_TRUE(test::writeBytes(full, glb));
-  ASSERT_EQ(run(tool + " " + full, out), 0) << out;
-  EXPECT_EQ(countLines(out, "  range "), levels.size()) << out;
+  ASSERT_EQ(test::runTool(tool + " " + full, out), 0) << out;
+  EXPECT_EQ(test::countLines(out, "  range "), levels.size()) << out;
   // Cut in the middle of each level in turn: the levels before it are shown, then a message naming the level.
   for (size_t cut = 0; cut < levels.size(); ++cut) {
     SCOPED_TRACE("cut in level " + std::to_string(cut));
     const size_t end = size_t(levels[cut].byteOffset + levels[cut].byteLength / 2);
     const std::string path = dir + "/cut" + std::to_string(cut) + ".glb";
     ASSERT_TRUE(test::writeBytes(path, std::vector<uint8_t>(glb.begin(), glb.begin() + ptrdiff_t(end))));
-    const int code = run(tool + " " + path, out);
+    const int code = test::runTool(tool + " " + path, out);
     EXPECT_EQ(code, 1) << out;
-    EXPECT_EQ(countLines(out, "  range "), cut) << out;
+    EXPECT_EQ(test::countLines(out, "  range "), cut) << out;
     if (cut > 0) {
       const std::string lastShown = "-> level " + std::to_string(cut - 1) + ": " + std::to_string(levels[cut - 1].vertexCount) + " vertices";
       EXPECT_NE(out.find(lastShown), std::string::npos) << out;
     }
-    EXPECT_EQ(countLines(out, "stream_levels: "), 1u) << out;
+    EXPECT_EQ(test::countLines(out, "stream_levels: "), 1u) << out;
     EXPECT_NE(out.find("level " + std::to_string(cut)), std::string::npos) << out;
   }
 }

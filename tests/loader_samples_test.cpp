@@ -18,25 +18,6 @@ namespace fs = std::filesystem;
 
 std::string sampleTool(const std::string& name) { return std::string(PWMESH_BINARY_DIR) + "/samples/" + name; }
 
-// Runs a command; returns its exit code and stdout.
-int run(const std::string& command, std::string& output) {
-  output.clear();
-  std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return -1;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-size_t countLines(const std::string& text, const std::string& prefix) {
-  std::istringstream in(text);
-  size_t n = 0;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind(prefix, 0) == 0) ++n;
-  return n;
-}
 
 struct SampleFiles {
   EncodedStream sphere = test::encodeTestMesh(test::makeSphere(12, 16));
@@ -60,36 +41,29 @@ TEST(LoaderSamples, DecodeLevelsPrintsEveryLevel) {
   REQUIRE_SAMPLE("decode_levels");
   SampleFiles f;
   std::string out;
-  ASSERT_EQ(run(sampleTool("decode_levels") + " " + f.glb, out), 0) << out;
-  EXPECT_EQ(countLines(out, "mesh "), 2u) << out;
-  EXPECT_EQ(countLines(out, "  level "), f.levels()) << out;
+  ASSERT_EQ(test::runTool(sampleTool("decode_levels") + " " + f.glb, out), 0) << out;
+  EXPECT_EQ(test::countLines(out, "mesh "), 2u) << out;
+  EXPECT_EQ(test::countLines(out, "  level "), f.levels()) << out;
   const std::string last = std::to_string(f.torus.levels.back().triangles) + " triangles";
   EXPECT_NE(out.find(last), std::string::npos) << out;
   // A missing file: one line naming it, exit 1.
-  ASSERT_EQ(run(sampleTool("decode_levels") + " " + f.dir + "/missing.glb", out), 1);
+  ASSERT_EQ(test::runTool(sampleTool("decode_levels") + " " + f.dir + "/missing.glb", out), 1);
   EXPECT_NE(out.find("missing.glb"), std::string::npos);
-  EXPECT_EQ(countLines(out, "decode_levels: "), 1u);
+  EXPECT_EQ(test::countLines(out, "decode_levels: "), 1u);
 }
 
 TEST(LoaderSamples, StreamLevelsReadsRangesOrOneFilePerLevel) {
   REQUIRE_SAMPLE("stream_levels");
   SampleFiles f;
   std::string ranges, split;
-  ASSERT_EQ(run(sampleTool("stream_levels") + " " + f.glb, ranges), 0) << ranges;
-  EXPECT_EQ(countLines(ranges, "  range "), f.levels()) << ranges;
-  ASSERT_EQ(run(sampleTool("stream_levels") + " --split-levels " + f.gltf, split), 0) << split;
-  EXPECT_EQ(countLines(split, "  range "), f.levels()) << split;
+  ASSERT_EQ(test::runTool(sampleTool("stream_levels") + " " + f.glb, ranges), 0) << ranges;
+  EXPECT_EQ(test::countLines(ranges, "  range "), f.levels()) << ranges;
+  ASSERT_EQ(test::runTool(sampleTool("stream_levels") + " --split-levels " + f.gltf, split), 0) << split;
+  EXPECT_EQ(test::countLines(split, "  range "), f.levels()) << split;
   // The same levels either way; only the byte offsets differ.
-  auto afterArrow = [](const std::string& text) {
-    std::string out;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);)
-      if (line.find("->") != std::string::npos) out += line.substr(line.find("->")) + "\n";
-    return out;
-  };
-  EXPECT_EQ(afterArrow(ranges), afterArrow(split));
+  EXPECT_EQ(test::linesFromArrow(ranges), test::linesFromArrow(split));
   std::string out;
-  EXPECT_EQ(run(sampleTool("stream_levels") + " --split-levels " + f.glb, out), 1) << "a .glb has no level files";
+  EXPECT_EQ(test::runTool(sampleTool("stream_levels") + " --split-levels " + f.glb, out), 1) << "a .glb has no level files";
 }
 
 TEST(LoaderSamples, ExportLodsWritesAnObjPerLevel) {
@@ -99,16 +73,16 @@ TEST(LoaderSamples, ExportLodsWritesAnObjPerLevel) {
   fs::remove_all(outDir);
   fs::create_directories(outDir);
   std::string out;
-  ASSERT_EQ(run(sampleTool("export_lods") + " " + f.glb + " " + outDir, out), 0) << out;
+  ASSERT_EQ(test::runTool(sampleTool("export_lods") + " " + f.glb + " " + outDir, out), 0) << out;
   size_t objs = 0;
   for (const auto& e : fs::directory_iterator(outDir)) objs += e.path().extension() == ".obj";
   EXPECT_EQ(objs, f.levels());
   std::ifstream last(outDir + "/model_m1_p0_level" + std::to_string(f.torus.levels.size() - 1) + ".obj");
   std::stringstream text;
   text << last.rdbuf();
-  EXPECT_EQ(countLines(text.str(), "f "), f.torus.levels.back().triangles);
-  EXPECT_EQ(countLines(text.str(), "vn "), countLines(text.str(), "v "));
-  EXPECT_GT(countLines(text.str(), "vt "), 0u);
+  EXPECT_EQ(test::countLines(text.str(), "f "), f.torus.levels.back().triangles);
+  EXPECT_EQ(test::countLines(text.str(), "vn "), test::countLines(text.str(), "v "));
+  EXPECT_GT(test::countLines(text.str(), "vt "), 0u);
 }
 
 // End to end: the converter's own output (a skinned, textured Fox) through the
@@ -118,7 +92,7 @@ TEST(LoaderSamples, ConvertedGlbDecodesThroughTheLoader) {
   if (!fs::exists(test::pwmeshTool())) GTEST_SKIP() << "pwmesh tool not built";
   const std::string glb = test::tempPath("loader_samples_fox.glb");
   std::string out;
-  ASSERT_EQ(run(test::pwmeshTool() + " convert --quiet " + test::samplePath("Fox.glb") + " " + glb, out), 0) << out;
+  ASSERT_EQ(test::runTool(test::pwmeshTool() + " convert --quiet " + test::samplePath("Fox.glb") + " " + glb, out), 0) << out;
   Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(glb);
   ASSERT_TRUE(asset.isOk()) << asset.status().message();
   ASSERT_EQ(asset->primitives().size(), 1u);
@@ -140,10 +114,10 @@ TEST(LoaderSamples, ConvertedGlbDecodesThroughTheLoader) {
   }
   ASSERT_NE(v.findAttribute("JOINTS_0"), nullptr);
   ASSERT_NE(v.findAttribute("TEXCOORD_0"), nullptr);
-  ASSERT_EQ(run(sampleTool("decode_levels") + " " + glb, out), 0) << out;
-  EXPECT_EQ(countLines(out, "  level "), size_t(last) + 1) << out;
-  ASSERT_EQ(run(sampleTool("stream_levels") + " " + glb, out), 0) << out;
-  EXPECT_EQ(countLines(out, "  range "), size_t(last) + 1) << out;
+  ASSERT_EQ(test::runTool(sampleTool("decode_levels") + " " + glb, out), 0) << out;
+  EXPECT_EQ(test::countLines(out, "  level "), size_t(last) + 1) << out;
+  ASSERT_EQ(test::runTool(sampleTool("stream_levels") + " " + glb, out), 0) << out;
+  EXPECT_EQ(test::countLines(out, "  range "), size_t(last) + 1) << out;
 }
 
 // The converter's --split-levels output: stream_levels reads one file per
@@ -157,26 +131,19 @@ TEST(LoaderSamples, StreamLevelsReadsTheConvertersLevelFiles) {
   std::string out, single, split;
   for (const char* flags : {"", " --split-levels"}) {
     const std::string glb = dir + (*flags ? "/split.glb" : "/single.glb");
-    ASSERT_EQ(run(test::pwmeshTool() + " convert --quiet" + flags + " " + test::samplePath("Fox.glb") + " " + glb, out), 0) << out;
+    ASSERT_EQ(test::runTool(test::pwmeshTool() + " convert --quiet" + flags + " " + test::samplePath("Fox.glb") + " " + glb, out), 0) << out;
   }
-  ASSERT_EQ(run(sampleTool("stream_levels") + " " + dir + "/single.glb", single), 0) << single;
-  ASSERT_EQ(run(sampleTool("stream_levels") + " --split-levels " + dir + "/split.glb", split), 0) << split;
+  ASSERT_EQ(test::runTool(sampleTool("stream_levels") + " " + dir + "/single.glb", single), 0) << single;
+  ASSERT_EQ(test::runTool(sampleTool("stream_levels") + " --split-levels " + dir + "/split.glb", split), 0) << split;
   Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(dir + "/split.glb");
   ASSERT_TRUE(asset.isOk()) << asset.status().message();
   const size_t levels = asset->primitives().at(0).levels.size();
   EXPECT_GT(levels, 1u);
-  EXPECT_EQ(countLines(split, "  range 0+"), levels) << "every level starts at byte 0 of its own file:\n" << split;
-  auto afterArrow = [](const std::string& text) {
-    std::string lines;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);)
-      if (line.find("->") != std::string::npos) lines += line.substr(line.find("->")) + "\n";
-    return lines;
-  };
-  EXPECT_EQ(afterArrow(single), afterArrow(split));
+  EXPECT_EQ(test::countLines(split, "  range 0+"), levels) << "every level starts at byte 0 of its own file:\n" << split;
+  EXPECT_EQ(test::linesFromArrow(single), test::linesFromArrow(split));
   // Without its level files, the sample says which one is missing.
   fs::remove(dir + "/split_m0_p0_level1.bin");
-  EXPECT_EQ(run(sampleTool("stream_levels") + " --split-levels " + dir + "/split.glb", out), 1) << out;
+  EXPECT_EQ(test::runTool(sampleTool("stream_levels") + " --split-levels " + dir + "/split.glb", out), 1) << out;
   EXPECT_NE(out.find("split_m0_p0_level1.bin"), std::string::npos) << out;
 }
 

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "node_tools.h"
 #include "pwmesh/encoder.h"
 #include "pwmesh/loader.h"
 #include "test_meshes.h"
@@ -233,6 +235,33 @@ inline std::string writeTestAsset(const TestAsset& a, AssetLayout layout, const 
   for (size_t f = 0; f < a.files.size(); ++f)
     if (!writeBytes(directory + "/" + a.fileNames[f], a.files[f])) return {};
   return path;
+}
+
+// Runs a command (a sample, the pwmesh tool); returns its exit code, and what it
+// printed (stdout and stderr) in `output`.
+inline int runTool(const std::string& command, std::string& output) {
+  CommandResult r = runCommand(command);
+  output = std::move(r.output);
+  return r.exitCode;
+}
+
+// How many lines of `text` start with `prefix`.
+inline size_t countLines(const std::string& text, const std::string& prefix) {
+  std::istringstream in(text);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(prefix, 0) == 0) ++n;
+  return n;
+}
+
+// The lines with "->", each from the arrow on: what the stream_levels sample
+// says of every level, without the byte ranges.
+inline std::string linesFromArrow(const std::string& text) {
+  std::string out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("->") != std::string::npos) out += line.substr(line.find("->")) + "\n";
+  return out;
 }
 
 }  // namespace pwmesh::test

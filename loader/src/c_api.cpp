@@ -43,11 +43,24 @@ pwmesh::LoaderOptions toOptions(const pwmesh_options* o) {
   if (!o) return options;
   options.limits.maxVertices = o->max_vertices;
   options.limits.maxTriangles = o->max_triangles;
-  options.positionFormat = o->position_format == PWMESH_POSITIONS_UINT16 ? pwmesh::PositionFormat::UInt16 : pwmesh::PositionFormat::Float32;
+  options.outputFormat = o->output_format == PWMESH_OUTPUT_QUANTIZED ? pwmesh::OutputFormat::Quantized : pwmesh::OutputFormat::Float32;
   options.allocator.allocate = o->allocate;
   options.allocator.deallocate = o->deallocate;
   options.allocator.user = o->user;
   return options;
+}
+
+void fillQuantized(const pwmesh::QuantizedData& q, pwmesh_quantized* out) {
+  out->data = q.data;
+  out->component_type = q.componentType;
+  out->components = q.components;
+  out->stride = q.stride;
+  out->encoding = q.encoding == pwmesh::QuantizedEncoding::Octahedral ? PWMESH_ENCODING_OCTAHEDRAL : PWMESH_ENCODING_LINEAR;
+  out->bits = q.bits;
+  for (int c = 0; c < 4; ++c) {
+    out->offset[c] = q.offset[c];
+    out->scale[c] = q.scale[c];
+  }
 }
 
 void fillLevel(const pwmesh::LevelInfo& l, pwmesh_level_info* out) {
@@ -96,7 +109,7 @@ void pwmesh_options_init(pwmesh_options* o) {
   std::memset(o, 0, sizeof(*o));
   o->max_vertices = defaults.limits.maxVertices;
   o->max_triangles = defaults.limits.maxTriangles;
-  o->position_format = PWMESH_POSITIONS_FLOAT32;
+  o->output_format = PWMESH_OUTPUT_FLOAT32;
 }
 
 pwmesh_status pwmesh_asset_open_file(const char* path, const pwmesh_options* options, pwmesh_asset** out) {
@@ -207,10 +220,7 @@ void pwmesh_mesh_get_view(const pwmesh_mesh* mesh, pwmesh_mesh_view* out) {
   out->vertex_count = v.vertexCount;
   out->triangle_count = v.triangleCount;
   out->positions = v.positions;
-  out->quantized_positions = v.quantizedPositions;
-  for (int k = 0; k < 3; ++k) out->origin[k] = v.quantization.origin[k];
-  out->scale = v.quantization.scale;
-  out->bits = v.quantization.bits;
+  fillQuantized(v.quantizedPositions, &out->quantized_positions);
   out->indices = v.indices;
   out->attribute_count = static_cast<uint32_t>(v.attributeCount);
 }
@@ -226,6 +236,7 @@ pwmesh_status pwmesh_mesh_get_attribute(const pwmesh_mesh* mesh, uint32_t index,
   out->component_type = a.componentType;
   out->normalized = a.normalized ? 1 : 0;
   out->accessor = a.accessor;
+  fillQuantized(a.quantized, &out->quantized);
   return PWMESH_OK;
 }
 

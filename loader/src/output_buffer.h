@@ -2,6 +2,7 @@
 // Allocator: the loader's output buffers (positions, attributes, indices).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 #include <new>
@@ -48,18 +49,24 @@ class OutputBuffer {
   OutputBuffer& operator=(const OutputBuffer&) = delete;
   ~OutputBuffer() { release(); }
 
-  // Makes room for `count` elements; the ones held are kept. The caller has
-  // checked `count` against the decode limits.
-  Status reserve(size_t count) {
+  // Makes room for `count` elements; the ones held are kept. Grows by half
+  // the capacity at least (so that level after level does not copy everything
+  // each time), but never beyond max(count, limit): the caller passes the
+  // stream's declared final size as the limit, so a hostile stream cannot make
+  // the buffer larger than it declares. The caller has checked both against
+  // the decode limits.
+  Status reserve(size_t count, size_t limit = 0) {
     if (count <= capacity_) return Status::ok();
-    if (count > SIZE_MAX / sizeof(T)) return Status(StatusCode::LimitExceeded, "output buffer size overflows");
-    T* grown = static_cast<T*>(allocateBytes(allocator_, count * sizeof(T)));
-    if (!grown)
-      return Status(StatusCode::LimitExceeded, "the allocator refused " + std::to_string(count * sizeof(T)) + " bytes");
-    if (size_) std::memcpy(grown, data_, size_ * sizeof(T));
+    const size_t geometric = capacity_ + capacity_ / 2;
+    const size_t grown = std::max(count, std::min(geometric, limit));
+    if (grown > SIZE_MAX / sizeof(T)) return Status(StatusCode::LimitExceeded, "output buffer size overflows");
+    T* data = static_cast<T*>(allocateBytes(allocator_, grown * sizeof(T)));
+    if (!data)
+      return Status(StatusCode::LimitExceeded, "the allocator refused " + std::to_string(grown * sizeof(T)) + " bytes");
+    if (size_) std::memcpy(data, data_, size_ * sizeof(T));
     deallocateBytes(allocator_, data_, capacity_ * sizeof(T));
-    data_ = grown;
-    capacity_ = count;
+    data_ = data;
+    capacity_ = grown;
     return Status::ok();
   }
   // Sets the size within the capacity reserved (new elements are uninitialized).

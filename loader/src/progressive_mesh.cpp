@@ -6,6 +6,7 @@
 
 #include "extension_json.h"
 #include "output_buffer.h"
+#include "quantized_output.h"
 #include "pwmesh/codec/attribute_coding.h"
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/loader.h"
@@ -21,11 +22,14 @@ struct ProgressiveMesh::State {
   codec::StreamDecoder decoder;
   bool broken = false;  // the codec threw (out of memory) mid-level: its state is not trustworthy
 
+  // One format's buffers are used, the other's stay empty.
   OutputBuffer<float> positions;
-  OutputBuffer<uint16_t> quantizedPositions;
+  OutputBuffer<uint8_t> quantizedPositions;     // bytes, laid out as positionLayout says
   OutputBuffer<uint32_t> indices;
   std::vector<OutputBuffer<float>> attributes;  // per stream attribute
+  std::vector<OutputBuffer<uint8_t>> quantizedAttributes;  // per stream attribute, bytes as attributeViews[a].quantized says
   std::vector<int> attributeOffsets;            // its first integer within a wedge's coded values
+  QuantizedData positionLayout;
   std::vector<AttributeView> attributeViews;
   uint32_t vertexCount = 0, triangleCount = 0;  // of the output
 
@@ -35,15 +39,30 @@ struct ProgressiveMesh::State {
   explicit State(const LoaderOptions& o)
       : options(o), decoder(o.limits), positions(o.allocator), quantizedPositions(o.allocator), indices(o.allocator) {}
 
-  bool floatPositions() const { return options.positionFormat == PositionFormat::Float32; }
+  bool floatOutput() const { return options.outputFormat == OutputFormat::Float32; }
 
-  Status reserveFor(uint32_t level) {
+  // Room for `level`'s output. Exactly that (decodeTo knows where it stops),
+  // or `geometric`ally more, up to the last level's declared size (decodeNext
+  // grows level by level).
+  Status reserveFor(uint32_t level, bool geometric = false) {
+    const LevelInfo& last = info.levels.back();
     const size_t vertices = info.levels[level].vertexCount, triangles = info.levels[level].triangleCount;
-    if (floatPositions()) PWMESH_RETURN_IF_ERROR(positions.reserve(3 * vertices));
-    else PWMESH_RETURN_IF_ERROR(quantizedPositions.reserve(4 * vertices));
-    PWMESH_RETURN_IF_ERROR(indices.reserve(3 * triangles));
-    for (size_t a = 0; a < attributes.size(); ++a)
-      PWMESH_RETURN_IF_ERROR(attributes[a].reserve(vertices * decoder.header().attributes[a].components));
+    const size_t limitVertices = geometric ? last.vertexCount : vertices, limitTriangles = geometric ? last.triangleCount : triangles;
+    PWMESH_RETURN_IF_ERROR(indices.reserve(3 * triangles, 3 * limitTriangles));
+    if (floatOutput()) {
+      PWMESH_RETURN_IF_ERROR(positions.reserve(3 * vertices, 3 * limitVertices));
+      for (size_t a = 0; a < attributes.size(); ++a) {
+        const size_t n = decoder.header().attributes[a].components;
+        PWMESH_RETURN_IF_ERROR(attributes[a].reserve(n * vertices, n * limitVertices));
+      }
+    } else {
+      const size_t p = detail::vertexBytes(positionLayout);
+      PWMESH_RETURN_IF_ERROR(quantizedPositions.reserve(p * vertices, p * limitVertices));
+      for (size_t a = 0; a < quantizedAttributes.size(); ++a) {
+        const size_t n = detail::vertexBytes(attributeViews[a].quantized);
+        PWMESH_RETURN_IF_ERROR(quantizedAttributes[a].reserve(n * vertices, n * limitVertices));
+      }
+    }
     return Status::ok();
   }
 
@@ -66,9 +85,7 @@ struct ProgressiveMesh::State {
       if (e.wedgeCount != l.vertexCount || e.triangleCount != l.triangleCount || e.byteLength != l.byteLength)
         return Status(StatusCode::Corrupt, "level " + std::to_string(k) + ": the stream header and the extension JSON disagree on its counts");
     }
-    if (!floatPositions() && header->grid.bits > 16)
-      return Status(StatusCode::Unsupported, "positions are quantized to " + std::to_string(header->grid.bits) +
-                                                 " bits; PositionFormat::UInt16 holds at most 16");
+    positionLayout = detail::positionLayout(header->grid);
     return Status::ok();
   }
 
@@ -77,6 +94,7 @@ struct ProgressiveMesh::State {
     int offset = 0;
     for (const codec::AttributeDescriptor& d : h.attributes) {
       attributes.emplace_back(options.allocator);
+      quantizedAttributes.emplace_back(options.allocator);
       attributeOffsets.push_back(offset);
       offset += d.codedComponents();
       AttributeView v;
@@ -85,6 +103,7 @@ struct ProgressiveMesh::State {
       v.normalized = d.normalized;
       for (const auto& [name, accessor] : info.attributes)
         if (name == d.name) v.accessor = accessor;
+      v.quantized = detail::attributeLayout(d);
       attributeViews.push_back(v);
     }
     // Names point into the decoder's header, which no longer changes.
@@ -97,25 +116,31 @@ struct ProgressiveMesh::State {
     const codec::QuantGrid& grid = decoder.header().grid;
     const uint32_t w0 = vertexCount, w1 = mesh.wedgeCount();
     const uint32_t f0 = triangleCount, f1 = mesh.triangleCount();
-    for (uint32_t w = w0; w < w1; ++w) {
-      const uint32_t v = mesh.hasWedges() ? mesh.wedgeVertex[w] : w;
-      const int32_t* q = &mesh.positions[3 * size_t(v)];
-      if (floatPositions()) {
+    if (floatOutput()) {
+      for (uint32_t w = w0; w < w1; ++w) {
+        const uint32_t v = mesh.hasWedges() ? mesh.wedgeVertex[w] : w;
+        const int32_t* q = &mesh.positions[3 * size_t(v)];
         for (int k = 0; k < 3; ++k) positions[3 * size_t(w) + k] = grid.dequantize(k, q[k]);
-      } else {
-        for (int k = 0; k < 3; ++k) quantizedPositions[4 * size_t(w) + k] = static_cast<uint16_t>(q[k]);
-        quantizedPositions[4 * size_t(w) + 3] = 0;
       }
-    }
-    positions.resize(floatPositions() ? 3 * size_t(w1) : 0);
-    quantizedPositions.resize(floatPositions() ? 0 : 4 * size_t(w1));
-    for (size_t a = 0; a < attributes.size(); ++a) {
-      const codec::AttributeDescriptor& d = decoder.header().attributes[a];
-      float* out = attributes[a].data() + size_t(w0) * d.components;
-      codec::dequantizeAttribute(d, mesh.wedgeValues.data() + size_t(w0) * size_t(mesh.attributeStride) + size_t(attributeOffsets[a]),
-                                 mesh.attributeStride, w1 - w0, out);
-      if (d.name.rfind("WEIGHTS_", 0) == 0) renormalize(out, w1 - w0, d.components);
-      attributes[a].resize(size_t(w1) * d.components);
+      positions.resize(3 * size_t(w1));
+      for (size_t a = 0; a < attributes.size(); ++a) {
+        const codec::AttributeDescriptor& d = decoder.header().attributes[a];
+        float* out = attributes[a].data() + size_t(w0) * d.components;
+        codec::dequantizeAttribute(d, firstCoded(a, w0), mesh.attributeStride, w1 - w0, out);
+        if (d.name.rfind("WEIGHTS_", 0) == 0) renormalize(out, w1 - w0, d.components);
+        attributes[a].resize(size_t(w1) * d.components);
+        attributeViews[a].data = attributes[a].data();
+      }
+    } else {
+      detail::storeQuantizedPositions(positionLayout, mesh.positions.data(), mesh.hasWedges() ? mesh.wedgeVertex.data() : nullptr, w0, w1,
+                                      quantizedPositions.data());
+      quantizedPositions.resize(size_t(w1) * detail::vertexBytes(positionLayout));
+      for (size_t a = 0; a < quantizedAttributes.size(); ++a) {
+        QuantizedData& layout = attributeViews[a].quantized;
+        detail::storeQuantized(layout, firstCoded(a, 0), size_t(mesh.attributeStride), w0, w1, quantizedAttributes[a].data());
+        quantizedAttributes[a].resize(size_t(w1) * detail::vertexBytes(layout));
+        layout.data = quantizedAttributes[a].data();
+      }
     }
     const std::vector<uint32_t>& corners = mesh.hasWedges() ? mesh.cornerWedges : mesh.triangles;
     indices.resize(3 * size_t(f1));
@@ -124,7 +149,12 @@ struct ProgressiveMesh::State {
     for (uint32_t t = f0; t < f1; ++t) copyTriangle(t);
     vertexCount = w1;
     triangleCount = f1;
-    for (size_t a = 0; a < attributes.size(); ++a) attributeViews[a].data = attributes[a].data();
+  }
+
+  // Attribute a's coded integers of wedge w (wedges follow every attributeStride integers).
+  const int32_t* firstCoded(size_t a, uint32_t w) const {
+    const codec::MeshState& mesh = decoder.mesh();
+    return mesh.wedgeValues.data() + size_t(w) * size_t(mesh.attributeStride) + size_t(attributeOffsets[a]);
   }
 
   static void renormalize(float* weights, size_t count, int components) {
@@ -175,7 +205,7 @@ struct ProgressiveMesh::State {
         PWMESH_RETURN_IF_ERROR(reserveFor(0));
         updateOutput({});
       } else {
-        PWMESH_RETURN_IF_ERROR(reserveFor(k));
+        PWMESH_RETURN_IF_ERROR(reserveFor(k, /*geometric=*/true));
         PWMESH_RETURN_IF_ERROR(decoder.decodeNext(data, size));
         const std::vector<uint32_t>& slots = decoder.rewrittenTriangles();
         updateOutput(slots);
@@ -293,13 +323,10 @@ MeshView ProgressiveMesh::view() const {
   v.vertexCount = s.vertexCount;
   v.triangleCount = s.triangleCount;
   if (s.vertexCount > 0) {
-    v.positions = s.floatPositions() ? s.positions.data() : nullptr;
-    v.quantizedPositions = s.floatPositions() ? nullptr : s.quantizedPositions.data();
+    v.positions = s.floatOutput() ? s.positions.data() : nullptr;
+    v.quantizedPositions = s.positionLayout;
+    v.quantizedPositions.data = s.floatOutput() ? nullptr : s.quantizedPositions.data();
     v.indices = s.indices.data();
-    const codec::QuantGrid& grid = s.decoder.header().grid;
-    for (int k = 0; k < 3; ++k) v.quantization.origin[k] = grid.origin[k];
-    v.quantization.scale = grid.delta();
-    v.quantization.bits = grid.bits;
     v.attributes = s.attributeViews.data();
     v.attributeCount = s.attributeViews.size();
   }
@@ -312,6 +339,7 @@ size_t ProgressiveMesh::memoryBytes() const {
   const State& s = *state_;
   size_t n = s.positions.capacityBytes() + s.quantizedPositions.capacityBytes() + s.indices.capacityBytes();
   for (const auto& a : s.attributes) n += a.capacityBytes();
+  for (const auto& a : s.quantizedAttributes) n += a.capacityBytes();
   return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity();
 }
 

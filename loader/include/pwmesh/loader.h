@@ -13,13 +13,17 @@
 // Then ProgressiveMesh decodes: decodeNext(bytes) as each level's bytes arrive,
 // or decodeTo(level) when they are all at hand. After every call view() gives
 // the current mesh (positions, attributes by glTF name, uint32 indices) and
-// delta() what changed, so an engine can patch its GPU buffers.
+// delta() what changed, so an engine can patch its GPU buffers. The vertex data
+// comes as floats, or (LoaderOptions::outputFormat) as the codec's integers
+// with their dequantization parameters, ready for KHR_mesh_quantization.
 //
 // Rules shared by every function here:
 //   * Errors are values (Status, Result<T> from status.h). Nothing throws.
 //   * Every byte is untrusted. Counts are checked against LoaderOptions::limits
 //     before anything is allocated; output buffers never exceed the counts the
-//     stream declares for the levels decoded. A level that fails to decode
+//     stream declares for its last level: decodeTo sizes them for its target,
+//     decodeNext grows them by half at a time (to at most 1.5 times what the
+//     level decoded declares). A level that fails to decode
 //     leaves the mesh exactly as it was after the previous level.
 //   * No global state. A ProgressiveAsset is immutable once opened and may be
 //     shared by threads; each ProgressiveMesh is used by one thread at a time,
@@ -67,20 +71,22 @@ struct Allocator {
   void* user = nullptr;
 };
 
-enum class PositionFormat : uint8_t {
-  // 3 floats per vertex.
+// What the output buffers hold.
+enum class OutputFormat : uint8_t {
+  // Floats: POSITION as 3 floats per vertex, every attribute as floats (see
+  // AttributeView). The default.
   Float32,
-  // The grid integers, 4 uint16 per vertex (x, y, z, 0: an 8-byte stride as
-  // glTF requires), for KHR_mesh_quantization-style upload:
-  // position = origin + q * scale (see QuantizationParams). Only for streams
-  // quantized to at most 16 bits; others fail with StatusCode::Unsupported.
-  UInt16,
+  // The codec's integers and, per attribute, how to turn them into values (see
+  // QuantizedData): for engines that dequantize in shaders, as with
+  // KHR_mesh_quantization. Smaller, and no per-vertex arithmetic in the loader.
+  // MeshView::positions and AttributeView::data are then nullptr.
+  Quantized,
 };
 
 struct LoaderOptions {
   DecodeLimits limits;
   Allocator allocator;
-  PositionFormat positionFormat = PositionFormat::Float32;
+  OutputFormat outputFormat = OutputFormat::Float32;
 };
 
 // One level of a progressive primitive, as the extension JSON declares it.
@@ -113,22 +119,65 @@ struct PrimitiveInfo {
   bool supported() const { return version == kExtensionVersion; }
 };
 
-// How to turn PositionFormat::UInt16 integers back into positions:
-// position[axis] = origin[axis] + q[axis] * scale, the same for all three axes
-// (a node translation and uniform scale under KHR_mesh_quantization).
-struct QuantizationParams {
-  float origin[3] = {0, 0, 0};
-  float scale = 1;
-  int bits = 0;  // grid bits per coordinate
+// How the codec's integers for POSITION or one attribute become values.
+enum class QuantizedEncoding : uint8_t {
+  // value[c] = offset[c] + scale[c] * q[c] (JOINTS_n and other integer
+  // attributes: offset 0, scale 1, the integers themselves).
+  Linear,
+  // NORMAL, TANGENT: q[0], q[1] are an octahedral map of the unit vector, of
+  // `bits` each (decode as the spec's A.9 says, or with
+  // codec::decodeOctahedral from pwmesh/codec/attribute_coding.h); a TANGENT's
+  // q[2] is its w sign, 1 for +1 and 0 for -1. offset and scale are 0.
+  Octahedral,
 };
 
-// One decoded vertex attribute (every attribute except POSITION), as floats:
-// dequantized, normals and tangents decoded from octahedral, integers (JOINTS_n,
-// integer custom attributes) exact, and WEIGHTS_n renormalized to sum to 1.
+// glTF componentType codes, as QuantizedData::componentType uses them.
+constexpr uint16_t kComponentByte = 5120, kComponentUnsignedByte = 5121, kComponentShort = 5122,
+                   kComponentUnsignedShort = 5123, kComponentUnsignedInt = 5125, kComponentFloat = 5126;
+
+// The Quantized output of POSITION or of one attribute: per vertex `stride`
+// integers of `componentType`, the first `components` carrying the codec's
+// integers, the rest 0 so that a vertex takes a multiple of 4 bytes (glTF's
+// vertex stride rule). Everything but `data` describes the stream and is also
+// set with OutputFormat::Float32, where data is nullptr.
+//
+// With KHR_mesh_quantization (componentType and the accessor's `normalized`
+// false): POSITION takes the node transform translation = offset, scale =
+// scale (the same for the three axes); a TEXCOORD_n takes a KHR_texture_transform
+// with offset = (offset[0], offset[1]) and scale = (scale[0], scale[1]); an
+// attribute with offset 0 and scale 1 / (2^bits - 1) and bits 8 or 16 is a glTF
+// normalized UNSIGNED_BYTE / UNSIGNED_SHORT as it is. POSITION is
+// UNSIGNED_SHORT for at most 16 bits and UNSIGNED_INT above (no longer valid
+// KHR_mesh_quantization: dequantize in a shader). KHR_mesh_quantization has no
+// octahedral normals: decode them in a shader, or use Float32 output.
+struct QuantizedData {
+  const void* data = nullptr;  // stride integers per vertex (Quantized output), else nullptr
+  uint16_t componentType = kComponentUnsignedShort;
+  uint32_t components = 0;  // integers per vertex that carry values: 3 for POSITION, 2 for NORMAL, 3 for TANGENT
+  uint32_t stride = 0;      // integers per vertex in data, at least components
+  QuantizedEncoding encoding = QuantizedEncoding::Linear;
+  int bits = 0;             // bits per coded integer: the position grid's Q, an attribute's bits (0 for integer attributes)
+  // Linear: value[c] = offset[c] + scale[c] * q[c], in binary32 as
+  // float(q) * scale + offset without fused multiply-add: this is exactly the
+  // Float32 output (WEIGHTS_n: before the Float32 output's renormalization to
+  // a sum of 1).
+  float offset[4] = {0, 0, 0, 0};
+  float scale[4] = {0, 0, 0, 0};
+
+  // The integer q[c] of vertex `vertex`, whatever the componentType (data must be set).
+  int64_t value(uint32_t vertex, uint32_t c) const;
+};
+
+// One decoded vertex attribute (every attribute except POSITION). With
+// OutputFormat::Float32, as floats: dequantized, normals and tangents decoded
+// from octahedral, integers (JOINTS_n, integer custom attributes) exact, and
+// WEIGHTS_n renormalized to sum to 1. With OutputFormat::Quantized, `quantized`
+// holds the integers and data is nullptr.
 struct AttributeView {
   std::string_view name;      // glTF semantic: NORMAL, TEXCOORD_0, COLOR_0, TANGENT, JOINTS_0, WEIGHTS_0, _CUSTOM...
   uint32_t components = 0;    // floats per vertex, 1..4
-  const float* data = nullptr;
+  const float* data = nullptr;  // components floats per vertex (Float32 output), else nullptr
+  QuantizedData quantized;
   // How the asset wants it presented: the glTF componentType and normalized
   // flag the stream records for it (those of its accessor), and the accessor's
   // index from the extension's attribute map (UINT32_MAX if not listed).
@@ -142,9 +191,8 @@ struct AttributeView {
 struct MeshView {
   uint32_t vertexCount = 0;
   uint32_t triangleCount = 0;
-  const float* positions = nullptr;             // 3 per vertex (PositionFormat::Float32), else nullptr
-  const uint16_t* quantizedPositions = nullptr; // 4 per vertex (PositionFormat::UInt16), else nullptr
-  QuantizationParams quantization;              // the grid, valid for either format
+  const float* positions = nullptr;  // 3 per vertex (OutputFormat::Float32), else nullptr
+  QuantizedData quantizedPositions;  // the grid integers; data only with OutputFormat::Quantized
   const uint32_t* indices = nullptr;            // 3 per triangle, counter-clockwise
   const AttributeView* attributes = nullptr;
   size_t attributeCount = 0;
@@ -160,7 +208,8 @@ struct IndexRange {
 
 // What the last decodeNext or decodeTo changed, for engines that patch their
 // GPU buffers instead of re-uploading them:
-//   * vertices appendedVertices.first.. are new: upload them (all attributes);
+//   * vertices appendedVertices.first.. are new: upload them (all attributes,
+//     in either OutputFormat; a vertex's bytes never change once written);
 //   * changedVertices lists existing vertices whose values changed. It is always
 //     empty in bitstream version 1: a refinement only adds vertices (there is no
 //     lifting update step moving old ones). Kept so that a later version with

@@ -41,15 +41,16 @@ const char* pwmesh_status_name(pwmesh_status status);
 typedef struct pwmesh_asset pwmesh_asset;
 typedef struct pwmesh_mesh pwmesh_mesh;
 
-typedef enum pwmesh_position_format {
-  PWMESH_POSITIONS_FLOAT32 = 0, /* 3 floats per vertex */
-  PWMESH_POSITIONS_UINT16 = 1   /* 4 uint16 per vertex (x, y, z, 0); position = origin + q * scale */
-} pwmesh_position_format;
+/* What the output buffers hold (pwmesh::OutputFormat). */
+typedef enum pwmesh_output_format {
+  PWMESH_OUTPUT_FLOAT32 = 0,  /* floats: positions and every attribute */
+  PWMESH_OUTPUT_QUANTIZED = 1 /* the codec's integers plus how to dequantize them (pwmesh_quantized) */
+} pwmesh_output_format;
 
 typedef struct pwmesh_options {
   uint32_t max_vertices;  /* caps checked before any allocation */
   uint32_t max_triangles;
-  pwmesh_position_format position_format;
+  pwmesh_output_format output_format;
   /* Output buffer memory; both NULL for the default. */
   void* (*allocate)(void* user, size_t bytes, size_t alignment);
   void (*deallocate)(void* user, void* pointer, size_t bytes);
@@ -120,26 +121,47 @@ pwmesh_status pwmesh_mesh_decode_to(pwmesh_mesh* mesh, uint32_t level);
 /* The coarsest level whose error is at most max_error. */
 uint32_t pwmesh_mesh_level_for_error(const pwmesh_mesh* mesh, float max_error);
 
+/* How the codec's integers for POSITION or one attribute become values
+ * (pwmesh::QuantizedEncoding). */
+typedef enum pwmesh_encoding {
+  PWMESH_ENCODING_LINEAR = 0,    /* value[c] = offset[c] + scale[c] * q[c] */
+  PWMESH_ENCODING_OCTAHEDRAL = 1 /* NORMAL, TANGENT: octahedral q[0], q[1]; a tangent's w sign in q[2] (1: +1, 0: -1) */
+} pwmesh_encoding;
+
+/* The PWMESH_OUTPUT_QUANTIZED data of POSITION or of one attribute
+ * (pwmesh::QuantizedData, where its mapping to KHR_mesh_quantization is
+ * described): stride integers of component_type per vertex, the first
+ * `components` of them the codec's integers, the rest 0 (a vertex takes a
+ * multiple of 4 bytes). All but data are also set with PWMESH_OUTPUT_FLOAT32. */
+typedef struct pwmesh_quantized {
+  const void* data;        /* NULL with PWMESH_OUTPUT_FLOAT32 */
+  uint16_t component_type; /* glTF: 5120 BYTE, 5121 UNSIGNED_BYTE, 5122 SHORT, 5123 UNSIGNED_SHORT, 5125 UNSIGNED_INT */
+  uint32_t components;
+  uint32_t stride;
+  pwmesh_encoding encoding;
+  int bits;                /* bits per coded integer (0 for integer attributes) */
+  float offset[4];         /* linear: value = float(q) * scale + offset in binary32, no fused multiply-add */
+  float scale[4];
+} pwmesh_quantized;
+
 /* Pointers stay valid until the next decode call on the mesh. */
 typedef struct pwmesh_mesh_view {
   uint32_t vertex_count;
   uint32_t triangle_count;
-  const float* positions;              /* 3 per vertex, or NULL with PWMESH_POSITIONS_UINT16 */
-  const uint16_t* quantized_positions; /* 4 per vertex, or NULL with PWMESH_POSITIONS_FLOAT32 */
-  float origin[3];                     /* position = origin + q * scale */
-  float scale;
-  int bits;
-  const uint32_t* indices;             /* 3 per triangle */
+  const float* positions;             /* 3 per vertex, or NULL with PWMESH_OUTPUT_QUANTIZED */
+  pwmesh_quantized quantized_positions; /* the grid integers (data set with PWMESH_OUTPUT_QUANTIZED) */
+  const uint32_t* indices;            /* 3 per triangle */
   uint32_t attribute_count;
 } pwmesh_mesh_view;
 
 typedef struct pwmesh_attribute_view {
   const char* name;  /* NUL-terminated glTF semantic */
   uint32_t components;
-  const float* data; /* components floats per vertex */
+  const float* data; /* components floats per vertex, or NULL with PWMESH_OUTPUT_QUANTIZED */
   uint16_t component_type; /* the accessor's glTF componentType */
   int normalized;
   uint32_t accessor; /* accessor index, or UINT32_MAX */
+  pwmesh_quantized quantized; /* the coded integers (data set with PWMESH_OUTPUT_QUANTIZED) */
 } pwmesh_attribute_view;
 
 typedef struct pwmesh_mesh_delta {
