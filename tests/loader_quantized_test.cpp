@@ -57,7 +57,8 @@ void expectSameLayout(const QuantizedData& a, const QuantizedData& b) {
 void checkIntegers(const QuantizedData& q, uint32_t vertexCount) {
   ASSERT_NE(q.data, nullptr);
   ASSERT_GE(q.stride, q.components);
-  EXPECT_EQ(q.stride * bytesOf(q.componentType) % 4, 0u);
+  EXPECT_EQ(q.vertexBytes(), q.stride * bytesOf(q.componentType));
+  EXPECT_EQ(q.vertexBytes() % 4, 0u);
   const int64_t bitsMax = q.bits > 0 ? (int64_t(1) << q.bits) - 1 : typeMaximum(q.componentType);
   for (uint32_t v = 0; v < vertexCount; ++v) {
     for (uint32_t c = 0; c < q.components; ++c) {

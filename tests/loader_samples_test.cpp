@@ -52,6 +52,21 @@ TEST(LoaderSamples, DecodeLevelsPrintsEveryLevel) {
   EXPECT_EQ(test::countLines(out, "decode_levels: "), 1u);
 }
 
+TEST(LoaderSamples, DecodeLevelsQuantizedPrintsTheIntegerLayout) {
+  REQUIRE_SAMPLE("decode_levels");
+  SampleFiles f;
+  std::string floats, out;
+  ASSERT_EQ(test::runTool(sampleTool("decode_levels") + " " + f.glb, floats), 0) << floats;
+  ASSERT_EQ(test::runTool(sampleTool("decode_levels") + " --quantized " + f.glb, out), 0) << out;
+  EXPECT_EQ(test::countLines(out, "  level "), f.levels()) << out;
+  // The same levels; then, per primitive, POSITION and each attribute of the torus.
+  EXPECT_EQ(test::countLines(out, "  level "), test::countLines(floats, "  level "));
+  EXPECT_EQ(test::countLines(out, "    POSITION: 3 x UNSIGNED_SHORT, byteStride 8"), 2u) << out;
+  EXPECT_EQ(test::countLines(out, "    NORMAL: 2 x UNSIGNED_SHORT, byteStride 4, octahedral, 10 bits"), 1u) << out;
+  EXPECT_EQ(test::countLines(out, "    COLOR_0: 4 x UNSIGNED_BYTE, byteStride 4, value = offset + scale * q"), 1u) << out;
+  EXPECT_EQ(test::countLines(out, "    "), 2u + f.torus.attributes.size()) << out;
+}
+
 TEST(LoaderSamples, StreamLevelsReadsRangesOrOneFilePerLevel) {
   REQUIRE_SAMPLE("stream_levels");
   SampleFiles f;

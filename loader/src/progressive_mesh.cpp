@@ -56,10 +56,10 @@ struct ProgressiveMesh::State {
         PWMESH_RETURN_IF_ERROR(attributes[a].reserve(n * vertices, n * limitVertices));
       }
     } else {
-      const size_t p = detail::vertexBytes(positionLayout);
+      const size_t p = positionLayout.vertexBytes();
       PWMESH_RETURN_IF_ERROR(quantizedPositions.reserve(p * vertices, p * limitVertices));
       for (size_t a = 0; a < quantizedAttributes.size(); ++a) {
-        const size_t n = detail::vertexBytes(attributeViews[a].quantized);
+        const size_t n = attributeViews[a].quantized.vertexBytes();
         PWMESH_RETURN_IF_ERROR(quantizedAttributes[a].reserve(n * vertices, n * limitVertices));
       }
     }
@@ -134,11 +134,11 @@ struct ProgressiveMesh::State {
     } else {
       detail::storeQuantizedPositions(positionLayout, mesh.positions.data(), mesh.hasWedges() ? mesh.wedgeVertex.data() : nullptr, w0, w1,
                                       quantizedPositions.data());
-      quantizedPositions.resize(size_t(w1) * detail::vertexBytes(positionLayout));
+      quantizedPositions.resize(size_t(w1) * positionLayout.vertexBytes());
       for (size_t a = 0; a < quantizedAttributes.size(); ++a) {
         QuantizedData& layout = attributeViews[a].quantized;
         detail::storeQuantized(layout, firstCoded(a, 0), size_t(mesh.attributeStride), w0, w1, quantizedAttributes[a].data());
-        quantizedAttributes[a].resize(size_t(w1) * detail::vertexBytes(layout));
+        quantizedAttributes[a].resize(size_t(w1) * layout.vertexBytes());
         layout.data = quantizedAttributes[a].data();
       }
     }

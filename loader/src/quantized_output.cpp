@@ -122,6 +122,8 @@ void storeQuantizedPositions(const QuantizedData& layout, const int32_t* positio
 
 namespace pwmesh {
 
+size_t QuantizedData::vertexBytes() const { return stride * detail::componentBytes(componentType); }
+
 int64_t QuantizedData::value(uint32_t vertex, uint32_t c) const {
   const size_t i = size_t(vertex) * stride + c;
   switch (componentType) {

@@ -18,7 +18,6 @@ QuantizedData attributeLayout(const codec::AttributeDescriptor& attribute);
 
 // Bytes per integer of a glTF componentType.
 size_t componentBytes(uint16_t componentType);
-inline size_t vertexBytes(const QuantizedData& layout) { return layout.stride * componentBytes(layout.componentType); }
 
 // Writes vertices first..end-1 at `out` (the start of the whole buffer), the
 // integers of vertex i being coded[i * codedStride ..], `layout.components` of

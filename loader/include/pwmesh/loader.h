@@ -164,6 +164,9 @@ struct QuantizedData {
   float offset[4] = {0, 0, 0, 0};
   float scale[4] = {0, 0, 0, 0};
 
+  // Bytes per vertex in data (stride times the componentType's size): a
+  // multiple of 4, the glTF byteStride of the buffer.
+  size_t vertexBytes() const;
   // The integer q[c] of vertex `vertex`, whatever the componentType (data must be set).
   int64_t value(uint32_t vertex, uint32_t c) const;
 };
