@@ -7,8 +7,10 @@ target_include_directories(pwmesh_converter PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 # TinyGLTF must come before draco on every link line: Debian's libdraco exports
-# its own bundled copy of tinygltf's symbols (see docs/dependencies.md).
-target_link_libraries(pwmesh_converter PUBLIC pwmesh_loader PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+# its own bundled copy of tinygltf's symbols (see docs/dependencies.md). libdraco
+# decodes KHR_draco_mesh_compression input (src/draco_primitive_decoder.cpp).
+target_link_libraries(pwmesh_converter PUBLIC pwmesh_loader
+                      PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json draco::draco)
 pwmesh_target_defaults(pwmesh_converter)
 
 # The Draco baseline: libdraco behind a small interface, for compare and the tests.

@@ -407,18 +407,18 @@ TEST(GltfReaderErrors, RequiredExtensions) {
   };
   for (const Case& c : {Case{"EXT_meshopt_compression",
                              "EXT_meshopt_compression is not supported; decode it first (e.g. gltfpack -noq)"},
-                        Case{"KHR_draco_mesh_compression", "KHR_draco_mesh_compression is not supported"},
                         Case{"EXT_made_up_geometry", "required extension EXT_made_up_geometry is not supported"}}) {
     TestAsset asset;
     addTrianglePositions(asset);
     asset.requireExtension(c.extension);
     expectError(asset.writeGltfDataUri(std::string("required_") + c.extension), c.message, StatusCode::Unsupported);
   }
-  // Extensions that leave the geometry alone may be required.
+  // Extensions that leave the geometry alone, or that pwmesh decodes, may be required.
   TestAsset fine;
   fine.addPrimitive({{"attributes", {{"POSITION", addTrianglePositions(fine)}}}});
   fine.requireExtension("KHR_texture_transform");
   fine.requireExtension("KHR_materials_emissive_strength");
+  fine.requireExtension("KHR_draco_mesh_compression");  // decoded (tests/draco_input_test.cpp)
   EXPECT_EQ(readOk(fine.writeGltfDataUri("required_fine")).primitives.size(), 1u);
 }
 

@@ -40,7 +40,7 @@ foreach(sample decode_levels stream_levels export_lods)
   endif()
 endforeach()
 
-# pwmesh::converter: its TinyGLTF and nlohmann-json dependencies come through find_dependency.
+# pwmesh::converter: its TinyGLTF, nlohmann-json and Draco dependencies come through find_dependency.
 file(WRITE ${WORK_DIR}/consumer/CMakeLists.txt [=[
 cmake_minimum_required(VERSION 3.20)
 project(pwmesh_consumer LANGUAGES CXX)

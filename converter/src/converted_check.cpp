@@ -159,6 +159,14 @@ Status samePrimitiveData(const GltfSource& a, const Json& pa, const GltfSource& 
   return Status::ok();
 }
 
+bool hasDracoPrimitive(const Json& document) {
+  for (const Json& mesh : document.value("meshes", Json::array()))
+    for (const Json& primitive : mesh.value("primitives", Json::array()))
+      if (gltf_json::has(primitive, "extensions") && gltf_json::has(primitive["extensions"], "KHR_draco_mesh_compression"))
+        return true;
+  return false;
+}
+
 // The document around the meshes: what the converter copies verbatim.
 Status sameDocument(const GltfSource& a, const GltfSource& b) {
   const Json& da = a.document;
@@ -167,6 +175,8 @@ Status sameDocument(const GltfSource& a, const GltfSource& b) {
     if (da.value(key, Json()) != db.value(key, Json())) return differs(std::string("'") + key + "' changed");
   for (const char* list : {"extensionsUsed", "extensionsRequired"})
     for (const Json& name : da.value(list, Json::array())) {
+      // The converter decodes Draco input; the extension goes with the last Draco primitive.
+      if (name == "KHR_draco_mesh_compression" && !hasDracoPrimitive(db)) continue;
       const Json names = db.value(list, Json::array());
       if (std::find(names.begin(), names.end(), name) == names.end()) return differs(std::string(list) + " lost " + name.dump());
     }

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "draco_primitive_decoder.h"
 #include "gltf_json.h"
 #include "primitive_levels.h"
 #include "pwmesh/codec/stream_decoder.h"
@@ -38,34 +39,39 @@ void addIndex(const Json& value, std::set<uint64_t>& out) {
   if (gltf_json::asUint(value, &index)) out.insert(index);
 }
 
+// Calls f(mesh, primitive, json) on every primitive of the document (J is
+// Json or const Json).
+template <typename J, typename F>
+void forEachPrimitive(J& document, F&& f) {
+  if (!gltf_json::findArray(document, "meshes")) return;
+  auto& meshes = document.at("meshes");
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    if (!gltf_json::findArray(meshes[m], "primitives")) continue;
+    auto& primitives = meshes[m].at("primitives");
+    for (size_t p = 0; p < primitives.size(); ++p) f(int(m), int(p), primitives[p]);
+  }
+}
+
 // Calls f(json&) on every place that holds an accessor index, other than the
 // attributes/indices of primitives in `skip` (mesh, primitive).
 template <typename F>
 void forEachAccessorReference(Json& document, const std::set<std::pair<int, int>>& skip, F&& f) {
-  if (gltf_json::findArray(document, "meshes")) {
-    Json& meshes = document["meshes"];
-    for (size_t m = 0; m < meshes.size(); ++m) {
-      if (!gltf_json::findArray(meshes[m], "primitives")) continue;
-      Json& primitives = meshes[m]["primitives"];
-      for (size_t p = 0; p < primitives.size(); ++p) {
-        Json& primitive = primitives[p];
-        if (!skip.count({int(m), int(p)})) {
-          if (gltf_json::has(primitive, "attributes") && primitive["attributes"].is_object())
-            for (auto& [name, value] : primitive["attributes"].items()) f(value);
-          if (gltf_json::has(primitive, "indices")) f(primitive["indices"]);
-        }
-        if (gltf_json::findArray(primitive, "targets"))
-          for (Json& target : primitive["targets"])
-            if (target.is_object())
-              for (auto& [name, value] : target.items()) f(value);
-        if (gltf_json::has(primitive, "extensions") && gltf_json::has(primitive["extensions"], kProgressiveExtension)) {
-          Json& ext = primitive["extensions"][kProgressiveExtension];
-          if (gltf_json::has(ext, "attributes"))
-            for (auto& [name, value] : ext["attributes"].items()) f(value);
-        }
-      }
+  forEachPrimitive(document, [&](int m, int p, Json& primitive) {
+    if (!skip.count({m, p})) {
+      if (gltf_json::has(primitive, "attributes") && primitive["attributes"].is_object())
+        for (auto& [name, value] : primitive["attributes"].items()) f(value);
+      if (gltf_json::has(primitive, "indices")) f(primitive["indices"]);
     }
-  }
+    if (gltf_json::findArray(primitive, "targets"))
+      for (Json& target : primitive["targets"])
+        if (target.is_object())
+          for (auto& [name, value] : target.items()) f(value);
+    if (gltf_json::has(primitive, "extensions") && gltf_json::has(primitive["extensions"], kProgressiveExtension)) {
+      Json& ext = primitive["extensions"][kProgressiveExtension];
+      if (gltf_json::has(ext, "attributes"))
+        for (auto& [name, value] : ext["attributes"].items()) f(value);
+    }
+  });
   if (gltf_json::findArray(document, "skins"))
     for (Json& skin : document["skins"])
       if (gltf_json::has(skin, "inverseBindMatrices")) f(skin["inverseBindMatrices"]);
@@ -97,6 +103,45 @@ std::set<uint64_t> viewsOfAccessor(const Json& accessor) {
   return views;
 }
 
+void removeExtensionName(Json& document, const char* list, const char* extension) {
+  if (!gltf_json::findArray(document, list)) return;
+  Json kept = Json::array();
+  for (const Json& name : document[list])
+    if (name != extension) kept.push_back(name);
+  if (kept.empty()) document.erase(list);
+  else document[list] = kept;
+}
+
+// Calls f(mesh, primitive, bufferView) for every KHR_draco_mesh_compression primitive.
+template <typename F>
+void forEachDracoView(const Json& document, F&& f) {
+  forEachPrimitive(document, [&](int m, int p, const Json& primitive) {
+    const Json* draco = dracoExtensionOf(primitive);
+    uint64_t view = 0;
+    if (draco && gltf_json::has(*draco, "bufferView") && gltf_json::asUint(draco->at("bufferView"), &view)) f(m, p, view);
+  });
+}
+
+// The re-encoded primitives keep no KHR_draco_mesh_compression; once no
+// primitive has it, it leaves extensionsUsed/Required too.
+void removeDracoExtension(Json& document, const std::set<std::pair<int, int>>& replaced) {
+  bool stillUsed = false;
+  forEachPrimitive(document, [&](int m, int p, Json& primitive) {
+    if (!dracoExtensionOf(primitive)) return;
+    if (!replaced.count({m, p})) {
+      stillUsed = true;
+      return;
+    }
+    Json& extensions = primitive["extensions"];
+    extensions.erase(kDracoExtension);
+    if (extensions.empty()) primitive.erase("extensions");
+  });
+  if (!stillUsed) {
+    removeExtensionName(document, "extensionsUsed", kDracoExtension);
+    removeExtensionName(document, "extensionsRequired", kDracoExtension);
+  }
+}
+
 // Which source bufferViews to keep: all but those only the replaced
 // primitives' own accessors read. Returns the accessors that become unused.
 std::set<uint64_t> planDrops(const GltfSource& source, const std::set<std::pair<int, int>>& replaced, std::vector<bool>& keepViews) {
@@ -118,6 +163,13 @@ std::set<uint64_t> planDrops(const GltfSource& source, const std::set<std::pair<
           ++readers[v];
           if (freed.count(a)) ++freedReaders[v];
         }
+  // A KHR_draco_mesh_compression bufferView is read by its primitives; a
+  // replaced primitive no longer reads it.
+  forEachDracoView(source.document, [&](int mesh, int primitive, uint64_t v) {
+    if (v >= viewCount) return;
+    ++readers[v];
+    if (replaced.count({mesh, primitive})) ++freedReaders[v];
+  });
   keepViews.assign(viewCount, true);
   for (size_t v = 0; v < viewCount; ++v)
     if (readers[v] > 0 && readers[v] == freedReaders[v]) keepViews[v] = false;
@@ -355,6 +407,7 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
   if (!remap) return remap.status();
   detachAccessors(builder.document(), freed);
+  removeDracoExtension(builder.document(), replaced);
   PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
   PWMESH_RETURN_IF_ERROR(embedImages(source, builder));
 
@@ -405,15 +458,6 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   if (!glb) return glb.status();
   result.glb = std::move(*glb);
   return result;
-}
-
-void removeExtensionName(Json& document, const char* list) {
-  if (!gltf_json::findArray(document, list)) return;
-  Json kept = Json::array();
-  for (const Json& name : document[list])
-    if (name != kProgressiveExtension) kept.push_back(name);
-  if (kept.empty()) document.erase(list);
-  else document[list] = kept;
 }
 
 // The bytes of a bufferView in the source, checked.
@@ -483,8 +527,8 @@ Result<std::vector<uint8_t>> exportLevel(const GltfSource& source, uint32_t want
     primitive["extensions"].erase(kProgressiveExtension);
     if (primitive["extensions"].empty()) primitive.erase("extensions");
   }
-  removeExtensionName(document, "extensionsUsed");
-  removeExtensionName(document, "extensionsRequired");
+  removeExtensionName(document, "extensionsUsed", kProgressiveExtension);
+  removeExtensionName(document, "extensionsRequired", kProgressiveExtension);
   removeAccessors(document, freed);
   return builder.finish();
 }

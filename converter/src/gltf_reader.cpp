@@ -13,22 +13,26 @@
 // bufferViews without checking them, so those checks run before it does.
 //
 // Required extensions: KHR_mesh_quantization is decoded (its wider accessor
-// types are ordinary accessors to us). Extensions that do not change how
-// geometry is stored (KHR_texture_transform, KHR_materials_*, texture formats,
-// lights, GPU instancing) are kept untouched and stay required in the output.
-// Geometry compression we do not decode (Draco, meshopt) and anything unknown
-// is an Unsupported error when required. When such an extension is only
-// optional, the uncompressed fallback is read and a warning says so.
+// types are ordinary accessors to us), and so is KHR_draco_mesh_compression
+// (draco_primitive_decoder.h; optional or required, the Draco data is what a
+// Draco primitive is read from). Extensions that do not change how geometry is
+// stored (KHR_texture_transform, KHR_materials_*, texture formats, lights, GPU
+// instancing) are kept untouched and stay required in the output. Geometry
+// compression we do not decode (meshopt) and anything unknown is an
+// Unsupported error when required. When such an extension is only optional,
+// the uncompressed fallback is read and a warning says so.
 #include <tiny_gltf.h>
 
 #include <algorithm>
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "draco_primitive_decoder.h"
 #include "gltf_json.h"
 #include "pwmesh/file_io.h"
 #include "pwmesh/glb_container.h"
@@ -78,7 +82,8 @@ bool isMeshoptExtension(std::string_view name) {
 // Required extensions whose data pwmesh either decodes or can copy through
 // untouched because they do not change how vertices and indices are stored.
 bool isHandledRequiredExtension(std::string_view name) {
-  return name == "KHR_mesh_quantization" || name == "KHR_texture_transform" || startsWith(name, "KHR_materials_") ||
+  return name == "KHR_mesh_quantization" || name == kDracoExtension || name == "KHR_texture_transform" ||
+         startsWith(name, "KHR_materials_") ||
          name == "KHR_texture_basisu" || name == "EXT_texture_webp" || name == "EXT_texture_avif" ||
          name == "KHR_lights_punctual" || name == "EXT_mesh_gpu_instancing" ||
          name == "EXT_mesh_progressive_wavelet";  // pwmesh's own: info and decode read its levels
@@ -91,9 +96,6 @@ Status checkRequiredExtensions(const Json& document) {
   for (const Json& entry : required) {
     if (!entry.is_string()) return parseError("'extensionsRequired' must hold strings");
     const std::string name = entry.get<std::string>();
-    if (name == "KHR_draco_mesh_compression")
-      return errorStatus(StatusCode::Unsupported,
-                         "KHR_draco_mesh_compression is not supported yet; decompress the meshes first");
     if (isMeshoptExtension(name))
       return errorStatus(StatusCode::Unsupported, name + " is not supported; decode it first (e.g. gltfpack -noq)");
     if (!isHandledRequiredExtension(name))
@@ -285,16 +287,42 @@ struct PrimitiveReader {
   const GltfSource& source;
   uint64_t decodedValues = 0;
 
+  Status charge(size_t values, const std::string& name) {
+    decodedValues += values;
+    if (decodedValues > kMaxDecodedValues)
+      return errorStatus(StatusCode::LimitExceeded, name + ": the meshes decode to more than " +
+                                                        std::to_string(kMaxDecodedValues) + " values");
+    return Status::ok();
+  }
+
   Result<AccessorValues> decode(const Json& attributes, const std::string& key, const std::string& name) {
     uint64_t index = 0;
     PWMESH_RETURN_IF_ERROR(gltf_json::getUint(attributes, key.c_str(), &index).withContext(name));
     Result<AccessorValues> values = decodeAccessor(source, static_cast<size_t>(index));
     if (!values) return values.status().withContext(name + " " + key);
-    decodedValues += values->values.size();
-    if (decodedValues > kMaxDecodedValues)
-      return errorStatus(StatusCode::LimitExceeded, name + ": the meshes decode to more than " +
-                                                        std::to_string(kMaxDecodedValues) + " values");
+    PWMESH_RETURN_IF_ERROR(charge(values->values.size(), name));
     return values;
+  }
+
+  // A Draco primitive's attribute: from the Draco data when the extension
+  // names it, else from its (uncompressed) accessor.
+  Result<AccessorValues> attributeValues(const Json& attributes, const std::string& semantic, DracoPrimitive* draco,
+                                         const std::string& name) {
+    if (draco) {
+      auto it = draco->attributes.find(semantic);
+      if (it != draco->attributes.end()) return std::move(it->second);
+    }
+    return decode(attributes, semantic, name);
+  }
+
+  Result<DracoPrimitive> decodeDraco(const Json& json, const std::string& name, std::vector<std::string>* warnings) {
+    Result<DracoPrimitive> draco = decodeDracoPrimitive(source, json);
+    if (!draco) return draco.status().withContext(name + ": " + kDracoExtension);
+    size_t values = draco->indices.size();
+    for (const auto& [semantic, attribute] : draco->attributes) values += attribute.values.size();
+    PWMESH_RETURN_IF_ERROR(charge(values, name));
+    for (const std::string& w : draco->warnings) warnings->push_back(name + ": " + kDracoExtension + ": " + w);
+    return draco;
   }
 
   // Reads one primitive. Leaves *passReason set (and *out untouched) when the
@@ -309,21 +337,38 @@ struct PrimitiveReader {
     if (!gltf_json::has(json, "attributes") || !json.at("attributes").is_object())
       return parseError(name + " has no 'attributes' object");
     const Json& attributes = json.at("attributes");
-    if (gltf_json::has(json, "extensions") && gltf_json::has(json.at("extensions"), "KHR_draco_mesh_compression"))
-      warnings->push_back(name + ": KHR_draco_mesh_compression is optional here; read its uncompressed fallback");
     if (!attributes.contains("POSITION")) {
       *passReason = "it has no POSITION attribute";
       return Status::ok();
     }
+    const bool morphed = gltf_json::has(json, "targets") && json.at("targets").is_array() && !json.at("targets").empty();
+    std::optional<DracoPrimitive> draco;
+    if (dracoExtensionOf(json)) {
+      // Draco point clouds, strips and morphed meshes are copied through as
+      // they are, compressed.
+      if (mode != 4 || morphed) {
+        *passReason = std::string(kDracoExtension) + " with " + (morphed ? "morph targets" : "mode " + std::to_string(mode));
+        return Status::ok();
+      }
+      Result<DracoPrimitive> decoded = decodeDraco(json, name, warnings);
+      if (!decoded) return decoded.status();
+      draco = std::move(*decoded);
+    }
+    DracoPrimitive* dracoData = draco ? &*draco : nullptr;
 
     // Positions and indices are checked for every primitive, passed through or not.
-    Result<AccessorValues> positions = decode(attributes, "POSITION", name);
+    Result<AccessorValues> positions = attributeValues(attributes, "POSITION", dracoData, name);
     if (!positions) return positions.status();
     if (positions->type != "VEC3") return parseError(name + ": POSITION is " + positions->type + ", not VEC3");
     const size_t vertexCount = positions->count;
     std::vector<uint32_t> indices;
-    const bool indexed = gltf_json::has(json, "indices");
-    if (indexed) {
+    const bool indexed = gltf_json::has(json, "indices") || draco;
+    if (draco) {
+      if (vertexCount != draco->pointCount)
+        return parseError(name + ": POSITION has " + std::to_string(vertexCount) + " elements but the Draco data has " +
+                          std::to_string(draco->pointCount) + " points");
+      indices = std::move(draco->indices);
+    } else if (indexed) {
       Result<AccessorValues> values = decode(json, "indices", name);
       if (!values) return values.status();
       if (values->type != "SCALAR" || values->normalized ||
@@ -345,7 +390,7 @@ struct PrimitiveReader {
       *passReason = "mode " + std::to_string(mode) + " (" + modeName(mode) + ") is not a triangle mode";
       return Status::ok();
     }
-    if (gltf_json::has(json, "targets") && json.at("targets").is_array() && !json.at("targets").empty()) {
+    if (morphed) {
       *passReason = "it has morph targets";
       return Status::ok();
     }
@@ -364,7 +409,7 @@ struct PrimitiveReader {
     for (const auto& [semantic, unused] : attributes.items()) {
       (void)unused;
       if (semantic == "POSITION") continue;
-      Result<AccessorValues> values = decode(attributes, semantic, name);
+      Result<AccessorValues> values = attributeValues(attributes, semantic, dracoData, name);
       if (!values) return values.status();
       if (values->components > 4 || values->type.rfind("MAT", 0) == 0) {
         *passReason = "attribute " + semantic + " has type " + values->type;
