@@ -478,8 +478,12 @@ TEST(ConvertOutputs, QuietProgressAndExitCodes) {
   }
   const test::CommandResult help = pwmesh("--help");
   EXPECT_EQ(help.exitCode, 0);
-  for (const char* text : {"Exit codes", "0 success", "2 bad command-line arguments", "3 verify"})
+  const test::CommandResult convertHelp = pwmesh("convert --help");
+  EXPECT_EQ(convertHelp.exitCode, 0);
+  for (const char* text : {"Exit codes", "0 success", "1 an input could not be read", "2 bad command-line arguments", "3 verify"}) {
     EXPECT_NE(help.output.find(text), std::string::npos) << text << "\n" << help.output;
+    EXPECT_NE(convertHelp.output.find(text), std::string::npos) << text << "\n" << convertHelp.output;
+  }
   EXPECT_EQ(pwmesh("convert " + q(input)).exitCode, 2);
   EXPECT_EQ(pwmesh("convert /nonexistent.glb " + q(out)).exitCode, 1);
 }

@@ -198,6 +198,7 @@ void addConvertCommand(CLI::App& app, Context& ctx) {
   cmd->add_flag("--quiet", args->quiet, "print only warnings and errors (and no progress bar)");
   // For tests: the progress bar's delay (it is drawn only on a terminal).
   cmd->add_option("--progress-delay", args->progressDelay, "")->group("");
+  cmd->footer(kExitCodesHelp);
   cmd->callback([args, &ctx]() { runConvert(*args, ctx); });
 }
 

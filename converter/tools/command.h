@@ -14,6 +14,11 @@ enum ExitCode : int {
   kExitMismatch = 3,   // verify: the files differ
 };
 
+// The help footer that lists them (`pwmesh --help`, `pwmesh convert --help`).
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 success; 1 an input could not be read or an output not written;\n"
+    "            2 bad command-line arguments; 3 verify found a difference.";
+
 struct Context {
   int exitCode = kExitOk;
 };

@@ -16,9 +16,7 @@ void fail(Context& ctx, const std::string& message, int code) {
 int main(int argc, char** argv) {
   using namespace pwmesh::cli;
   CLI::App app{"pwmesh: progressive wavelet mesh compression for glTF"};
-  app.footer(
-      "Exit codes: 0 success; 1 an input could not be read or an output not written;\n"
-      "            2 bad command-line arguments; 3 verify found a difference.");
+  app.footer(kExitCodesHelp);
   app.require_subcommand(1);
   Context ctx;
   addInfoCommand(app, ctx);
