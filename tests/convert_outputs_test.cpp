@@ -9,6 +9,7 @@
 //   * the command line: --quiet, the progress bar, exit codes in --help.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <map>
@@ -452,6 +453,35 @@ TEST(ConvertOutputs, SeamsStayClosedAtEveryLevel) {
 }
 
 // ---- the command line ------------------------------------------------------------
+
+// One primitive still moves the bar: progress comes after each level, and
+// asking for it changes no byte of the output.
+TEST(ConvertOutputs, ProgressMovesWithinOnePrimitive) {
+  Result<Scene> scene = readScene(test::samplePath("spot.obj"));
+  ASSERT_TRUE(scene) << scene.status().message();
+  ASSERT_EQ(scene->primitives.size(), 1u);
+  const uint64_t triangles = scene->primitives[0].triangleCount();
+  std::vector<uint64_t> done;
+  ConvertOptions options;
+  options.progress = [&](uint64_t d, uint64_t total) {
+    EXPECT_EQ(total, triangles);
+    done.push_back(d);
+  };
+  Result<ConvertResult> withProgress = convertScene(*scene, options);
+  ASSERT_TRUE(withProgress) << withProgress.status().message();
+  Result<ConvertResult> without = convertScene(*scene);
+  ASSERT_TRUE(without) << without.status().message();
+  EXPECT_EQ(withProgress->glb, without->glb);
+  ASSERT_FALSE(done.empty());
+  EXPECT_EQ(done.front(), 0u);
+  EXPECT_EQ(done.back(), triangles);
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  std::set<uint64_t> between;
+  for (uint64_t d : done)
+    if (d > 0 && d < triangles) between.insert(d);
+  ASSERT_GT(withProgress->primitives[0].levels.size(), 3u);
+  EXPECT_GE(between.size(), withProgress->primitives[0].levels.size() - 2) << "progress did not move per level";
+}
 
 TEST(ConvertOutputs, QuietProgressAndExitCodes) {
   const std::string input = test::samplePath("spot.obj");

@@ -371,7 +371,8 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   for (const Primitive& p : scene.primitives) trianglesTotal += p.triangleCount();
   for (size_t i = 0; i < scene.primitives.size(); ++i) {
     if (options.progress) options.progress(trianglesDone, trianglesTotal);
-    trianglesDone += scene.primitives[i].triangleCount();
+    const uint64_t trianglesBefore = trianglesDone, triangles = scene.primitives[i].triangleCount();
+    trianglesDone += triangles;
     Primitive primitive = scene.primitives[i];
     if (!scene.gltf) {
       primitive.mesh = 0;
@@ -386,7 +387,12 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
         continue;
       }
     }
-    Result<PrimitiveLevels> levels = encodePrimitiveLevels(primitive, options);
+    std::function<void(double)> levelProgress;
+    if (options.progress)
+      levelProgress = [&](double fraction) {
+        options.progress(trianglesBefore + uint64_t(fraction * double(triangles)), trianglesTotal);
+      };
+    Result<PrimitiveLevels> levels = encodePrimitiveLevels(primitive, options, levelProgress);
     if (!levels) {
       result.warnings.push_back(primitiveName(primitive.mesh, primitive.primitive) + " passed through unchanged: " +
                                 levels.status().message());

@@ -75,7 +75,8 @@ codec::AttributeDescriptor attributeDescriptorFor(const VertexAttribute& a, cons
   return d;
 }
 
-Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options) {
+Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options,
+                                              const std::function<void(double fraction)>& progress) {
   std::vector<AttributeInput> inputs;
   for (const VertexAttribute& a : primitive.attributes) {
     if (a.components < 1 || a.components > 4 || a.values.size() != size_t(primitive.vertexCount()) * size_t(a.components))
@@ -123,6 +124,9 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
     if (k == fallbackLevel) out.fallback = decodedLevelOf(decoder);
   }
 
+  // The error measurements take most of the time, about the same for each level.
+  constexpr double kEncodedShare = 0.05;
+  if (progress) progress(kEncodedShare);
   const LevelSurface& last = surfaces.back();
   const TriangleMeshView lastView{last.positions.data(), last.positions.size() / 3, last.triangles.data(), last.triangles.size() / 3};
   SurfaceDistanceOptions distanceOptions;
@@ -133,6 +137,7 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
     Result<SurfaceDistance> distance = surfaceDistance(view, lastView, distanceOptions);
     if (!distance) return distance.status().withContext("measuring level " + std::to_string(k));
     summary.levels[k].error = distance->hausdorff;
+    if (progress) progress(kEncodedShare + (1 - kEncodedShare) * double(k + 1) / double(levelCount - 1));
   }
   return out;
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "pwmesh/gltf_converter.h"
@@ -30,6 +31,10 @@ namespace codec { class StreamDecoder; }
 // The decoder's current mesh as glTF vertices.
 DecodedLevel decodedLevelOf(const codec::StreamDecoder& decoder);
 
-Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options);
+// progress, if set, is called with the fraction of the work done (0..1] as it
+// goes: once the stream is encoded and decoded, then after each level's error
+// is measured, which is most of the time.
+Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options,
+                                              const std::function<void(double fraction)>& progress = {});
 
 }  // namespace pwmesh

@@ -42,8 +42,9 @@ struct ConvertOptions {
   // refers to them by relative URI, one buffer per level.
   bool splitLevels = false;
   std::string splitLevelsStem = "levels";  // the output's file name without extension
-  // Called after each primitive is encoded with the triangles done so far and
-  // in all, for a progress display; may be empty.
+  // Called as the work goes on (before each primitive and after each of its
+  // levels) with the triangles done so far and in all, for a progress
+  // display; may be empty.
   std::function<void(uint64_t done, uint64_t total)> progress;
   // Area samples per direction for each level's Hausdorff error: enough to be
   // stable, few enough that many levels stay cheap.
