@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "glb_test_helpers.h"
 #include "node_tools.h"
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/converted_check.h"
@@ -365,27 +366,6 @@ TEST(ConvertOutputs, SplitLevelsIsDeterministic) {
 
 // ---- seams -----------------------------------------------------------------------
 
-size_t openEdges(const std::vector<uint32_t>& triangles) {
-  std::set<std::pair<uint32_t, uint32_t>> directed;
-  for (size_t f = 0; f + 2 < triangles.size(); f += 3)
-    for (int k = 0; k < 3; ++k) directed.insert({triangles[f + size_t(k)], triangles[f + size_t((k + 1) % 3)]});
-  size_t open = 0;
-  for (const auto& e : directed)
-    if (!directed.count({e.second, e.first})) ++open;
-  return open;
-}
-
-// The GLB's document and BIN chunk as a GltfSource (enough for decodeAccessor).
-GltfSource sourceOf(const std::vector<uint8_t>& glb) {
-  GltfSource source;
-  Result<GlbChunks> chunks = parseGlb(glb.data(), glb.size());
-  if (!chunks) return source;
-  source.binary = true;
-  source.document = json::parse(chunks->json);
-  if (chunks->bin) source.buffers.emplace_back(chunks->bin, chunks->bin + source.document["buffers"][0]["byteLength"].get<size_t>());
-  return source;
-}
-
 // A primitive's triangles with its glTF vertices welded by exact position: a
 // seam that cracked would leave open edges here.
 std::vector<uint32_t> drawnWelded(const GltfSource& source, const json& primitive) {
@@ -426,7 +406,7 @@ TEST(ConvertOutputs, SeamsStayClosedAtEveryLevel) {
     for (size_t k = 0; k < levels; ++k) {
       Result<std::vector<uint8_t>> level = exportProgressiveLevel(source, uint32_t(k));
       ASSERT_TRUE(level) << level.status().message();
-      const GltfSource plain = sourceOf(*level);
+      const GltfSource plain = test::glbSource(*level);
       for (const ConvertedPrimitive& p : converted->primitives) {
         const ConvertedLevel& declared = p.levels[std::min(k, p.levels.size() - 1)];
         const json& primitive = plain.document["meshes"][size_t(p.mesh)]["primitives"][size_t(p.primitive)];
@@ -440,10 +420,10 @@ TEST(ConvertOutputs, SeamsStayClosedAtEveryLevel) {
         for (uint32_t v : original.indices)
           inputWelded.push_back(ids.emplace(std::array<float, 3>{original.positions[3 * v], original.positions[3 * v + 1], original.positions[3 * v + 2]},
                                        uint32_t(ids.size())).first->second);
-        if (openEdges(inputWelded) == 0) {
-          EXPECT_EQ(openEdges(welded), 0u) << "mesh " << p.mesh << " primitive " << p.primitive << ": a crack at level " << k;
+        if (test::openEdges(inputWelded) == 0) {
+          EXPECT_EQ(test::openEdges(welded), 0u) << "mesh " << p.mesh << " primitive " << p.primitive << ": a crack at level " << k;
         } else if (k + 1 >= p.levels.size()) {
-          EXPECT_LE(openEdges(welded), openEdges(inputWelded)) << "mesh " << p.mesh << " primitive " << p.primitive;
+          EXPECT_LE(test::openEdges(welded), test::openEdges(inputWelded)) << "mesh " << p.mesh << " primitive " << p.primitive;
         }
         if (declared.vertices > declared.positions) ++seams;
       }

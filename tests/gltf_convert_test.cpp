@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "glb_test_helpers.h"
 #include "node_tools.h"
 #include "pwmesh/attribute_quantizer.h"
 #include "pwmesh/codec/stream_decoder.h"
@@ -114,30 +115,6 @@ WedgeGridMesh sourceOnGrid(const Primitive& p, const codec::StreamHeader& header
   return s;
 }
 
-size_t boundaryEdges(const std::vector<uint32_t>& triangles) {
-  std::set<std::pair<uint32_t, uint32_t>> directed;
-  for (size_t f = 0; f + 2 < triangles.size(); f += 3)
-    for (int k = 0; k < 3; ++k) directed.insert({triangles[f + size_t(k)], triangles[f + size_t((k + 1) % 3)]});
-  size_t open = 0;
-  for (const auto& e : directed)
-    if (!directed.count({e.second, e.first})) ++open;
-  return open;
-}
-
-GltfSource glbSource(const std::vector<uint8_t>& glb) {
-  GltfSource source;
-  Result<GlbChunks> chunks = parseGlb(glb.data(), glb.size());
-  EXPECT_TRUE(chunks) << chunks.status().message();
-  if (!chunks) return source;
-  source.document = json::parse(chunks->json);
-  if (chunks->bin) {
-    const size_t length = source.document["buffers"][0]["byteLength"].get<size_t>();
-    EXPECT_LE(length, chunks->binSize);
-    source.buffers.emplace_back(chunks->bin, chunks->bin + std::min(length, chunks->binSize));
-  }
-  return source;
-}
-
 Result<ConvertResult> convertFile(const std::string& path, FallbackMode mode) {
   Result<Scene> scene = readScene(path);
   if (!scene) return scene.status();
@@ -166,7 +143,7 @@ TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
     EXPECT_EQ(validation.exitCode, 0) << validation.output;
 
     // Read the GLB directly, as a loader would (readGltf reads it too: see convert_outputs_test).
-    const GltfSource out = glbSource(converted->glb);
+    const GltfSource out = test::glbSource(converted->glb);
     const json& doc = out.document;
     if (converted->primitives.empty()) {  // nothing to encode (MorphStressTest): the document only passes through
       EXPECT_FALSE(converted->passedThrough.empty());
@@ -221,9 +198,9 @@ TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
           welded.push_back(byGrid.emplace(key, uint32_t(byGrid.size())).first->second);
         }
       }
-      if (boundaryEdges(welded) == 0) {
+      if (test::openEdges(welded) == 0) {
         for (size_t k = 0; k < decoded.levels.size(); ++k)
-          EXPECT_EQ(boundaryEdges(decoded.levels[k].triangles), 0u) << "crack at level " << k;
+          EXPECT_EQ(test::openEdges(decoded.levels[k].triangles), 0u) << "crack at level " << k;
       }
 
       // The fallback: the base level, the full mesh, or no data.

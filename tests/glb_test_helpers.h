@@ -1,0 +1,46 @@
+// Reading back what the converter wrote, for the conversion tests: a GLB's
+// document and BIN chunk, and the open edges of a triangle list (where a
+// cracked seam would show).
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "pwmesh/glb_container.h"
+#include "pwmesh/gltf_source.h"
+
+namespace pwmesh::test {
+
+// The GLB's document and BIN chunk as a GltfSource (enough for decodeAccessor).
+inline GltfSource glbSource(const std::vector<uint8_t>& glb) {
+  GltfSource source;
+  Result<GlbChunks> chunks = parseGlb(glb.data(), glb.size());
+  EXPECT_TRUE(chunks) << chunks.status().message();
+  if (!chunks) return source;
+  source.binary = true;
+  source.document = nlohmann::json::parse(chunks->json);
+  if (chunks->bin) {
+    const size_t length = source.document["buffers"][0]["byteLength"].get<size_t>();
+    EXPECT_LE(length, chunks->binSize);
+    source.buffers.emplace_back(chunks->bin, chunks->bin + std::min(length, chunks->binSize));
+  }
+  return source;
+}
+
+// Directed edges without their opposite: 0 for a closed, consistently oriented surface.
+inline size_t openEdges(const std::vector<uint32_t>& triangles) {
+  std::set<std::pair<uint32_t, uint32_t>> directed;
+  for (size_t f = 0; f + 2 < triangles.size(); f += 3)
+    for (int k = 0; k < 3; ++k) directed.insert({triangles[f + size_t(k)], triangles[f + size_t((k + 1) % 3)]});
+  size_t open = 0;
+  for (const auto& e : directed)
+    if (!directed.count({e.second, e.first})) ++open;
+  return open;
+}
+
+}  // namespace pwmesh::test
