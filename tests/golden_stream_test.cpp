@@ -18,7 +18,7 @@
 namespace pwmesh {
 namespace {
 
-std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v2/" + name; }
+std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v3/" + name; }
 
 std::vector<uint8_t> readAll(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -65,17 +65,19 @@ TEST(GoldenStream, AdaptiveSphere) {
   EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
 }
 
-// Streams of an older major version stay in tests/golden/v1. This decoder
-// must refuse them as an unknown version, not as corrupt data or a crash.
+// Streams of older major versions stay in tests/golden/v1 and v2. This
+// decoder must refuse them as an unknown version, not as corrupt data or a crash.
 TEST(GoldenStream, OlderMajorVersionIsRefusedAsUnsupported) {
-  for (const char* name : {"torus_q12.pwm", "grid_q10_wgc.pwm", "sphere_adaptive.pwm"}) {
-    SCOPED_TRACE(name);
-    const std::vector<uint8_t> old = readAll(test::sourceDir() + "/tests/golden/v1/" + name);
-    ASSERT_GT(old.size(), 6u);
-    EXPECT_EQ(old[4], 1) << "tests/golden/v1 holds version-1 streams";
-    codec::StreamDecoder decoder;
-    const Status status = decoder.decodeStream(old.data(), old.size());
-    EXPECT_EQ(status.code(), StatusCode::UnsupportedVersion) << status.message();
+  for (int major : {1, 2}) {
+    for (const char* name : {"torus_q12.pwm", "grid_q10_wgc.pwm", "sphere_adaptive.pwm"}) {
+      SCOPED_TRACE(std::to_string(major) + "/" + name);
+      const std::vector<uint8_t> old = readAll(test::sourceDir() + "/tests/golden/v" + std::to_string(major) + "/" + name);
+      ASSERT_GT(old.size(), 6u);
+      EXPECT_EQ(old[4], major) << "tests/golden/vN holds version-N streams";
+      codec::StreamDecoder decoder;
+      const Status status = decoder.decodeStream(old.data(), old.size());
+      EXPECT_EQ(status.code(), StatusCode::UnsupportedVersion) << status.message();
+    }
   }
 }
 

@@ -13,16 +13,16 @@ class RangeEncoder {
  public:
   // Encodes `bit` with an adaptive probability and updates it; returns `bit`,
   // so shared modelling code can be written once for both directions.
-  int codeBit(BitModel& m, int bit, int shift = kAdaptShift) {
+  int codeBit(BitModel& m, int bit) {
     cost_ += bitCost(m.p, bit);
     const uint32_t bound = (range_ >> kProbBits) * m.p;
     if (bit == 0) {
       range_ = bound;
-      m.p = static_cast<uint16_t>(m.p + ((kProbOne - m.p) >> shift));
+      m.update(0);
     } else {
       low_ += bound;
       range_ -= bound;
-      m.p = static_cast<uint16_t>(m.p - (m.p >> shift));
+      m.update(1);
     }
     normalize();
     return bit;

@@ -8,14 +8,27 @@
 
 namespace pwmesh::codec {
 
-constexpr int kProbBits = 12;                 // probabilities are 12-bit fixed point
+constexpr int kProbBits = 15;                 // probabilities are 15-bit fixed point
 constexpr uint32_t kProbOne = 1u << kProbBits;
-constexpr int kAdaptShift = 4;                // adaptation rate: p += (1 - p) / 16
 constexpr uint32_t kTopValue = 1u << 24;      // renormalize when range drops below this
 
-// Probability that the next bit is 0, in units of 1/4096.
+// Probability that the next bit is 0, in units of 1/32768, and how often the
+// model has been used. A new model learns fast (p moves by 1/4 of the error)
+// and settles to 1/64 as it sees more bits: the models live for the whole
+// stream, so a slow final rate estimates skewed bits (most split bits are 0)
+// far better than a fixed 1/16, and the fast start keeps rare contexts cheap.
 struct BitModel {
   uint16_t p = kProbOne / 2;
+  uint8_t uses = 0;
+
+  // shift = clamp(1 + floor(log2(uses + 1)), 2, 6), with uses saturating at 31.
+  int shift() const { return uses < 3 ? 2 : uses < 7 ? 3 : uses < 15 ? 4 : uses < 31 ? 5 : 6; }
+  void update(int bit) {
+    const int s = shift();
+    if (bit == 0) p = static_cast<uint16_t>(p + ((kProbOne - p) >> s));
+    else p = static_cast<uint16_t>(p - (p >> s));
+    if (uses < 31) ++uses;
+  }
 };
 
 // An adaptive frequency table for a small alphabet (multi-symbol coding).

@@ -11,7 +11,6 @@ namespace pwmesh::codec {
 
 constexpr int kExponentTreeBits = 5;  // exponents 0..31
 constexpr int kMaxExponent = 24;      // |value| < 2^24; larger is a corrupt stream
-constexpr int kIntegerAdaptShift = 4; // adaptation rate of the integer models
 
 struct IntegerModel {
   BitModel exponent[1 << kExponentTreeBits];
@@ -37,7 +36,7 @@ int32_t codeInteger(Coder& coder, IntegerModel& m, int32_t value, bool& ok, int 
   const int e = Coder::kIsEncoder ? bitLength(mag) : 0;
   unsigned node = 1;
   for (int i = kExponentTreeBits - 1; i >= 0; --i) {
-    const int b = coder.codeBit(m.exponent[node], (e >> i) & 1, kIntegerAdaptShift);
+    const int b = coder.codeBit(m.exponent[node], (e >> i) & 1);
     node = (node << 1) | static_cast<unsigned>(b);
   }
   const int exponent = static_cast<int>(node) - (1 << kExponentTreeBits);
@@ -48,14 +47,14 @@ int32_t codeInteger(Coder& coder, IntegerModel& m, int32_t value, bool& ok, int 
   }
   uint32_t result = 1;
   if (exponent >= 2) {
-    const int top = coder.codeBit(m.topMantissa[exponent], static_cast<int>((mag >> (exponent - 2)) & 1u), kIntegerAdaptShift);
+    const int top = coder.codeBit(m.topMantissa[exponent], static_cast<int>((mag >> (exponent - 2)) & 1u));
     result = (result << 1) | static_cast<uint32_t>(top);
     if (exponent >= 3) {
       const int rest = exponent - 2;
       result = (result << rest) | coder.codeDirect(rest, mag & ((1u << rest) - 1u));
     }
   }
-  const int negative = coder.codeBit(m.sign[signHint + 1], value < 0 ? 1 : 0, kIntegerAdaptShift);
+  const int negative = coder.codeBit(m.sign[signHint + 1], value < 0 ? 1 : 0);
   return negative ? -static_cast<int32_t>(result) : static_cast<int32_t>(result);
 }
 

@@ -18,17 +18,17 @@ class RangeDecoder {
   }
 
   // Decodes one bit with an adaptive probability and updates it.
-  int codeBit(BitModel& m, int /*unused*/ = 0, int shift = kAdaptShift) {
+  int codeBit(BitModel& m, int /*unused*/ = 0) {
     const uint32_t bound = (range_ >> kProbBits) * m.p;
     int bit;
     if (code_ < bound) {
       range_ = bound;
-      m.p = static_cast<uint16_t>(m.p + ((kProbOne - m.p) >> shift));
+      m.update(0);
       bit = 0;
     } else {
       code_ -= bound;
       range_ -= bound;
-      m.p = static_cast<uint16_t>(m.p - (m.p >> shift));
+      m.update(1);
       bit = 1;
     }
     normalize();
