@@ -14,6 +14,9 @@ namespace pwmesh::codec {
 
 constexpr int kNarrowEdgeLengthMaxBits = 15;
 
+// The one width rule: reserve and refineLevel must agree on it.
+constexpr bool narrowEdgeLengthsFor(int bits) { return bits <= kNarrowEdgeLengthMaxBits; }
+
 struct EdgeLengths {
   std::vector<uint32_t> narrow;  // used when the grid has at most kNarrowEdgeLengthMaxBits bits
   std::vector<uint64_t> wide;    // used otherwise
@@ -22,7 +25,7 @@ struct EdgeLengths {
   std::vector<Length>& of();
   // Room for n lengths of a grid of `bits` bits (the width refineLevel will use).
   void reserve(int bits, size_t n) {
-    if (bits <= kNarrowEdgeLengthMaxBits) narrow.reserve(n);
+    if (narrowEdgeLengthsFor(bits)) narrow.reserve(n);
     else wide.reserve(n);
   }
   void release() {

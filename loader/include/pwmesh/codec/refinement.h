@@ -575,7 +575,7 @@ template <class Coder, class Oracle>
 Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
                    const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima,
                    bool finalLevel = false) {
-  if (grid.bits <= kNarrowEdgeLengthMaxBits)
+  if (narrowEdgeLengthsFor(grid.bits))
     return detail::refineLevelWith<uint32_t>(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
   return detail::refineLevelWith<uint64_t>(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
 }
