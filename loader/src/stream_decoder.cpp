@@ -111,23 +111,8 @@ Status StreamDecoder::decodeStream(const uint8_t* data, size_t size, uint32_t la
   return Status::ok();
 }
 
-namespace {
-template <class T>
-size_t capacityBytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
 size_t StreamDecoder::memoryBytes() const {
-  const MeshState& m = mesh_;
-  const RefinementScratch& s = scratch_;
-  size_t n = capacityBytes(m.positions) + capacityBytes(m.triangles) + capacityBytes(m.twins) + capacityBytes(m.cornerWedges) +
-             capacityBytes(m.wedgeVertex) + capacityBytes(m.wedgeValues) + capacityBytes(m.precisionShift);
-  n += capacityBytes(s.splits) + capacityBytes(s.polygon) + capacityBytes(s.polygonWedges) + capacityBytes(s.holeFaces) +
-       capacityBytes(s.outerEdges) + capacityBytes(s.outerTwins) + capacityBytes(s.consumed) + capacityBytes(s.vertexStamp) +
-       capacityBytes(s.edgeLength.narrow) + capacityBytes(s.edgeLength.wide) + capacityBytes(s.lastSlots) +
-       capacityBytes(s.newPositions) + capacityBytes(s.newWedgeValues) + capacityBytes(s.newShifts);
-  return n + sizeof(RefinementModels) + models_.attribute.size() * sizeof(IntegerModel);
+  return mesh_.memoryBytes() + scratch_.memoryBytes() + sizeof(RefinementModels) + models_.attribute.size() * sizeof(IntegerModel);
 }
 
 std::vector<float> StreamDecoder::attributeAsFloat(size_t index) const {

@@ -28,6 +28,7 @@ struct EdgeLengths {
     if (narrowEdgeLengthsFor(bits)) narrow.reserve(n);
     else wide.reserve(n);
   }
+  size_t memoryBytes() const { return narrow.capacity() * sizeof(uint32_t) + wide.capacity() * sizeof(uint64_t); }
   void release() {
     narrow = {};
     wide = {};

@@ -2,6 +2,7 @@
 // and for every half-edge its twin, so a refinement can walk the surface.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -13,6 +14,12 @@ constexpr int32_t kNonManifold = -2;  // edge shared by more than two triangles,
 // Half-edge h belongs to triangle h / 3 and runs from corner h to the next corner.
 inline uint32_t nextHalfEdge(uint32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
 inline uint32_t prevHalfEdge(uint32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
+
+// Heap bytes a vector holds: its capacity, not its size.
+template <class T>
+size_t capacityBytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
 
 struct MeshState {
   std::vector<int32_t> positions;  // x, y, z grid coordinates per vertex
@@ -30,6 +37,12 @@ struct MeshState {
   // low bits its position was not sent with. Empty in uniform mode.
   bool adaptive = false;
   std::vector<uint8_t> precisionShift;
+
+  // Heap bytes of every vector above: a new one goes in here too.
+  size_t memoryBytes() const {
+    return capacityBytes(positions) + capacityBytes(triangles) + capacityBytes(twins) + capacityBytes(cornerWedges) +
+           capacityBytes(wedgeVertex) + capacityBytes(wedgeValues) + capacityBytes(precisionShift);
+  }
 
   bool hasWedges() const { return attributeStride > 0; }
   uint32_t wedgeCount() const { return hasWedges() ? static_cast<uint32_t>(wedgeVertex.size()) : vertexCount(); }

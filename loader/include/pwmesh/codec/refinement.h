@@ -83,6 +83,14 @@ struct RefinementScratch {
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
   uint32_t stamp = 0;
+
+  // Heap bytes of every buffer above: a new one goes in here too.
+  size_t memoryBytes() const {
+    return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
+           capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(vertexStamp) +
+           edgeLength.memoryBytes() + capacityBytes(lastSlots) + capacityBytes(newPositions) + capacityBytes(newWedgeValues) +
+           capacityBytes(newShifts);
+  }
 };
 
 // What the encoder knows and the decoder reads. The decoder uses NoOracle.
