@@ -357,6 +357,20 @@ std::string percentEncoded(const std::string& name) {
   return out;
 }
 
+// What convert and exportLevel both start from: the source's document and the
+// bufferViews `keep` says, the freed accessors detached, references renumbered,
+// images embedded. The Draco extension of the `dracoReplaced` primitives goes
+// first, since it may read a dropped view.
+Status startGlb(const GltfSource& source, const std::vector<bool>& keep, const std::set<uint64_t>& freed,
+                const std::set<std::pair<int, int>>* dracoReplaced, GlbBuilder& builder) {
+  Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
+  if (!remap) return remap.status();
+  detachAccessors(builder.document(), freed);
+  if (dracoReplaced) removeDracoExtension(builder.document(), *dracoReplaced);
+  PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
+  return embedImages(source, builder);
+}
+
 Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options) {
   ConvertResult result;
   const GltfSource source = scene.gltf ? *scene.gltf : syntheticSource(scene);
@@ -410,12 +424,7 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   std::vector<bool> keep;
   const std::set<uint64_t> freed = planDrops(source, replaced, keep);
   GlbBuilder builder(documentWithoutBinary(source));
-  Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
-  if (!remap) return remap.status();
-  detachAccessors(builder.document(), freed);
-  removeDracoExtension(builder.document(), replaced);
-  PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
-  PWMESH_RETURN_IF_ERROR(embedImages(source, builder));
+  PWMESH_RETURN_IF_ERROR(startGlb(source, keep, freed, &replaced, builder));
 
   Json& document = builder.document();
   std::vector<std::map<std::string, int>> attributeAccessors;
@@ -520,11 +529,7 @@ Result<std::vector<uint8_t>> exportLevel(const GltfSource& source, uint32_t want
   for (size_t v = 0; v < keep.size(); ++v)
     if (levelView[v]) keep[v] = false;
   GlbBuilder builder(documentWithoutBinary(source));
-  Result<std::vector<int>> remap = copyBufferViews(source, builder, keep);
-  if (!remap) return remap.status();
-  detachAccessors(builder.document(), freed);
-  PWMESH_RETURN_IF_ERROR(remapBufferViewReferences(builder.document(), *remap));
-  PWMESH_RETURN_IF_ERROR(embedImages(source, builder));
+  PWMESH_RETURN_IF_ERROR(startGlb(source, keep, freed, nullptr, builder));
   Json& document = builder.document();
   for (const PrimitiveLevels& levels : decoded) {
     Json& primitive = document["meshes"][size_t(levels.summary.mesh)]["primitives"][size_t(levels.summary.primitive)];
