@@ -44,7 +44,7 @@ struct ProgressiveMesh::State {
   // Room for `level`'s output. Exactly that (decodeTo knows where it stops),
   // or `geometric`ally more, up to the last level's declared size (decodeNext
   // grows level by level).
-  Status reserveFor(uint32_t level, bool geometric = false) {
+  Status reserveOutput(uint32_t level, bool geometric = false) {
     const LevelInfo& last = info.levels.back();
     const size_t vertices = info.levels[level].vertexCount, triangles = info.levels[level].triangleCount;
     const size_t limitVertices = geometric ? last.vertexCount : vertices, limitTriangles = geometric ? last.triangleCount : triangles;
@@ -67,9 +67,10 @@ struct ProgressiveMesh::State {
   }
 
   // decodeTo: the output and the decoder's own mesh, sized once for the target.
+  // Who reserves what: reserveOutput the output buffers, StreamDecoder::reserveFor its mesh and scratch.
   Status reserveTarget(uint32_t level) {
     decoder.reserveFor(level);
-    return reserveFor(level);
+    return reserveOutput(level);
   }
 
   // Level 0's header must describe the same levels as the extension JSON.
@@ -199,13 +200,13 @@ struct ProgressiveMesh::State {
     try {
       if (k == 0) {
         PWMESH_RETURN_IF_ERROR(checkHeader(data, size));
-        PWMESH_RETURN_IF_ERROR(reserveFor(0));
+        PWMESH_RETURN_IF_ERROR(reserveOutput(0));
         PWMESH_RETURN_IF_ERROR(decoder.decodeBase(data, size));
         setUpAttributes();
-        PWMESH_RETURN_IF_ERROR(reserveFor(0));
+        PWMESH_RETURN_IF_ERROR(reserveOutput(0));  // the attribute buffers, known only now
         updateOutput({});
       } else {
-        PWMESH_RETURN_IF_ERROR(reserveFor(k, /*geometric=*/true));
+        PWMESH_RETURN_IF_ERROR(reserveOutput(k, /*geometric=*/true));
         PWMESH_RETURN_IF_ERROR(decoder.decodeNext(data, size));
         const std::vector<uint32_t>& slots = decoder.rewrittenTriangles();
         updateOutput(slots);
