@@ -15,6 +15,7 @@
 #include "pwmesh/draco_baseline.h"
 #include "pwmesh/file_io.h"
 #include "pwmesh/glb_container.h"
+#include "pwmesh/gltf_accessor.h"
 #include "pwmesh/gltf_converter.h"
 #include "pwmesh/gltf_source.h"
 #include "pwmesh/scene_reader.h"
@@ -161,6 +162,37 @@ TEST(DracoInput, DecodesAsTheAccessorsDescribe) {
   ASSERT_NE(floatColor, nullptr);
   EXPECT_EQ(floatColor->sourceType, ComponentType::Float);
   EXPECT_EQ(floatColor->values, color->values);
+}
+
+// A Draco primitive's accessors have no bufferView, but they are filled from
+// the Draco data, not with zeros: however large their count, the zero-fill cap
+// is not theirs. Another primitive reading such an accessor as zeros still is.
+TEST(DracoInput, HugeDracoAccessorsAreNotZeroFilled) {
+  DracoAsset d = dracoAsset(sourcePrimitive());
+  ASSERT_GT(d.points, 0u);
+  Json& primitive = d.asset.doc["meshes"][0]["primitives"][0];
+  const size_t position = primitive["attributes"]["POSITION"].get<size_t>();
+  d.asset.doc["accessors"][position]["count"] = 6000000;  // 18 M values, past the 2^24 cap
+  d.asset.doc["accessors"][primitive["indices"].get<size_t>()]["count"] = 36000000;
+  Result<Scene> scene = readGltf(d.asset.writeGlb("draco_in_huge_accessors"));
+  ASSERT_TRUE(scene) << scene.status().message();
+  ASSERT_EQ(scene->primitives.size(), 1u);
+  EXPECT_EQ(scene->primitives[0].vertexCount(), d.points) << "Draco's point count wins over the accessor's";
+  const auto said = std::find_if(scene->warnings.begin(), scene->warnings.end(),
+                                 [](const std::string& w) { return w.find("says 6000000 elements") != std::string::npos; });
+  EXPECT_NE(said, scene->warnings.end());
+
+  TestAsset shared = d.asset;
+  shared.addPrimitive({{"attributes", {{"POSITION", position}}}});
+  const std::string path = shared.writeGlb("draco_in_huge_shared");
+  Result<Scene> refused = readGltf(path);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.status().code(), StatusCode::LimitExceeded);
+  const std::string& message = refused.status().message();
+  EXPECT_NE(message.find("mesh 0 primitive 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("accessor " + std::to_string(position) + " has no bufferView"), std::string::npos) << message;
+  EXPECT_NE(message.find(std::to_string(kMaxZeroFilledAccessorValues)), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 
 TEST(DracoInput, ConvertsAndLosesTheExtensionAndTheDracoBytes) {

@@ -438,6 +438,7 @@ TEST(GltfReaderErrors, HugeZeroFilledAccessorIsRefusedBeforeAllocating) {
   const std::string path = test::tempPath("huge_zeros.gltf");
   test::writeText(path, R"({"asset": {"version": "2.0"}, "accessors": [{"componentType": 5126, "count": 4000000000, "type": "MAT4"}]})");
   expectError(path, "accessor 0 has no bufferView", StatusCode::LimitExceeded);
+  expectError(path, "4000000000 MAT4 elements are 64000000000 values: more than the 16777216", StatusCode::LimitExceeded);
 }
 
 TEST(GltfReaderErrors, MissingFile) {

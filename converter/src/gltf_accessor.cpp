@@ -134,8 +134,10 @@ Status sparseLayout(const Json& sparse, const std::string& name, const Json& doc
   return Status::ok();
 }
 
+// capZeroFill: false for an accessor whose values come from elsewhere (a
+// Draco bufferView), which is never zero-filled.
 Status accessorLayout(const Json& document, size_t index, const std::vector<uint64_t>& bufferSizes,
-                      AccessorLayout* layout) {
+                      AccessorLayout* layout, bool capZeroFill = true) {
   const std::string name = "accessor " + std::to_string(index);
   const Json* accessors = gltf_json::findArray(document, "accessors");
   if (!accessors || index >= accessors->size()) return parseError(name + " does not exist");
@@ -184,9 +186,11 @@ Status accessorLayout(const Json& document, size_t index, const std::vector<uint
                                            viewIndex, span));
     layout->buffer = span.buffer;
     layout->offset = span.offset + byteOffset;
-  } else if (layout->count * uint64_t(layout->components) > kMaxZeroFilledAccessorValues) {
-    return errorStatus(StatusCode::LimitExceeded, name + " has no bufferView and " + std::to_string(layout->count) +
-                                                      " elements, more than pwmesh zero-fills");
+  } else if (capZeroFill && layout->count * uint64_t(layout->components) > kMaxZeroFilledAccessorValues) {
+    return errorStatus(StatusCode::LimitExceeded,
+                       name + " has no bufferView, so it reads as zeros, and its " + std::to_string(layout->count) + " " +
+                           layout->type + " elements are " + std::to_string(layout->count * uint64_t(layout->components)) +
+                           " values: more than the " + std::to_string(kMaxZeroFilledAccessorValues) + " pwmesh zero-fills");
   }
   if (gltf_json::has(accessor, "sparse"))
     PWMESH_RETURN_IF_ERROR(sparseLayout(accessor.at("sparse"), name, document, bufferSizes, layout));
@@ -297,14 +301,15 @@ Result<AccessorValues> decodeAccessor(const GltfSource& source, size_t index) {
   return result;
 }
 
-Status checkGltfLayout(const nlohmann::json& document, const std::vector<uint64_t>& bufferSizes) {
+Status checkGltfLayout(const nlohmann::json& document, const std::vector<uint64_t>& bufferSizes,
+                       const std::set<uint64_t>& notZeroFilled) {
   for (size_t i = 0; i < gltf_json::arraySize(document, "bufferViews"); ++i) {
     ViewSpan span;
     PWMESH_RETURN_IF_ERROR(viewSpan(document, i, bufferSizes, &span));
   }
   for (size_t i = 0; i < gltf_json::arraySize(document, "accessors"); ++i) {
     AccessorLayout layout;
-    PWMESH_RETURN_IF_ERROR(accessorLayout(document, i, bufferSizes, &layout));
+    PWMESH_RETURN_IF_ERROR(accessorLayout(document, i, bufferSizes, &layout, !notZeroFilled.count(i)));
   }
   const size_t viewCount = gltf_json::arraySize(document, "bufferViews");
   for (size_t i = 0; i < gltf_json::arraySize(document, "images"); ++i) {

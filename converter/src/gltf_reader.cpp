@@ -120,6 +120,29 @@ Status checkTopLevel(const Json& document) {
   return Status::ok();
 }
 
+// The accessors whose values a KHR_draco_mesh_compression primitive decodes
+// from its bufferView (the indices, and each attribute the extension names):
+// they have no bufferView but are not zeros, so the zero-fill cap is not theirs.
+std::set<uint64_t> dracoFilledAccessors(const Json& document) {
+  std::set<uint64_t> out;
+  for (size_t m = 0; m < gltf_json::arraySize(document, "meshes"); ++m) {
+    const Json& mesh = document.at("meshes")[m];
+    for (size_t p = 0; p < gltf_json::arraySize(mesh, "primitives"); ++p) {
+      const Json& primitive = mesh.at("primitives")[p];
+      const Json* draco = dracoExtensionOf(primitive);
+      if (!draco) continue;
+      uint64_t index = 0;
+      if (gltf_json::has(primitive, "indices") && gltf_json::asUint(primitive.at("indices"), &index)) out.insert(index);
+      if (!gltf_json::has(*draco, "attributes") || !draco->at("attributes").is_object() || !gltf_json::has(primitive, "attributes"))
+        continue;
+      const Json& attributes = primitive.at("attributes");
+      for (const auto& [semantic, id] : draco->at("attributes").items())
+        if (gltf_json::has(attributes, semantic.c_str()) && gltf_json::asUint(attributes.at(semantic), &index)) out.insert(index);
+    }
+  }
+  return out;
+}
+
 // The declared byteLength of every buffer, checked against what can back it.
 Status declaredBufferSizes(const Json& document, const GlbChunks* glb, std::vector<uint64_t>* sizes) {
   const size_t count = gltf_json::arraySize(document, "buffers");
@@ -556,7 +579,7 @@ Result<Scene> readGltfUnchecked(const std::string& path) {
   PWMESH_RETURN_IF_ERROR(checkRequiredExtensions(document).withContext(path));
   std::vector<uint64_t> bufferSizes;
   PWMESH_RETURN_IF_ERROR(declaredBufferSizes(document, source->binary ? &glb : nullptr, &bufferSizes).withContext(path));
-  PWMESH_RETURN_IF_ERROR(checkGltfLayout(document, bufferSizes).withContext(path));
+  PWMESH_RETURN_IF_ERROR(checkGltfLayout(document, bufferSizes, dracoFilledAccessors(document)).withContext(path));
 
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &refuseWrite, nullptr});

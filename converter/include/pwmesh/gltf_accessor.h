@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -55,7 +56,10 @@ Result<AccessorValues> decodeAccessor(const GltfSource& source, size_t index);
 // Checks, without reading any bytes, that every bufferView lies inside its
 // buffer and every accessor (and sparse block) inside its bufferView, given
 // the byte size of each buffer; and that component types, types and counts
-// are valid. Sparse index values are checked by decodeAccessor.
-Status checkGltfLayout(const nlohmann::json& document, const std::vector<uint64_t>& bufferSizes);
+// are valid. Sparse index values are checked by decodeAccessor. The accessors
+// in notZeroFilled (those a Draco primitive's data fills) skip the zero-fill
+// cap; decodeAccessor still applies it to them.
+Status checkGltfLayout(const nlohmann::json& document, const std::vector<uint64_t>& bufferSizes,
+                       const std::set<uint64_t>& notZeroFilled = {});
 
 }  // namespace pwmesh
