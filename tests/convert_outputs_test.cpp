@@ -36,36 +36,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-
-struct Asset {
-  std::string name, path;
-};
-
-// The samples, and the shared glTF models when present (the large ones not under sanitizers).
-std::vector<Asset> assets() {
-  std::vector<Asset> out;
-  for (const char* s : {"Fox.glb", "BoxTextured.glb", "spot.obj"}) out.push_back({s, test::samplePath(s)});
-  const std::pair<const char*, bool> shared[] = {{"Duck.glb", false},
-                                                 {"SheenCloth.glb", true},
-                                                 {"FlightHelmet/FlightHelmet.gltf", true},
-                                                 {"MorphStressTest/MorphStressTest.gltf", false}};
-  for (const auto& [name, large] : shared) {
-    const std::string path = test::sharedModel(name);
-    if (!path.empty() && !(large && kSanitized)) out.push_back({name, path});
-  }
-  return out;
-}
-
-std::string safeName(std::string s) {
-  for (char& c : s)
-    if (c == '/' || c == '.') c = '_';
-  return s;
-}
+using Asset = test::ConversionAsset;
+using test::kSanitized;
+using test::safeName;
 
 std::string tool() { return test::pwmeshTool(); }
 std::string q(const std::string& s) { return test::shellQuote(s); }
@@ -138,7 +111,7 @@ class ConvertOutputs : public ::testing::TestWithParam<const char*> {};
 TEST_P(ConvertOutputs, ValidVerifiedAndReadByOtherLoaders) {
   ASSERT_TRUE(test::nodeToolsInstalled());
   const std::string mode = GetParam();
-  for (const Asset& asset : assets()) {
+  for (const Asset& asset : test::conversionAssets()) {
     SCOPED_TRACE(asset.name + " --fallback " + mode);
     const std::string out = test::tempPath("outputs_" + safeName(asset.name) + "_" + mode + ".glb");
     const test::CommandResult converted = pwmesh("convert --quiet " + q(asset.path) + " " + q(out) + " --fallback " + mode);
@@ -273,7 +246,7 @@ TEST(ConvertOutputs, VerifyFindsAChangedDocument) {
 
 TEST(ConvertOutputs, SplitLevelsWritesOneValidFilePerLevel) {
   ASSERT_TRUE(test::nodeToolsInstalled());
-  for (const Asset& asset : assets()) {
+  for (const Asset& asset : test::conversionAssets()) {
     SCOPED_TRACE(asset.name);
     const std::string dir = test::tempPath("split_" + safeName(asset.name));
     fs::remove_all(dir);

@@ -1,6 +1,6 @@
-// Reading back what the converter wrote, for the conversion tests: a GLB's
-// document and BIN chunk, and the open edges of a triangle list (where a
-// cracked seam would show).
+// For the conversion tests: the assets they convert, and reading back what
+// the converter wrote (a GLB's document and BIN chunk, and the open edges of a
+// triangle list, where a cracked seam would show).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,13 +8,48 @@
 #include <algorithm>
 #include <cstdint>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "pwmesh/glb_container.h"
 #include "pwmesh/gltf_source.h"
+#include "test_paths.h"
 
 namespace pwmesh::test {
+
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
+struct ConversionAsset {
+  std::string name, path;
+};
+
+// The samples, and the shared glTF models when present (the large ones not
+// under sanitizers, to keep the run short).
+inline std::vector<ConversionAsset> conversionAssets() {
+  std::vector<ConversionAsset> out;
+  for (const char* s : {"Fox.glb", "BoxTextured.glb", "spot.obj"}) out.push_back({s, samplePath(s)});
+  const std::pair<const char*, bool> shared[] = {{"Duck.glb", false},
+                                                 {"SheenCloth.glb", true},
+                                                 {"FlightHelmet/FlightHelmet.gltf", true},
+                                                 {"MorphStressTest/MorphStressTest.gltf", false}};
+  for (const auto& [name, large] : shared) {
+    const std::string path = sharedModel(name);
+    if (!path.empty() && !(large && kSanitized)) out.push_back({name, path});
+  }
+  return out;
+}
+
+// An asset name as part of a file name.
+inline std::string safeName(std::string s) {
+  for (char& c : s)
+    if (c == '/' || c == '.') c = '_';
+  return s;
+}
 
 // The GLB's document and BIN chunk as a GltfSource (enough for decodeAccessor).
 inline GltfSource glbSource(const std::vector<uint8_t>& glb) {

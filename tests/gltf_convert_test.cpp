@@ -11,15 +11,14 @@
 
 #include "glb_test_helpers.h"
 #include "node_tools.h"
-#include "pwmesh/attribute_quantizer.h"
 #include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/converted_check.h"
 #include "pwmesh/file_io.h"
 #include "pwmesh/glb_container.h"
 #include "pwmesh/gltf_accessor.h"
 #include "pwmesh/gltf_converter.h"
 #include "pwmesh/gltf_source.h"
 #include "pwmesh/lossless_check.h"
-#include "pwmesh/position_quantizer.h"
 #include "pwmesh/scene_reader.h"
 #include "test_paths.h"
 
@@ -28,39 +27,7 @@ namespace {
 
 using nlohmann::json;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-
-struct Asset {
-  std::string name;
-  std::string path;
-  bool large = false;  // skipped in sanitizer builds to keep the run short
-};
-
-std::vector<Asset> assets() {
-  std::vector<Asset> out;
-  for (const char* s : {"Fox.glb", "BoxTextured.glb", "spot.obj"}) out.push_back({s, test::samplePath(s)});
-  const std::pair<const char*, bool> shared[] = {{"Duck.glb", false},
-                                                 {"SheenCloth.glb", true},
-                                                 {"FlightHelmet/FlightHelmet.gltf", true},
-                                                 {"MorphStressTest/MorphStressTest.gltf", false}};
-  for (const auto& [name, large] : shared) {
-    const std::string path = test::sharedModel(name);
-    if (!path.empty()) out.push_back({name, path, large});
-  }
-  return out;
-}
-
 const char* modeName(FallbackMode m) { return m == FallbackMode::Base ? "base" : m == FallbackMode::Full ? "full" : "none"; }
-
-std::string safeName(std::string s) {
-  for (char& c : s)
-    if (c == '/' || c == '.') c = '_';
-  return s;
-}
 
 // The stream of one progressive primitive, gathered from its level bufferViews,
 // decoded level by level. Also checks the views are contiguous at the end of BIN.
@@ -97,24 +64,6 @@ DecodedPrimitive decodeFromViews(const GltfSource& out, const json& ext, uint64_
   return d;
 }
 
-// The input primitive as the codec should reproduce it.
-WedgeGridMesh sourceOnGrid(const Primitive& p, const codec::StreamHeader& header) {
-  WedgeGridMesh s;
-  s.positions = quantizePositions(p.positions.data(), p.vertexCount(), header.grid);
-  s.triangles = p.indices;
-  for (uint32_t v = 0; v < p.vertexCount(); ++v) s.wedgeVertex.push_back(v);
-  s.stride = header.attributeStride();
-  s.wedgeValues.resize(size_t(p.vertexCount()) * size_t(s.stride));
-  int offset = 0;
-  for (codec::AttributeDescriptor d : header.attributes) {
-    const VertexAttribute* a = p.findAttribute(d.name);
-    EXPECT_NE(a, nullptr) << d.name;
-    if (a) quantizeAttribute(d, a->values.data(), p.vertexCount(), s.wedgeValues.data() + offset, s.stride);
-    offset += d.codedComponents();
-  }
-  return s;
-}
-
 Result<ConvertResult> convertFile(const std::string& path, FallbackMode mode) {
   Result<Scene> scene = readScene(path);
   if (!scene) return scene.status();
@@ -128,15 +77,14 @@ class ConvertAsset : public ::testing::TestWithParam<FallbackMode> {};
 TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
   ASSERT_TRUE(test::nodeToolsInstalled());
   const FallbackMode mode = GetParam();
-  for (const Asset& asset : assets()) {
-    if (asset.large && kSanitized) continue;
+  for (const test::ConversionAsset& asset : test::conversionAssets()) {
     SCOPED_TRACE(asset.name + " fallback " + modeName(mode));
     Result<Scene> input = readScene(asset.path);
     ASSERT_TRUE(input) << input.status().message();
     Result<ConvertResult> converted = convertFile(asset.path, mode);
     ASSERT_TRUE(converted) << converted.status().message();
     EXPECT_EQ(converted->primitives.size(), input->primitives.size());
-    const std::string outPath = test::tempPath("convert_" + safeName(asset.name) + "_" + modeName(mode) + ".glb");
+    const std::string outPath = test::tempPath("convert_" + test::safeName(asset.name) + "_" + modeName(mode) + ".glb");
     ASSERT_TRUE(writeFileBytes(outPath, converted->glb).isOk());
 
     const test::CommandResult validation = test::validateGltf(outPath);
@@ -180,7 +128,9 @@ TEST_P(ConvertAsset, ValidatesDecodesAndIsLossless) {
         EXPECT_EQ(ext["attributes"][a.name], primitive["attributes"][a.name]) << a.name;
 
       const codec::MeshState& last = decoded.levels.back();
-      const WedgeGridMesh expected = sourceOnGrid(source, decoded.header);
+      Status onGrid;
+      const WedgeGridMesh expected = originalOnGrid(source, decoded.header, &onGrid);
+      EXPECT_TRUE(onGrid.isOk()) << onGrid.message();
       if (decoded.header.attributes.empty()) {
         const Status same = checkSameOnGrid({expected.positions, expected.triangles}, {last.positions, last.triangles});
         EXPECT_TRUE(same.isOk()) << same.message();

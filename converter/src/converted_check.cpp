@@ -51,8 +51,8 @@ Result<std::pair<const uint8_t*, size_t>> viewBytes(const GltfSource& source, co
   return std::make_pair(source.buffers[buffer].data() + offset, size_t(length));
 }
 
-// The original primitive as the codec must reproduce it: positions on the
-// stream's grid, attributes quantized as the stream's descriptors say.
+}  // namespace
+
 WedgeGridMesh originalOnGrid(const Primitive& p, const codec::StreamHeader& header, Status* status) {
   WedgeGridMesh s;
   s.positions = quantizePositions(p.positions.data(), p.vertexCount(), header.grid);
@@ -75,6 +75,8 @@ WedgeGridMesh originalOnGrid(const Primitive& p, const codec::StreamHeader& head
                       std::to_string(header.attributes.size()));
   return s;
 }
+
+namespace {
 
 Result<ConvertedPrimitiveCheck> checkProgressive(const Primitive& original, const GltfSource& converted, const Json& ext,
                                                  int mesh, int primitive) {

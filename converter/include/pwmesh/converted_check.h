@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "pwmesh/codec/format.h"
+#include "pwmesh/lossless_check.h"
 #include "pwmesh/mesh.h"
 #include "pwmesh/status.h"
 
@@ -40,5 +42,10 @@ struct ConvertedCheck {
 // first difference in one line (StatusCode::Corrupt), or why a file could not
 // be read.
 Result<ConvertedCheck> checkConverted(const Scene& original, const Scene& converted);
+
+// The original primitive as the codec must reproduce it: positions on the
+// stream's grid, attributes quantized as the stream's descriptors say. Sets
+// *status (Corrupt) when the stream's attributes are not the primitive's.
+WedgeGridMesh originalOnGrid(const Primitive& p, const codec::StreamHeader& header, Status* status);
 
 }  // namespace pwmesh
