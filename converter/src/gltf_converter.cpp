@@ -39,24 +39,11 @@ void addIndex(const Json& value, std::set<uint64_t>& out) {
   if (gltf_json::asUint(value, &index)) out.insert(index);
 }
 
-// Calls f(mesh, primitive, json) on every primitive of the document (J is
-// Json or const Json).
-template <typename J, typename F>
-void forEachPrimitive(J& document, F&& f) {
-  if (!gltf_json::findArray(document, "meshes")) return;
-  auto& meshes = document.at("meshes");
-  for (size_t m = 0; m < meshes.size(); ++m) {
-    if (!gltf_json::findArray(meshes[m], "primitives")) continue;
-    auto& primitives = meshes[m].at("primitives");
-    for (size_t p = 0; p < primitives.size(); ++p) f(int(m), int(p), primitives[p]);
-  }
-}
-
 // Calls f(json&) on every place that holds an accessor index, other than the
 // attributes/indices of primitives in `skip` (mesh, primitive).
 template <typename F>
 void forEachAccessorReference(Json& document, const std::set<std::pair<int, int>>& skip, F&& f) {
-  forEachPrimitive(document, [&](int m, int p, Json& primitive) {
+  gltf_json::forEachPrimitive(document, [&](int m, int p, Json& primitive) {
     if (!skip.count({m, p})) {
       if (gltf_json::has(primitive, "attributes") && primitive["attributes"].is_object())
         for (auto& [name, value] : primitive["attributes"].items()) f(value);
@@ -115,7 +102,7 @@ void removeExtensionName(Json& document, const char* list, const char* extension
 // Calls f(mesh, primitive, bufferView) for every KHR_draco_mesh_compression primitive.
 template <typename F>
 void forEachDracoView(const Json& document, F&& f) {
-  forEachPrimitive(document, [&](int m, int p, const Json& primitive) {
+  gltf_json::forEachPrimitive(document, [&](int m, int p, const Json& primitive) {
     const Json* draco = dracoExtensionOf(primitive);
     uint64_t view = 0;
     if (draco && gltf_json::has(*draco, "bufferView") && gltf_json::asUint(draco->at("bufferView"), &view)) f(m, p, view);
@@ -126,7 +113,7 @@ void forEachDracoView(const Json& document, F&& f) {
 // primitive has it, it leaves extensionsUsed/Required too.
 void removeDracoExtension(Json& document, const std::set<std::pair<int, int>>& replaced) {
   bool stillUsed = false;
-  forEachPrimitive(document, [&](int m, int p, Json& primitive) {
+  gltf_json::forEachPrimitive(document, [&](int m, int p, Json& primitive) {
     if (!dracoExtensionOf(primitive)) return;
     if (!replaced.count({m, p})) {
       stillUsed = true;

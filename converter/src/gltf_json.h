@@ -78,4 +78,17 @@ inline bool getBool(const Json& object, const char* key, bool defaultValue) {
   return object.at(key).get<bool>();
 }
 
+// Calls f(mesh, primitive, json) on every primitive of the document (J is
+// Json or const Json).
+template <typename J, typename F>
+void forEachPrimitive(J& document, F&& f) {
+  if (!findArray(document, "meshes")) return;
+  auto& meshes = document.at("meshes");
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    if (!findArray(meshes[m], "primitives")) continue;
+    auto& primitives = meshes[m].at("primitives");
+    for (size_t p = 0; p < primitives.size(); ++p) f(int(m), int(p), primitives[p]);
+  }
+}
+
 }  // namespace pwmesh::gltf_json

@@ -125,21 +125,17 @@ Status checkTopLevel(const Json& document) {
 // they have no bufferView but are not zeros, so the zero-fill cap is not theirs.
 std::set<uint64_t> dracoFilledAccessors(const Json& document) {
   std::set<uint64_t> out;
-  for (size_t m = 0; m < gltf_json::arraySize(document, "meshes"); ++m) {
-    const Json& mesh = document.at("meshes")[m];
-    for (size_t p = 0; p < gltf_json::arraySize(mesh, "primitives"); ++p) {
-      const Json& primitive = mesh.at("primitives")[p];
-      const Json* draco = dracoExtensionOf(primitive);
-      if (!draco) continue;
-      uint64_t index = 0;
-      if (gltf_json::has(primitive, "indices") && gltf_json::asUint(primitive.at("indices"), &index)) out.insert(index);
-      if (!gltf_json::has(*draco, "attributes") || !draco->at("attributes").is_object() || !gltf_json::has(primitive, "attributes"))
-        continue;
-      const Json& attributes = primitive.at("attributes");
-      for (const auto& [semantic, id] : draco->at("attributes").items())
-        if (gltf_json::has(attributes, semantic.c_str()) && gltf_json::asUint(attributes.at(semantic), &index)) out.insert(index);
-    }
-  }
+  gltf_json::forEachPrimitive(document, [&](int, int, const Json& primitive) {
+    const Json* draco = dracoExtensionOf(primitive);
+    if (!draco) return;
+    uint64_t index = 0;
+    if (gltf_json::has(primitive, "indices") && gltf_json::asUint(primitive.at("indices"), &index)) out.insert(index);
+    if (!gltf_json::has(*draco, "attributes") || !draco->at("attributes").is_object() || !gltf_json::has(primitive, "attributes"))
+      return;
+    const Json& attributes = primitive.at("attributes");
+    for (const auto& [semantic, id] : draco->at("attributes").items())
+      if (gltf_json::has(attributes, semantic.c_str()) && gltf_json::asUint(attributes.at(semantic), &index)) out.insert(index);
+  });
   return out;
 }
 
