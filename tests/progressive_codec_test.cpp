@@ -85,8 +85,8 @@ TEST(ProgressiveCodec, LosslessOnGeneratedMeshes) {
   roundTrip(test::makeNonManifoldBook(3, 8), options, false, "non-manifold book");
 }
 
-// Edge lengths are kept in 32 bits up to Q = 15 and in 64 bits above: both must decode exactly.
-TEST(ProgressiveCodec, LosslessOnBothSidesOfTheEdgeLengthWidth) {
+// Squared edge lengths (the contexts) pass 2^32 from Q = 16: every grid size must decode exactly.
+TEST(ProgressiveCodec, LosslessFromCoarseToFineGrids) {
   for (int q : {8, 15, 16, 20}) {
     EncodeOptions options;
     options.quantBits = q;

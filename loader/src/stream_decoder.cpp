@@ -40,7 +40,12 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
                                              " bytes, got " + std::to_string(size));
   // Streaming level by level: grow the mesh geometrically (never past the
   // last level's declared size), so it is copied a few times, not per level.
-  if (mesh_.triangles.capacity() < 3 * size_t(entry.triangleCount)) reserveFor(growthTarget(level));
+  // The last level's working buffers go first, so as not to hold them and
+  // both copies of the growing arrays at once.
+  if (mesh_.triangles.capacity() < 3 * size_t(entry.triangleCount)) {
+    scratch_.releaseLevelBuffers();
+    reserveFor(growthTarget(level));
+  }
   RangeDecoder coder(data, entry.byteLength);
   NoOracle oracle;
   // Refinement checks everything before it touches the mesh; the models are
@@ -54,12 +59,11 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
   }
   ++levelsDecoded_;
   // After the last level only the mesh (and the list of rewritten slots) is
-  // needed: give the working buffers, and the twins only refinement walks, back.
+  // needed: give the working buffers back (refineLevel has released the twins).
   if (finalLevel) {
     std::vector<uint32_t> rewritten = std::move(scratch_.holeFaces);
     scratch_ = RefinementScratch();
     scratch_.holeFaces = std::move(rewritten);
-    mesh_.twins = {};
   }
   return Status::ok();
 }
@@ -82,14 +86,11 @@ void StreamDecoder::reserveFor(uint32_t lastLevel) {
   // The counts were checked against the limits when the header was read.
   const uint32_t last = static_cast<uint32_t>(std::min<size_t>(lastLevel, header_.levels.size() - 1));
   const LevelEntry& e = header_.levels[last];
-  // Edge lengths are kept for the contexts of every level but the stream's final one.
-  if (last > 0) {
-    const uint32_t withLengths = last + 1 == header_.levels.size() ? last - 1 : last;
-    scratch_.edgeLength.reserve(header_.grid.bits, 3 * size_t(header_.levels[withLengths].triangleCount));
-  }
   mesh_.positions.reserve(3 * size_t(e.vertexCount));
   mesh_.triangles.reserve(3 * size_t(e.triangleCount));
-  mesh_.twins.reserve(3 * size_t(e.triangleCount));
+  // The final level neither walks nor keeps the twins of its own triangles.
+  const uint32_t walked = last > 0 && last + 1 == header_.levels.size() ? last - 1 : last;
+  mesh_.twins.reserve(3 * size_t(header_.levels[walked].triangleCount));
   if (mesh_.adaptive) mesh_.precisionShift.reserve(e.vertexCount);
   if (mesh_.hasWedges()) {
     mesh_.cornerWedges.reserve(3 * size_t(e.triangleCount));

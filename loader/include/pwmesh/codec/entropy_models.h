@@ -21,8 +21,13 @@ struct BitModel {
   uint16_t p = kProbOne / 2;
   uint8_t uses = 0;
 
-  // shift = clamp(1 + floor(log2(uses + 1)), 2, 6), with uses saturating at 31.
-  int shift() const { return uses < 3 ? 2 : uses < 7 ? 3 : uses < 15 ? 4 : uses < 31 ? 5 : 6; }
+  // shift = clamp(1 + floor(log2(uses + 1)), 2, 6), with uses saturating at 31;
+  // a table, since every coded bit asks.
+  int shift() const {
+    static constexpr uint8_t kShift[32] = {2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4, 5,
+                                           5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 6};
+    return kShift[uses];
+  }
   void update(int bit) {
     const int s = shift();
     if (bit == 0) p = static_cast<uint16_t>(p + ((kProbOne - p) >> s));

@@ -21,6 +21,22 @@ size_t capacityBytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 
+// Gives a vector's memory back. (`v = {}` would not: it assigns an empty
+// initializer list and keeps the capacity.)
+template <class T>
+void releaseMemory(std::vector<T>& v) {
+  std::vector<T>().swap(v);
+}
+
+// Room for n elements in an empty vector, without holding the old block and
+// the new one at once as reserve would.
+template <class T>
+void reserveEmpty(std::vector<T>& v, size_t n) {
+  if (v.capacity() >= n) return;
+  releaseMemory(v);
+  v.reserve(n);
+}
+
 struct MeshState {
   std::vector<int32_t> positions;  // x, y, z grid coordinates per vertex
   std::vector<uint32_t> triangles; // 3 vertex indices per triangle

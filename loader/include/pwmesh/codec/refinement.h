@@ -19,7 +19,6 @@
 #include <string>
 #include <vector>
 
-#include "pwmesh/codec/edge_lengths.h"
 #include "pwmesh/codec/entropy_models.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/codec/integer_coder.h"
@@ -57,14 +56,13 @@ struct RefinementModels {
 // One new vertex found while reading a level.
 struct SplitRecord {
   uint32_t firstHalfEdge;   // a->b, in the triangle where the edge was visited
-  int32_t secondHalfEdge;   // b->a, or kBoundary
   uint32_t sideBegin[2];    // offsets into RefinementScratch::polygon for each side
   uint8_t sideCount[2];     // m of each side (0 for the missing side of a boundary edge)
   uint32_t wedge[2];        // the new vertex's wedge on each side (the same one unless a seam runs a-c-b)
 };
 
 // Buffers reused from level to level so that refinement allocates only when the
-// mesh grows. A scratch belongs to one mesh: it caches the mesh's edge lengths.
+// mesh grows.
 struct RefinementScratch {
   std::vector<SplitRecord> splits;
   std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
@@ -76,19 +74,32 @@ struct RefinementScratch {
   // k is an outer edge of its hole. All clear between levels except at the
   // last level's holeFaces, and cleared there, not whole: a level costs what it changes.
   std::vector<uint8_t> consumed;
-  std::vector<uint32_t> vertexStamp;   // per vertex: last split that used it (distinctness check)
-  EdgeLengths edgeLength;              // per half-edge: squared length, kept up to date from level to level
+  // Per vertex: 1 while the split being read uses it (the distinctness check).
+  // All clear between splits; marksDirty says a failed level left some set.
+  std::vector<uint8_t> inSplit;
+  bool marksDirty = false;
   std::vector<uint32_t> lastSlots;     // per new vertex and side: the fan triangle appended at the end
-  std::vector<int32_t> newPositions;   // 3 per new vertex
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
-  uint32_t stamp = 0;
+
+  // Gives back the buffers that only live within a level (the others carry
+  // state from one level to the next), e.g. before the mesh grows.
+  void releaseLevelBuffers() {
+    releaseMemory(splits);
+    releaseMemory(polygon);
+    releaseMemory(polygonWedges);
+    releaseMemory(outerEdges);
+    releaseMemory(outerTwins);
+    releaseMemory(lastSlots);
+    releaseMemory(newWedgeValues);
+    releaseMemory(newShifts);
+  }
 
   // Heap bytes of every buffer above: a new one goes in here too.
   size_t memoryBytes() const {
     return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
-           capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(vertexStamp) +
-           edgeLength.memoryBytes() + capacityBytes(lastSlots) + capacityBytes(newPositions) + capacityBytes(newWedgeValues) +
+           capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(inSplit) +
+           capacityBytes(lastSlots) + capacityBytes(newWedgeValues) +
            capacityBytes(newShifts);
   }
 };
@@ -117,30 +128,50 @@ inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
   return squaredDistance(&m.positions[3 * size_t(a)], &m.positions[3 * size_t(b)]);
 }
 
+// Squared lengths of triangle t's half-edges, by corner: out[k] is the length
+// of half-edge 3t + k. Computed from the positions when a context needs them:
+// storing them per half-edge would cost as much memory as the twins.
+inline void triangleLengths(const MeshState& m, uint32_t t, int64_t out[3]) {
+  const int32_t* p[3] = {&m.positions[3 * size_t(m.triangles[3 * size_t(t)])], &m.positions[3 * size_t(m.triangles[3 * size_t(t) + 1])],
+                         &m.positions[3 * size_t(m.triangles[3 * size_t(t) + 2])]};
+  out[0] = squaredDistance(p[0], p[1]);
+  out[1] = squaredDistance(p[1], p[2]);
+  out[2] = squaredDistance(p[2], p[0]);
+}
+
+// The squared lengths of the two edges that half-edge e's triangle adds at its
+// apex: next(e) and prev(e).
+inline void apexLengths(const MeshState& m, uint32_t e, int64_t& next, int64_t& prev) {
+  const int32_t* apex = &m.positions[3 * size_t(m.triangles[prevHalfEdge(e)])];
+  next = squaredDistance(&m.positions[3 * size_t(m.to(e))], apex);
+  prev = squaredDistance(apex, &m.positions[3 * size_t(m.from(e))]);
+}
+
 // The split-bit context of half-edge h (and its twin): is the edge strictly
 // the longest of each triangle beside it (split edges usually are, since they
 // span the vertex that was removed), is it on the boundary, does a
 // neighbouring triangle already belong to a hole, and how long is it against
-// the other edges of its triangles. `length` holds every half-edge's squared length.
-template <class Length>
-inline int splitContext(const int32_t* twins, const uint8_t* consumed, const Length* length, uint32_t h, int32_t twin) {
-  const int64_t self = static_cast<int64_t>(length[h]);
+// the other edges of its triangles. `lengths` are those of h's triangle (see triangleLengths).
+inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const int64_t lengths[3], uint32_t h, int32_t twin) {
+  const int c = static_cast<int>(h % 3);
+  const int64_t self = lengths[c];
   int64_t others = 0;
   int count = 0, longest = 0;
   bool nearHole = false;
-  // The triangle of half-edge e: its two other edges.
-  auto addTriangle = [&](uint32_t e) {
-    const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
-    const int64_t ln = static_cast<int64_t>(length[n]), lp = static_cast<int64_t>(length[p]);
+  const int32_t* twins = mesh.twins.data();
+  // The triangle of half-edge e, whose other two edges are ln and lp long.
+  auto addTriangle = [&](uint32_t e, int64_t ln, int64_t lp) {
     others += ln + lp;
     count += 2;
     longest += (self > ln && self > lp) ? 1 : 0;
-    const int32_t tn = twins[n], tp = twins[p];
+    const int32_t tn = twins[nextHalfEdge(e)], tp = twins[prevHalfEdge(e)];
     nearHole |= (tn >= 0 && consumed[static_cast<uint32_t>(tn) / 3]) || (tp >= 0 && consumed[static_cast<uint32_t>(tp) / 3]);
   };
-  addTriangle(h);
+  addTriangle(h, lengths[(c + 1) % 3], lengths[(c + 2) % 3]);
   if (twin >= 0) {
-    addTriangle(static_cast<uint32_t>(twin));
+    int64_t ln, lp;
+    apexLengths(mesh, static_cast<uint32_t>(twin), ln, lp);
+    addTriangle(static_cast<uint32_t>(twin), ln, lp);
   } else {
     ++longest;  // a boundary edge counts as longest on its missing side
   }
@@ -152,23 +183,20 @@ inline int splitContext(const int32_t* twins, const uint8_t* consumed, const Len
   return ((longest * 2 + (twin < 0 ? 1 : 0)) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
 }
 
-
-// The context of the bit that says whether a side's strip goes on across
-// edge `crossing` after `step` triangles. The strip's inner edges are
-// diagonals of the removed vertex's ring, about as long as the split edge;
-// the ring's own edges, where the strip stops, are about half as long.
-template <class Length>
-inline bool longestInTriangle(const Length* length, uint32_t h) {
-  return length[h] > length[nextHalfEdge(h)] && length[h] > length[prevHalfEdge(h)];
-}
-
-template <class Length>
-inline int sideContext(int kind, int step, const Length* length, uint32_t crossing, uint32_t across, uint32_t split) {
+// The context of the bit that says whether a side's strip goes on across an
+// edge after `step` triangles. The strip's inner edges are diagonals of the
+// removed vertex's ring, about as long as the split edge; the ring's own
+// edges, where the strip stops, are about half as long. `crossing` holds the
+// squared lengths of the crossed edge and of the other two edges of the
+// triangle on this side, `across` those of the triangle beyond's other two.
+inline int sideContext(int kind, int step, const int64_t crossing[3], const int64_t across[2], int64_t splitLength) {
   static constexpr int kTwentieths[kSideLengthBuckets - 1] = {5, 9, 14, 20};  // ratio of squared lengths
   int bucket = 0;
-  const int64_t crossed = static_cast<int64_t>(length[crossing]) * 20, splitLength = static_cast<int64_t>(length[split]);
+  const int64_t crossed = crossing[0] * 20;
   while (bucket < kSideLengthBuckets - 1 && crossed >= splitLength * kTwentieths[bucket]) ++bucket;
-  const int longest = (longestInTriangle(length, crossing) ? 2 : 0) + (longestInTriangle(length, across) ? 1 : 0);
+  const bool crossingLongest = crossing[0] > crossing[1] && crossing[0] > crossing[2];
+  const bool acrossLongest = crossing[0] > across[0] && crossing[0] > across[1];
+  const int longest = (crossingLongest ? 2 : 0) + (acrossLongest ? 1 : 0);
   return ((kind * kSideSteps + std::min(step, kSideSteps) - 1) * kSideLengthBuckets + bucket) * 4 + longest;
 }
 
@@ -183,9 +211,9 @@ inline int sideContext(int kind, int step, const Length* length, uint32_t crossi
 // or, in the last triangle, is the polygon edge that closes the side. Where
 // the strip cannot go on (a boundary, a triangle already in a hole, the
 // largest m) no bit is coded. `knownM` is the encoder's answer.
-template <class Coder, class Length>
-int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, RefinementScratch& s, const Length* lengths,
-             uint32_t start, int kind, int knownM) {
+template <class Coder>
+int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, RefinementScratch& s, uint32_t start, int kind,
+             int knownM) {
   // The two ends of the polygon, built inwards: front = P0, P1, ... and back =
   // P(m+1), P(m), ...; the same for wedges and for the outer edges.
   uint32_t front[kMaxSideVertices + 2], back[kMaxSideVertices + 2];
@@ -207,13 +235,30 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   backWedge[nb++] = wedges ? mesh.cornerWedges[startPrev] : 0;
   backOuter[nbo++] = startPrev;   // x->a
   uint32_t crossing = startNext;  // b->x
+  // Squared lengths of the current triangle's half-edges by corner, computed
+  // when the first bit needs them and carried from triangle to triangle.
+  int64_t lengths[3] = {-1, -1, -1};
+  int64_t splitLength = 0;
   int m = 1;
   for (;; ++m) {
     const int32_t t = mesh.twins[crossing];
     if (m >= kMaxSideVertices || t < 0 || s.consumed[static_cast<uint32_t>(t) / 3]) break;
-    BitModel& model = models.sideMore[sideContext(kind, m, lengths, crossing, static_cast<uint32_t>(t), start)];
-    if (!coder.codeBit(model, Coder::kIsEncoder && knownM > m ? 1 : 0)) break;
+    if (lengths[0] < 0) {
+      triangleLengths(mesh, start / 3, lengths);
+      splitLength = lengths[start % 3];
+    }
     const uint32_t entry = static_cast<uint32_t>(t);
+    const int c = static_cast<int>(crossing % 3);
+    const int64_t crossed[3] = {lengths[c], lengths[(c + 1) % 3], lengths[(c + 2) % 3]};
+    int64_t beyond[2];
+    apexLengths(mesh, entry, beyond[0], beyond[1]);
+    BitModel& model = models.sideMore[sideContext(kind, m, crossed, beyond, splitLength)];
+    if (!coder.codeBit(model, Coder::kIsEncoder && knownM > m ? 1 : 0)) break;
+    // Into the triangle beyond: its lengths are all known now.
+    const int e = static_cast<int>(entry % 3);
+    lengths[e] = crossed[0];
+    lengths[(e + 1) % 3] = beyond[0];
+    lengths[(e + 2) % 3] = beyond[1];
     current = entry / 3;
     s.holeFaces.push_back(current);
     s.consumed[current] = 1;
@@ -235,28 +280,24 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   frontOuter[nfo++] = crossing;  // the last triangle's remaining edge P(lo) -> P(lo+1)
   if (Coder::kIsEncoder && m != knownM) return 0;
 
+  // P0..P(m+1) is the front in order, then the back reversed (nf + nb = m + 2),
+  // and the outer edges likewise (nfo + nbo = m + 1). Appended one by one:
+  // resize would zero-fill through an out-of-line call, per side.
   const size_t base = s.polygon.size();
-  s.polygon.resize(base + static_cast<size_t>(m) + 2);
-  uint32_t* P = s.polygon.data() + base;
-  for (int i = 0; i < nf; ++i) P[i] = front[i];
-  for (int i = 0; i < nb; ++i) P[m + 1 - i] = back[i];
+  for (int i = 0; i < nf; ++i) s.polygon.push_back(front[i]);
+  for (int i = nb - 1; i >= 0; --i) s.polygon.push_back(back[i]);
+  const uint32_t* P = s.polygon.data() + base;
   if (wedges) {
-    s.polygonWedges.resize(s.polygon.size());
-    uint32_t* W = s.polygonWedges.data() + base;
-    for (int i = 0; i < nf; ++i) W[i] = frontWedge[i];
-    for (int i = 0; i < nb; ++i) W[m + 1 - i] = backWedge[i];
+    for (int i = 0; i < nf; ++i) s.polygonWedges.push_back(frontWedge[i]);
+    for (int i = nb - 1; i >= 0; --i) s.polygonWedges.push_back(backWedge[i]);
   }
-  const size_t outerBase = s.outerEdges.size();
-  s.outerEdges.resize(outerBase + static_cast<size_t>(m) + 1);
-  uint32_t* outer = s.outerEdges.data() + outerBase;
-  for (int i = 0; i < nfo; ++i) outer[i] = frontOuter[i];
-  for (int i = 0; i < nbo; ++i) outer[m - i] = backOuter[i];
-  // Every polygon vertex is distinct (a and b are checked by the caller's stamp).
+  for (int i = 0; i < nfo; ++i) s.outerEdges.push_back(frontOuter[i]);
+  for (int i = nbo - 1; i >= 0; --i) s.outerEdges.push_back(backOuter[i]);
+  // Every polygon vertex is distinct (a and b are marked by the caller).
   for (int i = 1; i <= m; ++i) {
-    if (s.vertexStamp[P[i]] == s.stamp) return 0;
-    s.vertexStamp[P[i]] = s.stamp;
+    if (s.inSplit[P[i]]) return 0;
+    s.inSplit[P[i]] = 1;
   }
-  for (int i = 0; i <= m; ++i) s.outerTwins.push_back(mesh.twins[outer[i]]);
   return m;
 }
 
@@ -265,263 +306,16 @@ inline int coefficientClass(int32_t v) {
   return a == 0 ? 0 : (a < 4 ? 1 : 2);
 }
 
-}  // namespace detail
-
-namespace detail {
-
-// refineLevel's body, for one width of the stored edge lengths.
-template <class Length, class Coder, class Oracle>
-Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
-                       const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima,
-                       bool finalLevel) {
-  std::vector<Length>& lengths = s.edgeLength.of<Length>();
-  const uint32_t V0 = mesh.vertexCount();
-  const uint32_t F0 = mesh.triangleCount();
-  auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
-
-  // Clear what the previous level (or a failed attempt at this one) marked.
-  for (uint32_t t : s.holeFaces)
-    if (t < s.consumed.size()) s.consumed[t] = 0;
-  s.splits.clear();
-  s.polygon.clear();
-  s.polygonWedges.clear();
-  s.holeFaces.clear();
-  s.outerEdges.clear();
-  s.outerTwins.clear();
-  s.consumed.resize(F0, 0);
-  if (s.vertexStamp.size() < V0) s.vertexStamp.resize(V0, 0);
-
-  // 1. Connectivity: split bits and side sizes, walking each hole right away so
-  //    that edges inside or beside it are known not to be split.
-  const uint32_t halfEdges = 3 * F0;
-  const uint32_t W0 = mesh.wedgeCount();
-  // Positions never move once decoded, so only the half-edges a level rewrote
-  // need new lengths (see the end of this function); the first level computes them all.
-  if (lengths.size() != halfEdges) {
-    lengths.resize(halfEdges);
-    for (uint32_t h = 0; h < halfEdges; ++h) lengths[h] = static_cast<Length>(detail::squaredLength(mesh, mesh.from(h), mesh.to(h)));
-  }
-  uint32_t addedTriangles = 0, addedWedges = 0;
-  for (uint32_t h = 0; h < halfEdges; ++h) {
-    if (s.consumed[h / 3]) {
-      h = h - h % 3 + 2;  // the rest of this triangle is inside a hole too
-      continue;
-    }
-    const int32_t twin = mesh.twins[h];
-    if (twin == kNonManifold) continue;
-    if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
-    if (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3]) continue;
-    const int context = detail::splitContext(mesh.twins.data(), s.consumed.data(), lengths.data(), h, twin);
-    const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
-    if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
-
-    SplitRecord r{};
-    r.firstHalfEdge = h;
-    r.secondHalfEdge = twin;
-    ++s.stamp;
-    if (s.stamp == 0) {  // wrapped: clear the stamps once every 4 billion splits
-      std::fill(s.vertexStamp.begin(), s.vertexStamp.end(), 0);
-      s.stamp = 1;
-    }
-    s.vertexStamp[mesh.from(h)] = s.stamp;
-    s.vertexStamp[mesh.to(h)] = s.stamp;
-    r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
-    const int first = detail::walkSide(coder, models, mesh, s, lengths.data(), h, twin < 0 ? 1 : 0, answer.firstSide);
-    if (first == 0) return corrupt("a split edge's strip does not match the mesh");
-    r.sideCount[0] = static_cast<uint8_t>(first);
-    r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
-    int second = 0;
-    if (twin >= 0) {
-      second = detail::walkSide(coder, models, mesh, s, lengths.data(), static_cast<uint32_t>(twin), 1 + std::min(first, 3), answer.secondSide);
-      if (second == 0) return corrupt("a split edge's strip does not match the mesh");
-    }
-    r.sideCount[1] = static_cast<uint8_t>(second);
-    addedTriangles += twin >= 0 ? 2 : 1;
-    if (mesh.hasWedges()) {
-      // A seam runs a-c-b when the coarse edge a-b already is one: the corners
-      // at a or b differ between its two sides. c then has a wedge per side.
-      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin[0];
-      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin[1];
-      const bool seam = twin >= 0 && (wf[first + 1] != wg[0] || wf[0] != wg[second + 1]);
-      r.wedge[0] = W0 + addedWedges++;
-      r.wedge[1] = seam ? W0 + addedWedges++ : r.wedge[0];
-    }
-    s.splits.push_back(r);
-  }
-  const uint32_t added = static_cast<uint32_t>(s.splits.size());
-  if (!mesh.hasWedges()) addedWedges = added;
-  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount ||
-      uint64_t(W0) + addedWedges != expected.wedgeCount)
-    return corrupt("level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
-                   " triangles, but its table entry says otherwise");
-
-  // Every polygon edge whose twin lies in another hole must be on that hole's polygon too.
-  auto outerBit = [](uint32_t h) { return static_cast<uint8_t>(2u << (h % 3)); };
-  for (uint32_t h : s.outerEdges) s.consumed[h / 3] |= outerBit(h);
-  for (int32_t t : s.outerTwins)
-    if (t >= 0 && s.consumed[static_cast<uint32_t>(t) / 3] && !(s.consumed[static_cast<uint32_t>(t) / 3] & outerBit(static_cast<uint32_t>(t))))
-      return corrupt("holes of one level overlap");
-
-  // 2. Geometry: a prediction from the ring plus a coded detail coefficient.
-  const int predictor = static_cast<int>(coder.codeDirect(2, static_cast<uint32_t>(Coder::kIsEncoder ? oracle.predictor() : 0)));
-  const int64_t quarters = kPredictorCentroidQuarters[predictor];
-  const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
-  s.newPositions.resize(3 * size_t(added));
-  s.newWedgeValues.clear();
-  s.newShifts.clear();
-  const int maxShift = grid.bits - kMinAdaptiveBits;
-  const int stride = mesh.attributeStride;
-  if (models.attribute.size() < size_t(stride) * kAttributeScaleBuckets) models.attribute.resize(size_t(stride) * kAttributeScaleBuckets);
-  bool ok = true;
-  for (uint32_t i = 0; i < added; ++i) {
-    const SplitRecord& r = s.splits[i];
-    const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
-    int64_t sum[3] = {0, 0, 0};
-    int64_t ring = 0;
-    int64_t span = 0;
-    for (int side = 0; side < 2; ++side) {
-      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
-      for (int t = 1; t <= r.sideCount[side]; ++t, ++ring)
-        for (int k = 0; k < 3; ++k) sum[k] += mesh.positions[3 * P[t] + k];
-    }
-    ring += 2;
-    int32_t prediction[3];
-    for (int k = 0; k < 3; ++k) {
-      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
-      sum[k] += pa + pb;
-      span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
-      // round(((4-q)/4) * (pa+pb)/2 + (q/4) * sum/ring), all terms non-negative
-      prediction[k] = static_cast<int32_t>(((4 - quarters) * (pa + pb) * ring + 2 * quarters * sum[k] + 4 * ring) / (8 * ring));
-    }
-    // Adaptive precision: the vertex is sent without its `shift` low bits and
-    // rebuilt at the centre of its cell; the prediction drops the same bits.
-    int shift = 0;
-    if (mesh.adaptive) {
-      const int context = std::min<int>(std::min(mesh.precisionShift[a], mesh.precisionShift[b]), kShiftContexts - 1);
-      shift = coder.codeSymbol(models.shift[size_t(context)], Coder::kIsEncoder ? oracle.shift(i) : 0);
-      if (shift > maxShift) return corrupt("a vertex's precision is below the minimum");
-      for (int k = 0; k < 3; ++k) prediction[k] >>= shift;
-      span >>= shift;
-      s.newShifts.push_back(static_cast<uint8_t>(shift));
-    }
-    const int scale = std::min(bitLength(static_cast<uint32_t>(span)), kCoefficientScaleBuckets - 1);
-    // The detail mostly lies along the surface normal, estimated from the
-    // split edge and the two apexes: its axis shares select the models and its
-    // sign (the surface is oriented) hints at the detail's sign.
-    const uint32_t x = s.polygon[r.sideBegin[0] + r.sideCount[0]];
-    int64_t across[3], edge[3];
-    for (int k = 0; k < 3; ++k) {
-      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
-      edge[k] = pb - pa;
-      across[k] = r.sideCount[1] ? px - mesh.positions[3 * s.polygon[r.sideBegin[1] + r.sideCount[1]] + k] : 2 * px - pa - pb;
-    }
-    const int64_t normal[3] = {edge[1] * across[2] - edge[2] * across[1], edge[2] * across[0] - edge[0] * across[2],
-                               edge[0] * across[1] - edge[1] * across[0]};
-    const __int128 n2 = static_cast<__int128>(normal[0]) * normal[0] + static_cast<__int128>(normal[1]) * normal[1] +
-                        static_cast<__int128>(normal[2]) * normal[2];
-    IntegerModel* scaleModels = &models.coefficient[scale * kCoefficientAxisContexts];
-    int32_t d[3];
-    int earlier = 0;
-    for (int k = 0; k < 3; ++k) {
-      const __int128 nk2 = static_cast<__int128>(normal[k]) * normal[k];
-      const int share = 2 * nk2 > n2 ? 2 : (8 * nk2 > n2 ? 1 : 0);
-      const int hint = share == 0 ? 0 : (normal[k] > 0 ? 1 : -1);
-      d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], Coder::kIsEncoder ? oracle.coefficient(i, k, prediction[k]) : 0, ok, hint);
-      earlier = std::max(earlier, detail::coefficientClass(d[k]));
-    }
-    for (int k = 0; k < 3; ++k) {
-      const int64_t v = int64_t(prediction[k]) + d[k];
-      if (!ok || v < 0 || v > (maxValue >> shift)) return corrupt("a vertex falls outside the quantization grid");
-      s.newPositions[3 * size_t(i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
-    }
-    // Attributes of the new wedges, predicted from the parents' wedges on the same side.
-    for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
-      if (side == 1 && r.wedge[1] == r.wedge[0]) break;
-      const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
-      const int m = r.sideCount[side];
-      const uint32_t wa = pw[side == 0 ? m + 1 : 0], wb = pw[side == 0 ? 0 : m + 1];
-      for (int c = 0; c < stride; ++c) {
-        const int64_t va = mesh.wedgeValues[size_t(wa) * size_t(stride) + size_t(c)];
-        const int64_t vb = mesh.wedgeValues[size_t(wb) * size_t(stride) + size_t(c)];
-        const int64_t both = va + vb;
-        const int32_t pred = static_cast<int32_t>(both >= 0 ? both / 2 : -((-both + 1) / 2));  // floor((va + vb) / 2)
-        const int bucket = std::min(bitLength(static_cast<uint32_t>(va > vb ? va - vb : vb - va)), kAttributeScaleBuckets - 1);
-        const int32_t delta = codeInteger(coder, models.attribute[size_t(c) * kAttributeScaleBuckets + size_t(bucket)],
-                                          Coder::kIsEncoder ? oracle.wedgeValue(i, side, c, pred) : 0, ok);
-        const int64_t value = int64_t(pred) + delta;
-        const int32_t bound = attributeMaxima[size_t(c)];
-        if (!ok || (bound >= 0 && (value < 0 || value > bound)) || value < INT32_MIN || value > INT32_MAX)
-          return corrupt("an attribute value falls outside its range");
-        s.newWedgeValues.push_back(static_cast<int32_t>(value));
-      }
-    }
-  }
-  if constexpr (!Coder::kIsEncoder) {
-    if (coder.overran()) return Status(StatusCode::Truncated, "level ends before its last symbol");
-  }
-
-  // 3. Topology: replace each hole by the fan around its new vertex. The first m
-  //    fan triangles of a side reuse the hole's slots; the last is appended.
-  const uint32_t F1 = F0 + addedTriangles;
-  mesh.triangles.resize(3 * size_t(F1));
-  mesh.twins.resize(3 * size_t(F1));
-  if (mesh.hasWedges()) mesh.cornerWedges.resize(3 * size_t(F1));
-  // The fans' edge lengths, for the next level (computed from the positions:
-  // the old slots they would be copied from are being rewritten).
-  const bool keepLengths = !finalLevel;
-  if (keepLengths) lengths.resize(3 * size_t(F1));
-  else s.edgeLength.release();
-  uint32_t appended = F0;
-  size_t holeCursor = 0, outerCursor = 0;
-  // From here on the old twins of the holes' half-edges live in outerTwins, so
-  // mesh.twins of an old outer edge is free to say which new half-edge replaced it.
-  // Fan slots of every side, kept to link the twins once all fans are written.
-  std::vector<uint32_t>& fanSlots = s.holeFaces;  // reused in place: slot t < m is holeFaces[t]
-  std::vector<uint32_t>& lastSlots = s.lastSlots;
-  lastSlots.resize(2 * size_t(added));
-  for (uint32_t i = 0; i < added; ++i) {
-    const SplitRecord& r = s.splits[i];
-    const uint32_t c = V0 + i;
-    for (int side = 0; side < 2; ++side) {
-      const int m = r.sideCount[side];
-      if (m == 0) continue;
-      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
-      const uint32_t last = appended++;
-      lastSlots[2 * size_t(i) + side] = last;
-      const int32_t* pc = &s.newPositions[3 * size_t(i)];
-      int64_t spoke = keepLengths ? detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[0])]) : 0;
-      for (int t = 0; t <= m; ++t) {
-        const uint32_t slot = t < m ? fanSlots[holeCursor + size_t(t)] : last;
-        uint32_t* tri = &mesh.triangles[3 * size_t(slot)];
-        tri[0] = c;
-        tri[1] = P[t];
-        tri[2] = P[t + 1];
-        if (mesh.hasWedges()) {
-          const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
-          uint32_t* cw = &mesh.cornerWedges[3 * size_t(slot)];
-          cw[0] = r.wedge[side];
-          cw[1] = pw[t];
-          cw[2] = pw[t + 1];
-        }
-        mesh.twins[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
-        if (keepLengths) {
-          const int64_t nextSpoke = detail::squaredDistance(pc, &mesh.positions[3 * size_t(P[t + 1])]);
-          Length* length = &lengths[3 * size_t(slot)];
-          length[0] = static_cast<Length>(spoke);
-          length[1] = static_cast<Length>(detail::squaredLength(mesh, P[t], P[t + 1]));
-          length[2] = static_cast<Length>(nextSpoke);
-          spoke = nextSpoke;
-        }
-      }
-      holeCursor += size_t(m);
-      outerCursor += size_t(m) + 1;
-    }
-  }
+// Step 3's second half, for every level but the final one: links the fans'
+// twins, inside each fan, across each split edge, and to the outer twins
+// (which may lie in another fan, replaced in the first half).
+inline void linkFanTwins(RefinementScratch& s, MeshState& mesh, uint32_t added) {
+  const std::vector<uint32_t>& fanSlots = s.holeFaces;
+  const std::vector<uint32_t>& lastSlots = s.lastSlots;
   // An outer edge whose old twin was in a hole too now meets that twin's replacement.
   for (int32_t& old : s.outerTwins)
     if (old >= 0 && s.consumed[static_cast<uint32_t>(old) / 3]) old = mesh.twins[static_cast<uint32_t>(old)];
-  holeCursor = 0;
-  outerCursor = 0;
+  size_t holeCursor = 0, outerCursor = 0;
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
     uint32_t firstSlot[2] = {0, 0}, lastSlot[2] = {0, 0};
@@ -561,7 +355,276 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
       mesh.twins[3 * lastSlot[0] + 2] = kBoundary;
     }
   }
-  mesh.positions.insert(mesh.positions.end(), s.newPositions.begin(), s.newPositions.end());
+}
+
+}  // namespace detail
+
+// Reads (or, for the encoder, writes) one refinement level and applies it to
+// `mesh`. On failure `mesh` is unchanged: the topology is only touched once
+// every symbol of the level has been read and checked. After the `finalLevel`
+// nothing walks the mesh again, so its twins are neither updated nor kept.
+template <class Coder, class Oracle>
+Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
+                   const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima,
+                   bool finalLevel = false) {
+  const uint32_t V0 = mesh.vertexCount();
+  const uint32_t F0 = mesh.triangleCount();
+  auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
+
+  // Clear what the previous level (or a failed attempt at this one) marked.
+  for (uint32_t t : s.holeFaces)
+    if (t < s.consumed.size()) s.consumed[t] = 0;
+  s.splits.clear();
+  s.polygon.clear();
+  s.polygonWedges.clear();
+  s.holeFaces.clear();
+  s.outerEdges.clear();
+  s.outerTwins.clear();
+  s.consumed.resize(F0, 0);
+  if (s.marksDirty) std::fill(s.inSplit.begin(), s.inSplit.end(), uint8_t(0));
+  if (s.inSplit.size() < V0) s.inSplit.resize(V0, 0);
+  // Room for this level's records, from its declared counts (already checked
+  // against the limits), so that they are not grown by doubling: the final
+  // level's are the decoder's largest. A side of a split replaces about two
+  // triangles (valence 6); more only costs a reallocation.
+  if (expected.vertexCount > V0 && expected.triangleCount > F0) {
+    const size_t sides = expected.triangleCount - F0, holes = 2 * sides + sides / 4;
+    reserveEmpty(s.splits, expected.vertexCount - V0);
+    reserveEmpty(s.holeFaces, holes);
+    reserveEmpty(s.polygon, holes + 2 * sides);
+    if (mesh.hasWedges()) reserveEmpty(s.polygonWedges, holes + 2 * sides);
+    reserveEmpty(s.outerEdges, holes + sides);
+  }
+  if (finalLevel) {  // the twins are not linked after the final level
+    releaseMemory(s.outerTwins);
+    releaseMemory(s.lastSlots);
+  }
+
+  // 1. Connectivity: split bits and side sizes, walking each hole right away so
+  //    that edges inside or beside it are known not to be split.
+  const uint32_t halfEdges = 3 * F0;
+  const uint32_t W0 = mesh.wedgeCount();
+  uint32_t addedTriangles = 0, addedWedges = 0;
+  int64_t lengths[3] = {0, 0, 0};  // of triangle lengthsOf, for the contexts of its edges
+  uint32_t lengthsOf = UINT32_MAX;
+  s.marksDirty = true;  // until every split has unmarked its vertices
+  for (uint32_t h = 0; h < halfEdges; ++h) {
+    if (s.consumed[h / 3]) {
+      h = h - h % 3 + 2;  // the rest of this triangle is inside a hole too
+      continue;
+    }
+    const int32_t twin = mesh.twins[h];
+    if (twin == kNonManifold) continue;
+    if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
+    if (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3]) continue;
+    if (h / 3 != lengthsOf) {
+      lengthsOf = h / 3;
+      detail::triangleLengths(mesh, lengthsOf, lengths);
+    }
+    const int context = detail::splitContext(mesh, s.consumed.data(), lengths, h, twin);
+    const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
+    if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
+
+    SplitRecord r{};
+    r.firstHalfEdge = h;
+    s.inSplit[mesh.from(h)] = 1;
+    s.inSplit[mesh.to(h)] = 1;
+    r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
+    const int first = detail::walkSide(coder, models, mesh, s, h, twin < 0 ? 1 : 0, answer.firstSide);
+    if (first == 0) return corrupt("a split edge's strip does not match the mesh");
+    r.sideCount[0] = static_cast<uint8_t>(first);
+    r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
+    int second = 0;
+    if (twin >= 0) {
+      second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), 1 + std::min(first, 3), answer.secondSide);
+      if (second == 0) return corrupt("a split edge's strip does not match the mesh");
+    }
+    r.sideCount[1] = static_cast<uint8_t>(second);
+    // Unmark the split's vertices: both polygons, a and b included.
+    for (uint32_t e = r.sideBegin[0]; e < s.polygon.size(); ++e) s.inSplit[s.polygon[e]] = 0;
+    addedTriangles += twin >= 0 ? 2 : 1;
+    if (mesh.hasWedges()) {
+      // A seam runs a-c-b when the coarse edge a-b already is one: the corners
+      // at a or b differ between its two sides. c then has a wedge per side.
+      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin[0];
+      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin[1];
+      const bool seam = twin >= 0 && (wf[first + 1] != wg[0] || wf[0] != wg[second + 1]);
+      r.wedge[0] = W0 + addedWedges++;
+      r.wedge[1] = seam ? W0 + addedWedges++ : r.wedge[0];
+    }
+    s.splits.push_back(r);
+  }
+  s.marksDirty = false;
+  const uint32_t added = static_cast<uint32_t>(s.splits.size());
+  if (!mesh.hasWedges()) addedWedges = added;
+  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount ||
+      uint64_t(W0) + addedWedges != expected.wedgeCount)
+    return corrupt("level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
+                   " triangles, but its table entry says otherwise");
+
+  // Every polygon edge whose twin lies in another hole must be on that hole's polygon too.
+  auto outerBit = [](uint32_t h) { return static_cast<uint8_t>(2u << (h % 3)); };
+  for (uint32_t h : s.outerEdges) s.consumed[h / 3] |= outerBit(h);
+  for (uint32_t h : s.outerEdges) {
+    const int32_t t = mesh.twins[h];
+    if (t >= 0 && s.consumed[static_cast<uint32_t>(t) / 3] && !(s.consumed[static_cast<uint32_t>(t) / 3] & outerBit(static_cast<uint32_t>(t))))
+      return corrupt("holes of one level overlap");
+  }
+
+  // 2. Geometry: a prediction from the ring plus a coded detail coefficient.
+  const int predictor = static_cast<int>(coder.codeDirect(2, static_cast<uint32_t>(Coder::kIsEncoder ? oracle.predictor() : 0)));
+  const int64_t quarters = kPredictorCentroidQuarters[predictor];
+  const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
+  // The new vertices go straight to the end of mesh.positions (their
+  // predictions read old vertices only); a failure takes them off again.
+  mesh.positions.resize(3 * (size_t(V0) + added));
+  auto failGeometry = [&](Status status) {
+    mesh.positions.resize(3 * size_t(V0));
+    return status;
+  };
+  s.newWedgeValues.clear();
+  s.newShifts.clear();
+  const int maxShift = grid.bits - kMinAdaptiveBits;
+  const int stride = mesh.attributeStride;
+  if (models.attribute.size() < size_t(stride) * kAttributeScaleBuckets) models.attribute.resize(size_t(stride) * kAttributeScaleBuckets);
+  bool ok = true;
+  for (uint32_t i = 0; i < added; ++i) {
+    const SplitRecord& r = s.splits[i];
+    const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
+    int64_t sum[3] = {0, 0, 0};
+    int64_t ring = 0;
+    int64_t span = 0;
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
+      for (int t = 1; t <= r.sideCount[side]; ++t, ++ring)
+        for (int k = 0; k < 3; ++k) sum[k] += mesh.positions[3 * P[t] + k];
+    }
+    ring += 2;
+    int32_t prediction[3];
+    for (int k = 0; k < 3; ++k) {
+      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
+      sum[k] += pa + pb;
+      span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
+      // round(((4-q)/4) * (pa+pb)/2 + (q/4) * sum/ring), all terms non-negative
+      prediction[k] = static_cast<int32_t>(((4 - quarters) * (pa + pb) * ring + 2 * quarters * sum[k] + 4 * ring) / (8 * ring));
+    }
+    // Adaptive precision: the vertex is sent without its `shift` low bits and
+    // rebuilt at the centre of its cell; the prediction drops the same bits.
+    int shift = 0;
+    if (mesh.adaptive) {
+      const int context = std::min<int>(std::min(mesh.precisionShift[a], mesh.precisionShift[b]), kShiftContexts - 1);
+      shift = coder.codeSymbol(models.shift[size_t(context)], Coder::kIsEncoder ? oracle.shift(i) : 0);
+      if (shift > maxShift) return failGeometry(corrupt("a vertex's precision is below the minimum"));
+      for (int k = 0; k < 3; ++k) prediction[k] >>= shift;
+      span >>= shift;
+      s.newShifts.push_back(static_cast<uint8_t>(shift));
+    }
+    const int scale = std::min(bitLength(static_cast<uint32_t>(span)), kCoefficientScaleBuckets - 1);
+    // The detail mostly lies along the surface normal, estimated from the
+    // split edge and the two apexes: its axis shares select the models and its
+    // sign (the surface is oriented) hints at the detail's sign.
+    const uint32_t x = s.polygon[r.sideBegin[0] + r.sideCount[0]];
+    int64_t across[3], edge[3];
+    for (int k = 0; k < 3; ++k) {
+      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
+      edge[k] = pb - pa;
+      across[k] = r.sideCount[1] ? px - mesh.positions[3 * s.polygon[r.sideBegin[1] + r.sideCount[1]] + k] : 2 * px - pa - pb;
+    }
+    const int64_t normal[3] = {edge[1] * across[2] - edge[2] * across[1], edge[2] * across[0] - edge[0] * across[2],
+                               edge[0] * across[1] - edge[1] * across[0]};
+    const __int128 n2 = static_cast<__int128>(normal[0]) * normal[0] + static_cast<__int128>(normal[1]) * normal[1] +
+                        static_cast<__int128>(normal[2]) * normal[2];
+    IntegerModel* scaleModels = &models.coefficient[scale * kCoefficientAxisContexts];
+    int32_t d[3];
+    int earlier = 0;
+    for (int k = 0; k < 3; ++k) {
+      const __int128 nk2 = static_cast<__int128>(normal[k]) * normal[k];
+      const int share = 2 * nk2 > n2 ? 2 : (8 * nk2 > n2 ? 1 : 0);
+      const int hint = share == 0 ? 0 : (normal[k] > 0 ? 1 : -1);
+      d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], Coder::kIsEncoder ? oracle.coefficient(i, k, prediction[k]) : 0, ok, hint);
+      earlier = std::max(earlier, detail::coefficientClass(d[k]));
+    }
+    for (int k = 0; k < 3; ++k) {
+      const int64_t v = int64_t(prediction[k]) + d[k];
+      if (!ok || v < 0 || v > (maxValue >> shift)) return failGeometry(corrupt("a vertex falls outside the quantization grid"));
+      mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
+    }
+    // Attributes of the new wedges, predicted from the parents' wedges on the same side.
+    for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
+      if (side == 1 && r.wedge[1] == r.wedge[0]) break;
+      const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
+      const int m = r.sideCount[side];
+      const uint32_t wa = pw[side == 0 ? m + 1 : 0], wb = pw[side == 0 ? 0 : m + 1];
+      for (int c = 0; c < stride; ++c) {
+        const int64_t va = mesh.wedgeValues[size_t(wa) * size_t(stride) + size_t(c)];
+        const int64_t vb = mesh.wedgeValues[size_t(wb) * size_t(stride) + size_t(c)];
+        const int64_t both = va + vb;
+        const int32_t pred = static_cast<int32_t>(both >= 0 ? both / 2 : -((-both + 1) / 2));  // floor((va + vb) / 2)
+        const int bucket = std::min(bitLength(static_cast<uint32_t>(va > vb ? va - vb : vb - va)), kAttributeScaleBuckets - 1);
+        const int32_t delta = codeInteger(coder, models.attribute[size_t(c) * kAttributeScaleBuckets + size_t(bucket)],
+                                          Coder::kIsEncoder ? oracle.wedgeValue(i, side, c, pred) : 0, ok);
+        const int64_t value = int64_t(pred) + delta;
+        const int32_t bound = attributeMaxima[size_t(c)];
+        if (!ok || (bound >= 0 && (value < 0 || value > bound)) || value < INT32_MIN || value > INT32_MAX)
+          return failGeometry(corrupt("an attribute value falls outside its range"));
+        s.newWedgeValues.push_back(static_cast<int32_t>(value));
+      }
+    }
+  }
+  if constexpr (!Coder::kIsEncoder) {
+    if (coder.overran()) return failGeometry(Status(StatusCode::Truncated, "level ends before its last symbol"));
+  }
+
+  // 3. Topology: replace each hole by the fan around its new vertex. The first m
+  //    fan triangles of a side reuse the hole's slots; the last is appended.
+  const uint32_t F1 = F0 + addedTriangles;
+  mesh.triangles.resize(3 * size_t(F1));
+  if (mesh.hasWedges()) mesh.cornerWedges.resize(3 * size_t(F1));
+  // Twins, for the next level's walks: the old twins of the holes' outer edges
+  // move to outerTwins, so that mesh.twins of an old outer edge is free to say
+  // which new half-edge replaced it.
+  const bool linkTwins = !finalLevel;
+  if (linkTwins) {
+    s.outerTwins.resize(s.outerEdges.size());
+    for (size_t e = 0; e < s.outerEdges.size(); ++e) s.outerTwins[e] = mesh.twins[s.outerEdges[e]];
+    mesh.twins.resize(3 * size_t(F1));
+  }
+  uint32_t appended = F0;
+  size_t holeCursor = 0, outerCursor = 0;
+  // Fan slots of every side, kept to link the twins once all fans are written.
+  std::vector<uint32_t>& fanSlots = s.holeFaces;  // reused in place: slot t < m is holeFaces[t]
+  std::vector<uint32_t>& lastSlots = s.lastSlots;
+  if (linkTwins) lastSlots.resize(2 * size_t(added));
+  for (uint32_t i = 0; i < added; ++i) {
+    const SplitRecord& r = s.splits[i];
+    const uint32_t c = V0 + i;
+    for (int side = 0; side < 2; ++side) {
+      const int m = r.sideCount[side];
+      if (m == 0) continue;
+      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
+      const uint32_t last = appended++;
+      if (linkTwins) lastSlots[2 * size_t(i) + side] = last;
+      for (int t = 0; t <= m; ++t) {
+        const uint32_t slot = t < m ? fanSlots[holeCursor + size_t(t)] : last;
+        uint32_t* tri = &mesh.triangles[3 * size_t(slot)];
+        tri[0] = c;
+        tri[1] = P[t];
+        tri[2] = P[t + 1];
+        if (mesh.hasWedges()) {
+          const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
+          uint32_t* cw = &mesh.cornerWedges[3 * size_t(slot)];
+          cw[0] = r.wedge[side];
+          cw[1] = pw[t];
+          cw[2] = pw[t + 1];
+        }
+        if (linkTwins) mesh.twins[s.outerEdges[outerCursor + size_t(t)]] = static_cast<int32_t>(3 * slot + 1);
+      }
+      holeCursor += size_t(m);
+      outerCursor += size_t(m) + 1;
+    }
+  }
+  if (linkTwins) detail::linkFanTwins(s, mesh, added);
+  else releaseMemory(mesh.twins);
   if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
   if (mesh.hasWedges()) {
     for (uint32_t i = 0; i < added; ++i) {
@@ -571,21 +634,6 @@ Status refineLevelWith(Coder& coder, Oracle& oracle, RefinementModels& models, R
     mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
   }
   return Status::ok();
-}
-
-}  // namespace detail
-
-// Reads (or, for the encoder, writes) one refinement level and applies it to
-// `mesh`. On failure `mesh` is unchanged: the topology is only touched once
-// every symbol of the level has been read and checked. After the `finalLevel`
-// no context is needed again, so its edge lengths are dropped, not updated.
-template <class Coder, class Oracle>
-Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
-                   const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima,
-                   bool finalLevel = false) {
-  if (narrowEdgeLengthsFor(grid.bits))
-    return detail::refineLevelWith<uint32_t>(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
-  return detail::refineLevelWith<uint64_t>(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
 }
 
 }  // namespace pwmesh::codec
