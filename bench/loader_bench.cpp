@@ -284,37 +284,45 @@ void BM_IndexUpload(benchmark::State& state, const char* file, Upload how) {
 // ---- Peak memory, untimed. Counted from the moment the mesh is created (the
 // asset, holding a copy of the compressed file, exists before and is not
 // counted) to its last decode call: every operator new in the process
-// (output buffers through the allocation callback, the codec's working state,
-// std containers, the delta's slot list) and, separately, the bytes asked of
-// the allocation callback.
+// (output buffers, through the allocation callback or not, the codec's
+// working state, std containers, the delta's slot list) and, separately, the
+// bytes asked of the allocation callback. Both allocator modes are measured:
+// without one, the index buffer is the decoder's own; with one, a copy.
 struct MemoryRecord {
-  size_t heapPeak = 0, outputPeak = 0, held = 0;  // decodeTo(last)
-  size_t memoryBytes = 0;                          // what ProgressiveMesh::memoryBytes() says it holds then
-  size_t streamHeapPeak = 0;                       // decodeNext level by level
+  size_t heapPeak = 0, held = 0;  // decodeTo(last), no allocator
+  size_t memoryBytes = 0;         // what ProgressiveMesh::memoryBytes() says it holds then
+  size_t streamHeapPeak = 0;      // decodeNext level by level, no allocator
+  size_t allocatorHeapPeak = 0, allocatorOutputPeak = 0;  // decodeTo(last) with a counting allocator
+  size_t allocatorStreamHeapPeak = 0;
 };
 
 MemoryRecord measureMemory(const Model& m) {
   MemoryRecord r;
-  CountingAllocator counter;
-  pwmesh::LoaderOptions options;
-  options.allocator = counter.allocator();
-  pwmesh::Result<pwmesh::ProgressiveAsset> asset = assetOf(m, options);
-  for (int streaming = 0; streaming < 2; ++streaming) {
-    const pwmesh::test::HeapWindow window;
-    counter.peak = counter.live;
-    {
+  for (int withAllocator = 0; withAllocator < 2; ++withAllocator) {
+    CountingAllocator counter;
+    pwmesh::LoaderOptions options;
+    if (withAllocator) options.allocator = counter.allocator();
+    pwmesh::Result<pwmesh::ProgressiveAsset> asset = assetOf(m, options);
+    if (!asset) return r;
+    for (int streaming = 0; streaming < 2; ++streaming) {
+      const pwmesh::test::HeapWindow window;
+      counter.peak = counter.live;
       pwmesh::Result<pwmesh::ProgressiveMesh> mesh = asset->createMesh(0);
       if (!mesh) return r;
       if (streaming) {
         for (uint32_t k = 0; k < mesh->levelCount(); ++k)
           if (!mesh->decodeNext(asset->levelBytes(0, k))) return r;
-        r.streamHeapPeak = window.peak();
+        (withAllocator ? r.allocatorStreamHeapPeak : r.streamHeapPeak) = window.peak();
       } else {
         if (!mesh->decodeTo(mesh->levelCount() - 1)) return r;
-        r.heapPeak = window.peak();
-        r.outputPeak = counter.peak;
-        r.held = window.held();
-        r.memoryBytes = mesh->memoryBytes();
+        if (withAllocator) {
+          r.allocatorHeapPeak = window.peak();
+          r.allocatorOutputPeak = counter.peak;
+        } else {
+          r.heapPeak = window.peak();
+          r.held = window.held();
+          r.memoryBytes = mesh->memoryBytes();
+        }
       }
     }
   }
@@ -409,17 +417,19 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
   }
 
   std::fprintf(out, "\n### Peak memory while decoding, against the final mesh uncompressed\n\n");
-  std::fprintf(out, "| model | final mesh MB | decodeTo(last): callback peak MB | heap peak MB | × final | held after MB | × final | "
-                    "memoryBytes() MB | decodeNext per level: heap peak MB | × final |\n");
-  std::fprintf(out, "|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
+  std::fprintf(out, "Without an allocator (the default: the index buffer is the decoder's own), and with a counting allocator (indices copied into its memory; its bytes are in the heap peak too).\n\n");
+  std::fprintf(out, "| model | final mesh MB | decodeTo(last): heap peak MB | × final | held after MB | × final | memoryBytes() MB | "
+                    "decodeNext per level: heap peak MB | × final | with an allocator: decodeTo peak MB | × final | of it, callback MB | decodeNext peak MB | × final |\n");
+  std::fprintf(out, "|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
   for (const char* file : kModels) {
     const Model& m = model(file);
     if (!m.ok()) continue;
     const MemoryRecord r = measureMemory(m);
     const double fin = double(m.finalBytes());
-    std::fprintf(out, "| %s | %s | %s | %s | %.2f | %s | %.2f | %s | %s | %.2f |\n", m.name.c_str(), mb(m.finalBytes()).c_str(),
-                 mb(r.outputPeak).c_str(), mb(r.heapPeak).c_str(), double(r.heapPeak) / fin, mb(r.held).c_str(), double(r.held) / fin,
-                 mb(r.memoryBytes).c_str(), mb(r.streamHeapPeak).c_str(), double(r.streamHeapPeak) / fin);
+    std::fprintf(out, "| %s | %s | %s | %.2f | %s | %.2f | %s | %s | %.2f | %s | %.2f | %s | %s | %.2f |\n", m.name.c_str(), mb(m.finalBytes()).c_str(),
+                 mb(r.heapPeak).c_str(), double(r.heapPeak) / fin, mb(r.held).c_str(), double(r.held) / fin, mb(r.memoryBytes).c_str(),
+                 mb(r.streamHeapPeak).c_str(), double(r.streamHeapPeak) / fin, mb(r.allocatorHeapPeak).c_str(), double(r.allocatorHeapPeak) / fin,
+                 mb(r.allocatorOutputPeak).c_str(), mb(r.allocatorStreamHeapPeak).c_str(), double(r.allocatorStreamHeapPeak) / fin);
   }
 
   std::fprintf(out, "\n### Upload bytes over all levels, and what the index buffer costs (memcpy into a CPU buffer)\n\n");

@@ -243,6 +243,32 @@ TEST(LoaderDecode, OutputBuffersComeFromTheAllocatorAndAreSizedForTheTarget) {
   EXPECT_EQ(halfAsset->createMesh(0).status().code(), StatusCode::InvalidArgument);
 }
 
+// Without an allocator the index buffer is the decoder's own, with one a copy
+// in its memory: the same indices at every level either way, and the copy
+// shows in memoryBytes().
+TEST(LoaderDecode, IndicesAreSharedWithoutAnAllocatorAndCopiedWithOne) {
+  Streams s;
+  for (const EncodedStream* stream : {&s.plain, &s.attributed}) {
+    const std::vector<uint8_t> glb = test::makeTestAsset({{0, stream}}).glb();
+    CountingAllocator counter;
+    LoaderOptions withAllocator;
+    withAllocator.allocator = counter.allocator();
+    Result<ProgressiveAsset> shared = assetOf(glb), copied = assetOf(glb, withAllocator);
+    ASSERT_TRUE(shared.isOk() && copied.isOk());
+    Result<ProgressiveMesh> a = shared->createMesh(0), b = copied->createMesh(0);
+    ASSERT_TRUE(a.isOk() && b.isOk());
+    for (uint32_t k = 0; k < a->levelCount(); ++k) {
+      SCOPED_TRACE("level " + std::to_string(k));
+      ASSERT_TRUE(a->decodeNext(shared->levelBytes(0, k)).isOk());
+      ASSERT_TRUE(b->decodeNext(copied->levelBytes(0, k)).isOk());
+      const MeshView va = a->view(), vb = b->view();
+      ASSERT_EQ(va.triangleCount, vb.triangleCount);
+      EXPECT_EQ(std::memcmp(va.indices, vb.indices, 12 * size_t(va.triangleCount)), 0);
+    }
+    EXPECT_LE(a->memoryBytes() + 12 * size_t(a->view().triangleCount), b->memoryBytes());
+  }
+}
+
 TEST(LoaderDecode, ARefusingAllocatorFailsCleanly) {
   Streams s;
   const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s.plain}}).glb();
@@ -307,6 +333,7 @@ TEST(LoaderDecode, CorruptBytesFailCleanlyAndKeepThePreviousLevel) {
       ASSERT_TRUE(mesh->decodeTo(k - 1).isOk());
       const MeshView before = mesh->view();
       const std::vector<uint32_t> indices(before.indices, before.indices + 3 * size_t(before.triangleCount));
+      const std::vector<float> positions(before.positions, before.positions + 3 * size_t(before.vertexCount));
       std::vector<uint8_t> bad(good.data, good.data + good.size);
       bad[where] ^= 0x5A;
       Status st = mesh->decodeNext(bad.data(), bad.size());
@@ -318,9 +345,17 @@ TEST(LoaderDecode, CorruptBytesFailCleanlyAndKeepThePreviousLevel) {
         EXPECT_EQ(mesh->decodedLevels(), k);
         ASSERT_EQ(after.triangleCount, before.triangleCount);
         EXPECT_EQ(std::memcmp(after.indices, indices.data(), indices.size() * 4), 0);
+        ASSERT_EQ(after.vertexCount, before.vertexCount);
+        EXPECT_EQ(std::memcmp(after.positions, positions.data(), positions.size() * 4), 0);
         EXPECT_EQ(mesh->delta().levelsDecoded, 0u);
-        // The right bytes still decode after a failure.
-        EXPECT_TRUE(mesh->decodeNext(good).isOk());
+        // The right bytes still decode after a failure, to what a fresh decode gives.
+        ASSERT_TRUE(mesh->decodeNext(good).isOk());
+        codec::StreamDecoder reference;
+        for (uint32_t j = 0; j <= k; ++j) {
+          const ByteSpan b = asset->levelBytes(0, j);
+          ASSERT_TRUE((j == 0 ? reference.decodeBase(b.data, b.size) : reference.decodeNext(b.data, b.size)).isOk());
+        }
+        expectViewMatches(mesh->view(), expectedOf(reference), reference.header());
       }
     }
   }

@@ -25,7 +25,7 @@ struct ProgressiveMesh::State {
   // One format's buffers are used, the other's stay empty.
   OutputBuffer<float> positions;
   OutputBuffer<uint8_t> quantizedPositions;     // bytes, laid out as positionLayout says
-  OutputBuffer<uint32_t> indices;
+  OutputBuffer<uint32_t> indices;               // only with a user allocator (see sharesIndices)
   std::vector<OutputBuffer<float>> attributes;  // per stream attribute
   std::vector<OutputBuffer<uint8_t>> quantizedAttributes;  // per stream attribute, bytes as attributeViews[a].quantized says
   std::vector<int> attributeOffsets;            // its first integer within a wedge's coded values
@@ -40,6 +40,15 @@ struct ProgressiveMesh::State {
       : options(o), decoder(o.limits), positions(o.allocator), quantizedPositions(o.allocator), indices(o.allocator) {}
 
   bool floatOutput() const { return options.outputFormat == OutputFormat::Float32; }
+  // Without a user allocator the index buffer is the decoder's own corner
+  // array, which already holds exactly the glTF indices: no copy, and a
+  // peak a third lower. With one (e.g. mapped GPU memory, which the decoder
+  // should not read back from) the indices are copied there.
+  bool sharesIndices() const { return options.allocator.allocate == nullptr; }
+  const uint32_t* decoderCorners() const {
+    const codec::MeshState& mesh = decoder.mesh();
+    return mesh.hasWedges() ? mesh.cornerWedges.data() : mesh.triangles.data();
+  }
 
   // Room for `level`'s output. Exactly that (decodeTo knows where it stops),
   // or `geometric`ally more, up to the last level's declared size (decodeNext
@@ -48,7 +57,7 @@ struct ProgressiveMesh::State {
     const LevelInfo& last = info.levels.back();
     const size_t vertices = info.levels[level].vertexCount, triangles = info.levels[level].triangleCount;
     const size_t limitVertices = geometric ? last.vertexCount : vertices, limitTriangles = geometric ? last.triangleCount : triangles;
-    PWMESH_RETURN_IF_ERROR(indices.reserve(3 * triangles, 3 * limitTriangles));
+    if (!sharesIndices()) PWMESH_RETURN_IF_ERROR(indices.reserve(3 * triangles, 3 * limitTriangles));
     if (floatOutput()) {
       PWMESH_RETURN_IF_ERROR(positions.reserve(3 * vertices, 3 * limitVertices));
       for (size_t a = 0; a < attributes.size(); ++a) {
@@ -143,11 +152,13 @@ struct ProgressiveMesh::State {
         layout.data = quantizedAttributes[a].data();
       }
     }
-    const std::vector<uint32_t>& corners = mesh.hasWedges() ? mesh.cornerWedges : mesh.triangles;
-    indices.resize(3 * size_t(f1));
-    auto copyTriangle = [&](uint32_t t) { std::copy_n(&corners[3 * size_t(t)], 3, &indices[3 * size_t(t)]); };
-    for (uint32_t t : rewrittenSlots) copyTriangle(t);
-    for (uint32_t t = f0; t < f1; ++t) copyTriangle(t);
+    if (!sharesIndices()) {
+      const uint32_t* corners = decoderCorners();
+      indices.resize(3 * size_t(f1));
+      auto copyTriangle = [&](uint32_t t) { std::copy_n(&corners[3 * size_t(t)], 3, &indices[3 * size_t(t)]); };
+      for (uint32_t t : rewrittenSlots) copyTriangle(t);
+      for (uint32_t t = f0; t < f1; ++t) copyTriangle(t);
+    }
     vertexCount = w1;
     triangleCount = f1;
   }
@@ -206,8 +217,19 @@ struct ProgressiveMesh::State {
         PWMESH_RETURN_IF_ERROR(reserveOutput(0));  // the attribute buffers, known only now
         updateOutput({});
       } else {
-        PWMESH_RETURN_IF_ERROR(reserveOutput(k, /*geometric=*/true));
+        // A user allocator may refuse (a budget): ask it first, so that the
+        // mesh stays at level k-1 and can try again. Otherwise grow the output
+        // after the level, once the decoder has dropped its working buffers
+        // (a lower peak); failing then is running out of memory.
+        if (!sharesIndices()) PWMESH_RETURN_IF_ERROR(reserveOutput(k, /*geometric=*/true));
         PWMESH_RETURN_IF_ERROR(decoder.decodeNext(data, size));
+        if (sharesIndices()) {
+          const Status grown = reserveOutput(k, /*geometric=*/true);
+          if (!grown) {
+            broken = true;
+            return grown.withContext(name);
+          }
+        }
         const std::vector<uint32_t>& slots = decoder.rewrittenTriangles();
         updateOutput(slots);
         for (uint32_t t : slots)
@@ -327,7 +349,7 @@ MeshView ProgressiveMesh::view() const {
     v.positions = s.floatOutput() ? s.positions.data() : nullptr;
     v.quantizedPositions = s.positionLayout;
     v.quantizedPositions.data = s.floatOutput() ? nullptr : s.quantizedPositions.data();
-    v.indices = s.indices.data();
+    v.indices = s.sharesIndices() ? s.decoderCorners() : s.indices.data();
     v.attributes = s.attributeViews.data();
     v.attributeCount = s.attributeViews.size();
   }

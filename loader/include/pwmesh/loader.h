@@ -60,8 +60,9 @@ struct ByteSpan {
 };
 
 // Where output buffers (positions, attributes, indices) come from, e.g. mapped
-// GPU memory. Leave both functions null for operator new / delete. The codec's
-// own working state (about as large again) uses the standard allocator.
+// GPU memory. Leave both functions null for operator new / delete: the index
+// buffer is then the decoder's own triangle array, shared rather than copied.
+// The codec's own working state (about as large again) uses the standard allocator.
 struct Allocator {
   // `bytes` of memory aligned to `alignment` (a power of two, at most 16), or
   // nullptr to refuse (the decode call then fails with StatusCode::LimitExceeded).
@@ -196,7 +197,9 @@ struct MeshView {
   uint32_t triangleCount = 0;
   const float* positions = nullptr;  // 3 per vertex (OutputFormat::Float32), else nullptr
   QuantizedData quantizedPositions;  // the grid integers; data only with OutputFormat::Quantized
-  const uint32_t* indices = nullptr;            // 3 per triangle, counter-clockwise
+  // 3 per triangle, counter-clockwise. Without an Allocator it points into the
+  // decoder's own mesh (no copy); with one, into a buffer from it.
+  const uint32_t* indices = nullptr;
   const AttributeView* attributes = nullptr;
   size_t attributeCount = 0;
 

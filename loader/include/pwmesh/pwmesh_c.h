@@ -51,7 +51,8 @@ typedef struct pwmesh_options {
   uint32_t max_vertices;  /* caps checked before any allocation */
   uint32_t max_triangles;
   pwmesh_output_format output_format;
-  /* Output buffer memory; both NULL for the default. */
+  /* Output buffer memory; both NULL for the default (the index buffer is
+     then the decoder's own triangle array, not a copy). */
   void* (*allocate)(void* user, size_t bytes, size_t alignment);
   void (*deallocate)(void* user, void* pointer, size_t bytes);
   void* user;
@@ -150,7 +151,7 @@ typedef struct pwmesh_mesh_view {
   uint32_t triangle_count;
   const float* positions;             /* 3 per vertex, or NULL with PWMESH_OUTPUT_QUANTIZED */
   pwmesh_quantized quantized_positions; /* the grid integers (data set with PWMESH_OUTPUT_QUANTIZED) */
-  const uint32_t* indices;            /* 3 per triangle */
+  const uint32_t* indices;            /* 3 per triangle; without an allocator, the decoder's own array */
   uint32_t attribute_count;
 } pwmesh_mesh_view;
 
