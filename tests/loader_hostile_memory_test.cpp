@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "counting_heap.h"
 #include "loader_test_assets.h"
@@ -161,6 +162,34 @@ TEST(LoaderHostileMemory, HonestStreamStaysWithinTheSameFactor) {
   const size_t declared = declaredOutputBytes(*header, header->levels.size() - 1);
   EXPECT_LE(window.peak(), kHeapFactor * declared + kSlackBytes) << "heap peak " << window.peak() << " for " << declared;
   EXPECT_GT(window.peak(), declared) << "the output alone is this big";
+}
+
+// The loader's memory target: with the default allocator (the index buffer is
+// the decoder's own), the heap peak while decoding every level stays within 3
+// times the final mesh as floats and uint32 indices, whether decodeTo sizes
+// everything once or decodeNext grows it level by level. No slack here: this
+// mesh is large enough that the models and small buffers do not matter.
+TEST(LoaderHostileMemory, HonestPeakIsAtMostThreeTimesTheFinalMesh) {
+  const EncodedStream s = test::encodeTestMesh(test::makeTorus(200, 100));
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
+  Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size());
+  ASSERT_TRUE(asset.isOk());
+  Result<codec::StreamHeader> header = codec::readStreamHeader(s.bytes.data(), s.bytes.size());
+  ASSERT_TRUE(header.isOk());
+  const size_t final = declaredOutputBytes(*header, header->levels.size() - 1);
+  for (int streaming = 0; streaming < 2; ++streaming) {
+    SCOPED_TRACE(streaming ? "decodeNext" : "decodeTo");
+    const HeapWindow window;
+    Result<ProgressiveMesh> mesh = asset->createMesh(0);
+    ASSERT_TRUE(mesh.isOk());
+    if (streaming) {
+      for (uint32_t k = 0; k < mesh->levelCount(); ++k) ASSERT_TRUE(mesh->decodeNext(asset->levelBytes(0, k)).isOk());
+    } else {
+      ASSERT_TRUE(mesh->decodeTo(mesh->levelCount() - 1).isOk());
+    }
+    EXPECT_LE(window.peak(), 3 * final) << "heap peak " << window.peak() << " for a final mesh of " << final << " bytes";
+    std::printf("[ memory   ] %s: heap peak %.2f x the final mesh\n", streaming ? "decodeNext" : "decodeTo", double(window.peak()) / double(final));
+  }
 }
 
 // decodeNext level by level: the output buffers grow by half at a time, not

@@ -25,6 +25,7 @@ Status StreamDecoder::decodeBase(const uint8_t* data, size_t size) {
   attributeMaxima_ = maxima;
   header_ = std::move(*header);
   mesh_ = std::move(mesh);
+  if (header_.levels.size() == 1) releaseMemory(mesh_.twins);  // no refinement will walk them
   baseModels_ = models;
   levelsDecoded_ = 1;
   return Status::ok();
@@ -40,10 +41,10 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
                                              " bytes, got " + std::to_string(size));
   // Streaming level by level: grow the mesh geometrically (never past the
   // last level's declared size), so it is copied a few times, not per level.
-  // The last level's working buffers go first, so as not to hold them and
-  // both copies of the growing arrays at once.
+  // The working buffers go first (a new scratch is as good between levels),
+  // so as not to hold them and both copies of the growing arrays at once.
   if (mesh_.triangles.capacity() < 3 * size_t(entry.triangleCount)) {
-    scratch_.releaseLevelBuffers();
+    scratch_ = RefinementScratch();
     reserveFor(growthTarget(level));
   }
   RangeDecoder coder(data, entry.byteLength);

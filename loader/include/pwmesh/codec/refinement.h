@@ -82,19 +82,6 @@ struct RefinementScratch {
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
 
-  // Gives back the buffers that only live within a level (the others carry
-  // state from one level to the next), e.g. before the mesh grows.
-  void releaseLevelBuffers() {
-    releaseMemory(splits);
-    releaseMemory(polygon);
-    releaseMemory(polygonWedges);
-    releaseMemory(outerEdges);
-    releaseMemory(outerTwins);
-    releaseMemory(lastSlots);
-    releaseMemory(newWedgeValues);
-    releaseMemory(newShifts);
-  }
-
   // Heap bytes of every buffer above: a new one goes in here too.
   size_t memoryBytes() const {
     return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
