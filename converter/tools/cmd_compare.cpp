@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 struct CompareArgs {
   std::string input, all, out = "compare-report.md", plot;
-  int quant = 12;
+  int quant = 12, threshold = 200;
   bool adaptive = true, json = false;
   uint64_t samples = 50000;
   int runs = 7;
@@ -66,6 +66,7 @@ CompareOptions optionsOf(const CompareArgs& a) {
   CompareOptions o;
   o.quant = a.quant;
   o.adaptive = a.adaptive;
+  o.threshold = a.threshold;
   o.distanceSamples = a.samples;
   o.speedRuns = a.runs;
   return o;
@@ -153,6 +154,8 @@ void addCompareCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--samples", args->samples, "area samples per direction for each distance");
   cmd->add_option("--runs", args->runs, "decode timing runs (the median is reported)");
   cmd->add_flag("!--no-adaptive", args->adaptive, "skip the adaptive-precision curve");
+  cmd->add_option("--threshold", args->threshold, "adaptive curve: squared quantized nearest-neighbour distance to keep (default 200)")
+      ->check(CLI::Range(1, 1 << 30));
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->callback([args, &ctx]() {
     if (args->all.empty() == args->input.empty()) return fail(ctx, "compare: give an input mesh or --all DIR", kExitUsage);
