@@ -78,7 +78,6 @@ struct RefinementScratch {
   // All clear between splits; marksDirty says a failed level left some set.
   std::vector<uint8_t> inSplit;
   bool marksDirty = false;
-  std::vector<uint32_t> lastSlots;     // per new vertex and side: the fan triangle appended at the end
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
 
@@ -86,7 +85,7 @@ struct RefinementScratch {
   size_t memoryBytes() const {
     return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
            capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(inSplit) +
-           capacityBytes(lastSlots) + capacityBytes(newWedgeValues) +
+           capacityBytes(newWedgeValues) +
            capacityBytes(newShifts);
   }
 };
@@ -109,10 +108,6 @@ namespace detail {
 inline int64_t squaredDistance(const int32_t* p, const int32_t* q) {
   const int64_t dx = int64_t(p[0]) - q[0], dy = int64_t(p[1]) - q[1], dz = int64_t(p[2]) - q[2];
   return dx * dx + dy * dy + dz * dz;
-}
-
-inline int64_t squaredLength(const MeshState& m, uint32_t a, uint32_t b) {
-  return squaredDistance(&m.positions[3 * size_t(a)], &m.positions[3 * size_t(b)]);
 }
 
 // Squared lengths of triangle t's half-edges, by corner: out[k] is the length
@@ -197,10 +192,11 @@ inline int sideContext(int kind, int step, const int64_t crossing[3], const int6
 // z->P(hi) is the polygon edge there; the other is crossed into triangle k+1,
 // or, in the last triangle, is the polygon edge that closes the side. Where
 // the strip cannot go on (a boundary, a triangle already in a hole, the
-// largest m) no bit is coded. `knownM` is the encoder's answer.
+// largest m) no bit is coded. `knownM` is the encoder's answer; `startLengths`
+// are start's triangle's lengths by corner, or nullptr to compute them.
 template <class Coder>
-int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, RefinementScratch& s, uint32_t start, int kind,
-             int knownM) {
+int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, RefinementScratch& s, uint32_t start,
+             const int64_t* startLengths, int kind, int knownM) {
   // The two ends of the polygon, built inwards: front = P0, P1, ... and back =
   // P(m+1), P(m), ...; the same for wedges and for the outer edges.
   uint32_t front[kMaxSideVertices + 2], back[kMaxSideVertices + 2];
@@ -222,18 +218,16 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   backWedge[nb++] = wedges ? mesh.cornerWedges[startPrev] : 0;
   backOuter[nbo++] = startPrev;   // x->a
   uint32_t crossing = startNext;  // b->x
-  // Squared lengths of the current triangle's half-edges by corner, computed
-  // when the first bit needs them and carried from triangle to triangle.
-  int64_t lengths[3] = {-1, -1, -1};
-  int64_t splitLength = 0;
+  // Squared lengths of the current triangle's half-edges by corner, carried
+  // from triangle to triangle; for the first, the caller's when it has them.
+  int64_t lengths[3];
+  if (startLengths) std::copy_n(startLengths, 3, lengths);
+  else triangleLengths(mesh, start / 3, lengths);
+  const int64_t splitLength = lengths[start % 3];
   int m = 1;
   for (;; ++m) {
     const int32_t t = mesh.twins[crossing];
     if (m >= kMaxSideVertices || t < 0 || s.consumed[static_cast<uint32_t>(t) / 3]) break;
-    if (lengths[0] < 0) {
-      triangleLengths(mesh, start / 3, lengths);
-      splitLength = lengths[start % 3];
-    }
     const uint32_t entry = static_cast<uint32_t>(t);
     const int c = static_cast<int>(crossing % 3);
     const int64_t crossed[3] = {lengths[c], lengths[(c + 1) % 3], lengths[(c + 2) % 3]};
@@ -295,21 +289,23 @@ inline int coefficientClass(int32_t v) {
 
 // Step 3's second half, for every level but the final one: links the fans'
 // twins, inside each fan, across each split edge, and to the outer twins
-// (which may lie in another fan, replaced in the first half).
-inline void linkFanTwins(RefinementScratch& s, MeshState& mesh, uint32_t added) {
+// (which may lie in another fan, replaced in the first half). The fans are
+// visited in the first half's order, so each side's appended slot follows
+// from F0, the triangle count before the level.
+inline void linkFanTwins(RefinementScratch& s, MeshState& mesh, uint32_t F0) {
   const std::vector<uint32_t>& fanSlots = s.holeFaces;
-  const std::vector<uint32_t>& lastSlots = s.lastSlots;
   // An outer edge whose old twin was in a hole too now meets that twin's replacement.
   for (int32_t& old : s.outerTwins)
     if (old >= 0 && s.consumed[static_cast<uint32_t>(old) / 3]) old = mesh.twins[static_cast<uint32_t>(old)];
   size_t holeCursor = 0, outerCursor = 0;
-  for (uint32_t i = 0; i < added; ++i) {
-    const SplitRecord& r = s.splits[i];
+  uint32_t appended = F0;
+  for (const SplitRecord& r : s.splits) {
     uint32_t firstSlot[2] = {0, 0}, lastSlot[2] = {0, 0};
     for (int side = 0; side < 2; ++side) {
       const int m = r.sideCount[side];
       if (m == 0) continue;
-      auto slotOf = [&](int t) { return t < m ? fanSlots[holeCursor + size_t(t)] : lastSlots[2 * size_t(i) + side]; };
+      const uint32_t last = appended++;
+      auto slotOf = [&](int t) { return t < m ? fanSlots[holeCursor + size_t(t)] : last; };
       for (int t = 0; t <= m; ++t) {
         const uint32_t slot = slotOf(t);
         // Fan-internal edges: (P(t+1) -> c) in fan triangle t, (c -> P(t+1)) in t+1.
@@ -384,7 +380,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
   if (finalLevel) {  // the twins are not linked after the final level
     releaseMemory(s.outerTwins);
-    releaseMemory(s.lastSlots);
   }
 
   // 1. Connectivity: split bits and side sizes, walking each hole right away so
@@ -417,13 +412,14 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     s.inSplit[mesh.from(h)] = 1;
     s.inSplit[mesh.to(h)] = 1;
     r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
-    const int first = detail::walkSide(coder, models, mesh, s, h, twin < 0 ? 1 : 0, answer.firstSide);
+    const int first = detail::walkSide(coder, models, mesh, s, h, lengths, twin < 0 ? 1 : 0, answer.firstSide);
     if (first == 0) return corrupt("a split edge's strip does not match the mesh");
     r.sideCount[0] = static_cast<uint8_t>(first);
     r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
     int second = 0;
     if (twin >= 0) {
-      second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), 1 + std::min(first, 3), answer.secondSide);
+      second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), nullptr, 1 + std::min(first, 3),
+                                answer.secondSide);
       if (second == 0) return corrupt("a split edge's strip does not match the mesh");
     }
     r.sideCount[1] = static_cast<uint8_t>(second);
@@ -578,10 +574,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
   uint32_t appended = F0;
   size_t holeCursor = 0, outerCursor = 0;
-  // Fan slots of every side, kept to link the twins once all fans are written.
-  std::vector<uint32_t>& fanSlots = s.holeFaces;  // reused in place: slot t < m is holeFaces[t]
-  std::vector<uint32_t>& lastSlots = s.lastSlots;
-  if (linkTwins) lastSlots.resize(2 * size_t(added));
+  const std::vector<uint32_t>& fanSlots = s.holeFaces;  // slot t < m of a side is its hole's triangle t
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
     const uint32_t c = V0 + i;
@@ -590,7 +583,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       if (m == 0) continue;
       const uint32_t* P = s.polygon.data() + r.sideBegin[side];
       const uint32_t last = appended++;
-      if (linkTwins) lastSlots[2 * size_t(i) + side] = last;
       for (int t = 0; t <= m; ++t) {
         const uint32_t slot = t < m ? fanSlots[holeCursor + size_t(t)] : last;
         uint32_t* tri = &mesh.triangles[3 * size_t(slot)];
@@ -610,7 +602,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       outerCursor += size_t(m) + 1;
     }
   }
-  if (linkTwins) detail::linkFanTwins(s, mesh, added);
+  if (linkTwins) detail::linkFanTwins(s, mesh, F0);
   else releaseMemory(mesh.twins);
   if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
   if (mesh.hasWedges()) {
