@@ -146,20 +146,33 @@ TEST(LoaderHostileMemory, FastGrowthWithAttributesQuantizedOutput) {
   checkHostile(test::encodeAttributedMesh(test::makeAttributedTorus(24, 12)), OutputFormat::Quantized);
 }
 
+// An honest stream in a GLB, opened, and its last level's declared output bytes.
+struct Honest {
+  std::vector<uint8_t> glb;
+  Result<ProgressiveAsset> asset = Status(StatusCode::Internal, "not opened");
+  size_t finalBytes = 0;
+};
+
+Honest openHonest(const EncodedStream& s) {
+  Honest h;
+  h.glb = test::makeTestAsset({{0, &s}}).glb();
+  Result<codec::StreamHeader> header = codec::readStreamHeader(s.bytes.data(), s.bytes.size());
+  if (!header) return h;
+  h.finalBytes = declaredOutputBytes(*header, header->levels.size() - 1);
+  h.asset = ProgressiveAsset::fromBytes(h.glb.data(), h.glb.size());
+  return h;
+}
+
 // An honest stream, for scale: decoding every level stays within the factor
 // the hostile checks allow.
 TEST(LoaderHostileMemory, HonestStreamStaysWithinTheSameFactor) {
-  const EncodedStream s = test::encodeAttributedMesh(test::makeAttributedTorus(96, 48));
-  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
-  Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size());
-  ASSERT_TRUE(asset.isOk());
-  Result<codec::StreamHeader> header = codec::readStreamHeader(s.bytes.data(), s.bytes.size());
-  ASSERT_TRUE(header.isOk());
+  Honest h = openHonest(test::encodeAttributedMesh(test::makeAttributedTorus(96, 48)));
+  ASSERT_TRUE(h.asset.isOk());
   const HeapWindow window;
-  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  Result<ProgressiveMesh> mesh = h.asset->createMesh(0);
   ASSERT_TRUE(mesh.isOk());
   ASSERT_TRUE(mesh->decodeTo(mesh->levelCount() - 1).isOk());
-  const size_t declared = declaredOutputBytes(*header, header->levels.size() - 1);
+  const size_t declared = h.finalBytes;
   EXPECT_LE(window.peak(), kHeapFactor * declared + kSlackBytes) << "heap peak " << window.peak() << " for " << declared;
   EXPECT_GT(window.peak(), declared) << "the output alone is this big";
 }
@@ -170,20 +183,16 @@ TEST(LoaderHostileMemory, HonestStreamStaysWithinTheSameFactor) {
 // everything once or decodeNext grows it level by level. No slack here: this
 // mesh is large enough that the models and small buffers do not matter.
 TEST(LoaderHostileMemory, HonestPeakIsAtMostThreeTimesTheFinalMesh) {
-  const EncodedStream s = test::encodeTestMesh(test::makeTorus(200, 100));
-  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
-  Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size());
-  ASSERT_TRUE(asset.isOk());
-  Result<codec::StreamHeader> header = codec::readStreamHeader(s.bytes.data(), s.bytes.size());
-  ASSERT_TRUE(header.isOk());
-  const size_t final = declaredOutputBytes(*header, header->levels.size() - 1);
+  Honest h = openHonest(test::encodeTestMesh(test::makeTorus(200, 100)));
+  ASSERT_TRUE(h.asset.isOk());
+  const size_t final = h.finalBytes;
   for (int streaming = 0; streaming < 2; ++streaming) {
     SCOPED_TRACE(streaming ? "decodeNext" : "decodeTo");
     const HeapWindow window;
-    Result<ProgressiveMesh> mesh = asset->createMesh(0);
+    Result<ProgressiveMesh> mesh = h.asset->createMesh(0);
     ASSERT_TRUE(mesh.isOk());
     if (streaming) {
-      for (uint32_t k = 0; k < mesh->levelCount(); ++k) ASSERT_TRUE(mesh->decodeNext(asset->levelBytes(0, k)).isOk());
+      for (uint32_t k = 0; k < mesh->levelCount(); ++k) ASSERT_TRUE(mesh->decodeNext(h.asset->levelBytes(0, k)).isOk());
     } else {
       ASSERT_TRUE(mesh->decodeTo(mesh->levelCount() - 1).isOk());
     }
