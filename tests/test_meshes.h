@@ -58,7 +58,7 @@ inline TestMesh makeTorus(int ring, int tube, float R = 1.0f, float r = 0.35f) {
 inline TestMesh makeSphere(int stacks, int slices, float radius = 1.0f) {
   TestMesh m;
   const float kPi = 3.14159265f;
-  m.positions.insert(m.positions.end(), {0, 0, radius});
+  m.positions = {0, 0, radius};  // (insert into the empty vector trips a false GCC 12 stringop-overflow)
   for (int i = 1; i < stacks; ++i)
     for (int j = 0; j < slices; ++j) {
       const float t = kPi * float(i) / float(stacks), p = 2 * kPi * float(j) / float(slices);
