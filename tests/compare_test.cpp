@@ -56,11 +56,14 @@ TEST(Compare, ReportAgainstDracoOnATorus) {
   ASSERT_FALSE(r->ours.empty());
   // Lossless at Q: the last uniform level is the quantized original, so its
   // error is the quantization error alone, the same as Draco's at the same qp.
+  // Both are sampled estimates over triangles listed in different orders, so
+  // they agree to the sampling noise (1%), not exactly; that the points are
+  // the same is checked exactly in draco_baseline_test.
   const RdPoint* dracoAtQ = nullptr;
   for (const RdPoint& p : r->dracoCl10)
     if (p.qp == 12) dracoAtQ = &p;
   ASSERT_NE(dracoAtQ, nullptr);
-  EXPECT_NEAR(r->ours.back().rmsDiag, dracoAtQ->rmsDiag, 1e-3 * dracoAtQ->rmsDiag + 1e-12);
+  EXPECT_NEAR(r->ours.back().rmsDiag, dracoAtQ->rmsDiag, 1e-2 * dracoAtQ->rmsDiag);
   // Errors fall level by level (coarse to fine) overall.
   EXPECT_GT(r->ours.front().rmsDiag, r->ours.back().rmsDiag);
   ASSERT_TRUE(r->bdRateVsDraco.has_value());

@@ -19,7 +19,11 @@
 namespace pwmesh {
 namespace {
 
-constexpr size_t kMinRemovedPerLevel = 8;  // below this a level costs more than it saves
+// A level costs about 7 bytes on top of its vertices (table entry, coder flush,
+// predictor), while a base vertex costs about 8 bytes: measured over the shared
+// models, stopping below 3 removals gives the smallest streams (8 was 0.3% larger
+// on average, up to 2% on meshes of a few hundred vertices).
+constexpr size_t kMinRemovedPerLevel = 3;
 
 uint64_t edgeKey(uint32_t a, uint32_t b) {
   if (a > b) std::swap(a, b);
