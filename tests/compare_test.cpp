@@ -45,6 +45,19 @@ TEST(BdRate, RateAtDistortionInterpolates) {
   EXPECT_FALSE(rateAtDistortion(c, 1e-5).has_value());
 }
 
+TEST(BdRate, DistortionAtRateInterpolatesAndCountsPointsBelow) {
+  const std::vector<RatePoint> chain = {{2, 1e-2}, {8, 1e-4}};
+  auto d = distortionAtRate(chain, 4);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_NEAR(*d, 1e-3, 1e-12);  // halfway in log-log
+  EXPECT_FALSE(distortionAtRate(chain, 1).has_value());
+  EXPECT_FALSE(distortionAtRate(chain, 9).has_value());
+  // 1 is outside the chain's rates; at 4 the chain has 1e-3, at 8 it has 1e-4.
+  const CurveBelow c = pointsBelow(chain, {{1, 1e-9}, {4, 5e-4}, {8, 2e-4}});
+  EXPECT_EQ(c.compared, 2);
+  EXPECT_EQ(c.below, 1);
+}
+
 TEST(Compare, ReportAgainstDracoOnATorus) {
   test::TestMesh t = test::makeTorus(48, 24);
   BareMesh mesh{t.positions, t.indices};
@@ -69,10 +82,13 @@ TEST(Compare, ReportAgainstDracoOnATorus) {
   ASSERT_TRUE(r->bdRateVsDraco.has_value());
   EXPECT_TRUE(std::isfinite(*r->bdRateVsDraco));
   EXPECT_FALSE(r->lodChain.empty());
+  EXPECT_GT(r->levelsBelowLodChain.compared, 0);
+  EXPECT_LE(r->levelsBelowLodChain.below, r->levelsBelowLodChain.compared);
   EXPECT_GT(r->speed.oursDecodeMs, 0.0);
   const std::string svg = compareReportSvg(*r, "torus");
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"bdRateVsDraco\""), std::string::npos);
+  EXPECT_NE(compareReportJson(*r, "torus").find("\"levelsBelowLodChain\""), std::string::npos);
 }
 
 }  // namespace

@@ -156,6 +156,7 @@ Result<CompareReport> compareMesh(const BareMesh& mesh, const CompareOptions& op
   }
   r.bdRateVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.ours));
   if (options.adaptive) r.bdRateAdaptiveVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.oursAdaptive));
+  r.levelsBelowLodChain = pointsBelow(ratePoints(r.lodChain), ratePoints(r.ours));
 
   // Decode speed, in this run, against Draco at the same quantization.
   r.speed.triangles = mesh.triangleCount();
@@ -230,6 +231,7 @@ std::string compareReportJson(const CompareReport& r, const std::string& input) 
   j["lodChain"] = curve(r.lodChain, false);
   j["bdRateVsDraco"] = optional(r.bdRateVsDraco);
   j["bdRateAdaptiveVsDraco"] = optional(r.bdRateAdaptiveVsDraco);
+  j["levelsBelowLodChain"] = {{"compared", r.levelsBelowLodChain.compared}, {"below", r.levelsBelowLodChain.below}};
   j["bpvAtRmsDiag"] = {
       {"1e-3", {{"ours", reach(r.ours, 1e-3)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-3)}, {"dracoCl10", reach(r.dracoCl10, 1e-3)}}},
       {"1e-4", {{"ours", reach(r.ours, 1e-4)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-4)}, {"dracoCl10", reach(r.dracoCl10, 1e-4)}}}};

@@ -83,4 +83,31 @@ std::optional<double> rateAtDistortion(const std::vector<RatePoint>& curve, doub
   return std::nullopt;
 }
 
+std::optional<double> distortionAtRate(const std::vector<RatePoint>& curve, double bpv) {
+  std::vector<RatePoint> p;
+  for (const RatePoint& x : curve)
+    if (x.bpv > 0 && x.distortion > 0) p.push_back(x);
+  std::sort(p.begin(), p.end(), [](const RatePoint& a, const RatePoint& b) { return a.bpv < b.bpv; });
+  if (p.empty() || bpv < p.front().bpv || bpv > p.back().bpv) return std::nullopt;
+  for (size_t i = 1; i < p.size(); ++i) {
+    if (bpv > p[i].bpv) continue;
+    const double x0 = std::log(p[i - 1].bpv), x1 = std::log(p[i].bpv), xt = std::log(bpv);
+    const double y0 = std::log(p[i - 1].distortion), y1 = std::log(p[i].distortion);
+    const double t = x1 == x0 ? 1.0 : (xt - x0) / (x1 - x0);
+    return std::exp(y0 + t * (y1 - y0));
+  }
+  return p.front().distortion;  // a single point, hit exactly
+}
+
+CurveBelow pointsBelow(const std::vector<RatePoint>& reference, const std::vector<RatePoint>& test) {
+  CurveBelow out;
+  for (const RatePoint& x : test) {
+    const std::optional<double> d = distortionAtRate(reference, x.bpv);
+    if (!d) continue;
+    ++out.compared;
+    if (x.distortion < *d) ++out.below;
+  }
+  return out;
+}
+
 }  // namespace pwmesh

@@ -53,6 +53,8 @@ void printHuman(const CompareReport& r, const std::string& input) {
     std::printf("LOD chain (meshoptimizer + Draco cl10, cumulative):\n");
     for (const RdPoint& p : r.lodChain) std::printf("  %8u triangles %8.2f bpv %12.3e\n", p.triangles, p.bpv, p.rmsDiag);
   }
+  std::printf("levels below the LOD chain at equal cumulative bytes: %d of the %d in its range\n", r.levelsBelowLodChain.below,
+              r.levelsBelowLodChain.compared);
   std::printf("BD-rate vs Draco cl10: %s (adaptive: %s)\n", r.bdRateVsDraco ? fmt("%+.1f%%", *r.bdRateVsDraco).c_str() : "n/a",
               r.bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r.bdRateAdaptiveVsDraco).c_str() : "n/a");
   const SpeedReport& s = r.speed;
@@ -100,9 +102,11 @@ void runAll(const CompareArgs& args, Context& ctx) {
                    "\n\nProduced by `pwmesh compare --all " + args.all + " --quant " + std::to_string(args.quant) +
                    "`. bpv = bytes x 8 / vertices. RMS is the symmetric RMS surface distance to the original over the "
                    "bounding-box diagonal. BD-rate: average rate difference against Draco cl10's qp sweep at equal RMS "
-                   "(negative: pwmesh needs fewer bits). Speeds are medians of this run, single thread.\n\n"
-                   "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | decode Mtri/s | vs cl7 |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+                   "(negative: pwmesh needs fewer bits). Below LOD chain: of pwmesh's levels within the cumulative rates of the discrete "
+                   "LOD chain (meshoptimizer simplification at 1/16, 1/8, ..., 1, each LOD Draco cl10 at Q), those with less error "
+                   "than the chain at the same cumulative rate. Speeds are medians of this run, single thread.\n\n"
+                   "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | below LOD chain | decode Mtri/s | vs cl7 |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const fs::path& file : files) {
     Result<BareMesh> mesh = loadMesh(file.string());
     if (!mesh) {
@@ -131,6 +135,7 @@ void runAll(const CompareArgs& args, Context& ctx) {
           " | " + (d7 ? fmt("%.2f", d7->bpv) : "-") + " | " + (d10 ? fmt("%.2f", d10->bpv) : "-") + " | " +
           (d10 ? fmt("%.2f", ours / d10->bpv) : "-") + " | " + (r->bdRateVsDraco ? fmt("%+.1f%%", *r->bdRateVsDraco) : "n/a") + " | " +
           (r->bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r->bdRateAdaptiveVsDraco) : "n/a") + " | " +
+          std::to_string(r->levelsBelowLodChain.below) + " of " + std::to_string(r->levelsBelowLodChain.compared) + " | " +
           fmt("%.2f", s.triangles / (s.oursDecodeMs * 1e3)) + " | " + fmt("%.2fx", s.dracoCl7DecodeMs / s.oursDecodeMs) + " |\n";
     std::fprintf(stderr, "compare: %s done\n", stem.c_str());
   }

@@ -22,5 +22,16 @@ std::optional<double> bdRatePercent(const std::vector<RatePoint>& reference, con
 // The lowest rate at which a curve reaches `distortion` (log-log interpolation
 // between its points); empty if it never does.
 std::optional<double> rateAtDistortion(const std::vector<RatePoint>& curve, double distortion);
+// The distortion a curve has at rate `bpv` (log-log interpolation between its
+// points); empty outside the curve's range of rates or where a distortion is 0.
+std::optional<double> distortionAtRate(const std::vector<RatePoint>& curve, double bpv);
+// Of the points of `test` within the range of rates of `reference`: how many
+// there are, and at how many `test` has less distortion than `reference` at
+// the same rate (a progressive stream's levels against a discrete LOD chain).
+struct CurveBelow {
+  int compared = 0;
+  int below = 0;
+};
+CurveBelow pointsBelow(const std::vector<RatePoint>& reference, const std::vector<RatePoint>& test);
 
 }  // namespace pwmesh

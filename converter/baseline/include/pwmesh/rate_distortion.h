@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <optional>
+
+#include "pwmesh/bd_rate.h"
 #include <string>
 #include <vector>
 
@@ -46,6 +48,9 @@ struct CompareReport {
   double adaptiveErrorBound = 0;      // per axis, mesh units
   std::optional<double> bdRateVsDraco;          // ours (uniform) against Draco cl10, percent
   std::optional<double> bdRateAdaptiveVsDraco;  // ours adaptive against Draco cl10
+  // Our levels (uniform) within the LOD chain's range of cumulative rates, and
+  // those with less error than the chain at the same rate.
+  CurveBelow levelsBelowLodChain;
   SpeedReport speed;
 };
 
