@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_set>
 
 #include "pwmesh/codec/format.h"
+#include "pwmesh/point_triangle_distance.h"
 
 namespace pwmesh {
 namespace {
@@ -53,8 +55,15 @@ class Simplifier {
   struct Option {
     double score;
     int i, s;
+    static bool before(const Option& a, const Option& b) {
+      return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
+    }
   };
+  // The options, best first: splitOptions' midpoint scores plus the weighted
+  // surface error of each.
   int options(uint32_t v, const Ring& ring, Option* out) const;
+  int splitOptions(uint32_t v, const Ring& ring, Option* out) const;
+  double holeError(uint32_t v, const Ring& ring, const Option& option) const;
   bool tryRemove(uint32_t v, const Ring& ring, const Option& option);
 
   const std::vector<int32_t>& pos_;
@@ -72,6 +81,7 @@ class Simplifier {
   std::vector<uint8_t> deadFace_;
   std::vector<uint32_t> newTriangles_;
   std::vector<RemovedVertex> removed_;
+  mutable std::vector<uint32_t> holeTriangles_;  // holeError's scratch
 };
 
 bool Simplifier::ringOf(uint32_t v, Ring& ring) const {
@@ -181,6 +191,45 @@ bool Simplifier::passesWgc(uint32_t v, uint32_t p1, uint32_t p2) const {
 }
 
 int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
+  const int n = splitOptions(v, ring, out);
+  if (options_.surfaceErrorWeight > 0 && n > 0) {
+    // The error only adds, so an option whose midpoint score alone is no
+    // better than the best total so far cannot come first: its error is not
+    // needed (it keeps its midpoint score, and so stays behind the best).
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j) {
+      if (out[j].score >= best) continue;
+      out[j].score += options_.surfaceErrorWeight * holeError(v, ring, out[j]);
+      best = std::min(best, out[j].score);
+    }
+    std::sort(out, out + n, Option::before);
+  }
+  return n;
+}
+
+// How far v lies from the zig-zag strips that fill its hole under `option`.
+double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option) const {
+  const int k = ring.size;
+  uint32_t sideX[kMaxRing + 1], sideY[kMaxRing + 1];
+  int nx = 0, ny = 0;
+  if (ring.boundary) {
+    for (int t = 0; t < k; ++t) sideX[nx++] = ring.v[t];
+  } else {
+    for (int t = 0; t <= option.s; ++t) sideX[nx++] = ring.v[(option.i + t) % k];
+    for (int t = option.s; t <= k; ++t) sideY[ny++] = ring.v[(option.i + t) % k];
+  }
+  holeTriangles_.clear();
+  zigzagTriangulate(sideX, nullptr, nx - 2, holeTriangles_, nullptr);
+  if (ny) zigzagTriangulate(sideY, nullptr, ny - 2, holeTriangles_, nullptr);
+  auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
+  const Vec3d c = at(v);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t t = 0; t < holeTriangles_.size(); t += 3)
+    nearest = std::min(nearest, closestPointOnTriangle(c, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
+  return std::sqrt(nearest);
+}
+
+int Simplifier::splitOptions(uint32_t v, const Ring& ring, Option* out) const {
   const int k = ring.size;
   int n = 0;
   const Vec3 c = point(v);
@@ -227,9 +276,7 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
     if (!passesWgc(v, p1, p2)) continue;
     out[n++] = {score(p1, p2), i, s};
   }
-  std::sort(out, out + n, [](const Option& a, const Option& b) {
-    return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
-  });
+  std::sort(out, out + n, Option::before);
   return n;
 }
 
@@ -338,6 +385,7 @@ std::vector<RemovedVertex> Simplifier::run() {
     int freeNeighbours;  // candidates around it that are still free
     double score;
     uint32_t v;
+    Option best;  // its first option (its ring cannot change while it is free)
   };
   std::vector<Candidate> candidates;
   std::vector<uint8_t> isCandidate(vertexCount_, 0);
@@ -348,7 +396,7 @@ std::vector<RemovedVertex> Simplifier::run() {
     const int n = options(v, ring, opts);
     if (n == 0) continue;
     const double valencePenalty = 0.02 * std::abs(ring.size - (ring.boundary ? 4 : 6));
-    candidates.push_back({0, opts[0].score + valencePenalty, v});
+    candidates.push_back({0, opts[0].score + valencePenalty, v, opts[0]});
     isCandidate[v] = 1;
   }
   auto freeNeighbours = [&](const Ring& r) {
@@ -384,8 +432,10 @@ std::vector<RemovedVertex> Simplifier::run() {
       std::push_heap(candidates.begin(), candidates.end(), later);
       continue;
     }
+    if (tryRemove(cand.v, ring, cand.best)) continue;
+    // Rarely, an edge the best option needs was made by an earlier removal.
     const int n = options(cand.v, ring, opts);
-    for (int j = 0; j < n; ++j)
+    for (int j = 1; j < n; ++j)
       if (tryRemove(cand.v, ring, opts[j])) break;
   }
 
