@@ -66,6 +66,13 @@ std::optional<double> bdRatePercent(const std::vector<RatePoint>& reference, con
   return (std::pow(10.0, meanDiff) - 1.0) * 100.0;
 }
 
+// y at x on the straight line through (x0, y0) and (x1, y1) in log-log; all > 0.
+static double logLogInterpolate(double x0, double y0, double x1, double y1, double x) {
+  const double lx0 = std::log(x0), lx1 = std::log(x1);
+  const double t = lx1 == lx0 ? 1.0 : (std::log(x) - lx0) / (lx1 - lx0);
+  return std::exp(std::log(y0) + t * (std::log(y1) - std::log(y0)));
+}
+
 std::optional<double> rateAtDistortion(const std::vector<RatePoint>& curve, double distortion) {
   std::vector<RatePoint> p;
   for (const RatePoint& x : curve)
@@ -75,10 +82,7 @@ std::optional<double> rateAtDistortion(const std::vector<RatePoint>& curve, doub
     if (p[i].distortion > distortion) continue;
     if (i == 0 || p[i - 1].distortion <= 0 || p[i].distortion <= 0) return p[i].bpv;
     // Between p[i-1] (above the target) and p[i] (at or below), in log-log.
-    const double x0 = std::log(p[i - 1].distortion), x1 = std::log(p[i].distortion), xt = std::log(distortion);
-    const double y0 = std::log(p[i - 1].bpv), y1 = std::log(p[i].bpv);
-    const double t = x1 == x0 ? 1.0 : (xt - x0) / (x1 - x0);
-    return std::exp(y0 + t * (y1 - y0));
+    return logLogInterpolate(p[i - 1].distortion, p[i - 1].bpv, p[i].distortion, p[i].bpv, distortion);
   }
   return std::nullopt;
 }
@@ -91,10 +95,7 @@ std::optional<double> distortionAtRate(const std::vector<RatePoint>& curve, doub
   if (p.empty() || bpv < p.front().bpv || bpv > p.back().bpv) return std::nullopt;
   for (size_t i = 1; i < p.size(); ++i) {
     if (bpv > p[i].bpv) continue;
-    const double x0 = std::log(p[i - 1].bpv), x1 = std::log(p[i].bpv), xt = std::log(bpv);
-    const double y0 = std::log(p[i - 1].distortion), y1 = std::log(p[i].distortion);
-    const double t = x1 == x0 ? 1.0 : (xt - x0) / (x1 - x0);
-    return std::exp(y0 + t * (y1 - y0));
+    return logLogInterpolate(p[i - 1].bpv, p[i - 1].distortion, p[i].bpv, p[i].distortion, bpv);
   }
   return p.front().distortion;  // a single point, hit exactly
 }

@@ -126,9 +126,8 @@ int choosePredictor(const std::vector<RemovedVertex>& removed, const std::vector
 
 // How much a removal's distance from the surface weighs against its midpoint
 // score: 0.3 per mean edge length of the input. Measured on the shared models,
-// this takes a third to a half off the coarse levels' error (horse, fandisk)
-// and changes the final size by -1.2% to +1.4% (small meshes, whose few
-// vertices then cost a little more). In grid units it would favour either
+// this takes a fifth to a half off the coarse levels' error (fandisk, horse,
+// feline, cow) and changes the final size by -1.8% to +1.0% (-0.2% on average). In grid units it would favour either
 // dense or sparse meshes; in units of the mesh's own edge length it does not.
 double surfaceErrorWeight(const std::vector<int32_t>& grid, const std::vector<uint32_t>& triangles) {
   double sum = 0;
