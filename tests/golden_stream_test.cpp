@@ -18,7 +18,7 @@
 namespace pwmesh {
 namespace {
 
-std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v3/" + name; }
+std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v4/" + name; }
 
 std::vector<uint8_t> readAll(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -65,37 +65,10 @@ TEST(GoldenStream, AdaptiveSphere) {
   EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
 }
 
-// An encoder change that keeps the format (say, a better choice of which
-// vertices each pass removes) regenerates the files above, but the streams the
-// earlier encoder wrote stay in tests/golden/v3/earlier-encoder: they are
-// version-3 streams too, and must still decode to the same meshes.
-TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
-  auto decodesTo = [](const char* name, const test::TestMesh& mesh) {
-    SCOPED_TRACE(name);
-    const std::vector<uint8_t> bytes = readAll(test::sourceDir() + "/tests/golden/v3/earlier-encoder/" + name);
-    ASSERT_FALSE(bytes.empty());
-    codec::StreamDecoder decoder;
-    ASSERT_TRUE(decoder.decodeStream(bytes.data(), bytes.size()).isOk());
-    GridMesh source{quantizePositions(mesh.positions.data(), mesh.vertexCount(), decoder.header().grid), mesh.indices};
-    Status same = checkSameOnGrid(source, {decoder.mesh().positions, decoder.mesh().triangles});
-    EXPECT_TRUE(same.isOk()) << same.message();
-  };
-  decodesTo("torus_q12.pwm", test::makeTorus(24, 12));
-  decodesTo("grid_q10_wgc.pwm", test::makeGrid(16));
-  // The adaptive stream is lossy: it must decode, to every vertex and triangle.
-  const test::TestMesh sphere = test::makeSphere(16, 24);
-  const std::vector<uint8_t> bytes = readAll(test::sourceDir() + "/tests/golden/v3/earlier-encoder/sphere_adaptive.pwm");
-  codec::StreamDecoder decoder;
-  ASSERT_TRUE(decoder.decodeStream(bytes.data(), bytes.size()).isOk());
-  EXPECT_EQ(decoder.mesh().vertexCount(), sphere.vertexCount());
-  EXPECT_EQ(decoder.mesh().triangleCount(), sphere.triangleCount());
-  EXPECT_NE(bytes, readAll(goldenPath("sphere_adaptive.pwm"))) << "earlier-encoder should hold the earlier encoder's bytes";
-}
-
-// Streams of older major versions stay in tests/golden/v1 and v2. This
+// Streams of older major versions stay in tests/golden/v1, v2 and v3. This
 // decoder must refuse them as an unknown version, not as corrupt data or a crash.
 TEST(GoldenStream, OlderMajorVersionIsRefusedAsUnsupported) {
-  for (int major : {1, 2}) {
+  for (int major : {1, 2, 3}) {
     for (const char* name : {"torus_q12.pwm", "grid_q10_wgc.pwm", "sphere_adaptive.pwm"}) {
       SCOPED_TRACE(std::to_string(major) + "/" + name);
       const std::vector<uint8_t> old = readAll(test::sourceDir() + "/tests/golden/v" + std::to_string(major) + "/" + name);

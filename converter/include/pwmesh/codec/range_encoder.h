@@ -52,7 +52,21 @@ class RangeEncoder {
 
   // Flushes the coder; the returned bytes are what RangeDecoder reads.
   std::vector<uint8_t> finish() {
+    // The decoder needs a value in [low, low + range) followed by anything
+    // (later data, or the zeros it reads past the end). The smallest multiple
+    // of 2^24 that leaves room for every 3-byte continuation ends in three zero
+    // bytes, which are not stored; when the interval is too narrow for that, a
+    // multiple of 2^16 (range >= 2^24, so one always fits) drops two.
+    const uint64_t end = low_ + range_;
+    uint64_t value = (low_ + 0xFFFFFFu) & ~uint64_t(0xFFFFFFu);
+    size_t dropped = kFlushDroppedBytes;
+    if (value + 0x1000000u > end) {
+      value = (low_ + 0xFFFFu) & ~uint64_t(0xFFFFu);
+      dropped = 2;
+    }
+    low_ = value;
     for (int i = 0; i < 5; ++i) shiftLow();
+    out_.resize(out_.size() - dropped);
     // The first byte is always zero (the coder's interval never carries past
     // it), so it is not stored; the decoder starts from the second.
     out_.erase(out_.begin());

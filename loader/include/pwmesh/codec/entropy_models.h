@@ -11,6 +11,9 @@ namespace pwmesh::codec {
 constexpr int kProbBits = 15;                 // probabilities are 15-bit fixed point
 constexpr uint32_t kProbOne = 1u << kProbBits;
 constexpr uint32_t kTopValue = 1u << 24;      // renormalize when range drops below this
+// The encoder ends each level on a value whose low two or three bytes are
+// zero and does not store them: the decoder reads them past the end as zeros.
+constexpr uint32_t kFlushDroppedBytes = 3;  // at most
 
 // Probability that the next bit is 0, in units of 1/32768, and how often the
 // model has been used. A new model learns fast (p moves by 1/4 of the error)

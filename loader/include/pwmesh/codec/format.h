@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 3: the constants and the level table. The
+// The pwmesh bitstream, version 4: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -16,7 +16,10 @@
 namespace pwmesh::codec {
 
 constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
-constexpr uint8_t kVersionMajor = 3;  // a decoder refuses other majors (2: side sizes coded step by step; 3: bit models that slow down as they learn)
+// A decoder refuses other majors. 2: side sizes coded step by step; 3: bit
+// models that slow down as they learn; 4: coefficient exponent models start
+// from a prior, and each level ends without the three zero bytes of its flush.
+constexpr uint8_t kVersionMajor = 4;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision

@@ -1,6 +1,7 @@
 // Adaptive binary range decoder (LZMA-style carry-less decoding of a carry-
 // propagating encoder). Bytes past the end of the input read as zero and are
-// counted, so a truncated level is detected instead of read out of bounds.
+// counted: a valid level reads at most the kFlushDroppedBytes zeros its encoder
+// left out, so reading more means the level was cut short.
 #pragma once
 
 #include <cstddef>
@@ -66,8 +67,9 @@ class RangeDecoder {
     return s;
   }
 
-  // True when decoding had to read past the end: the level was truncated.
-  bool overran() const noexcept { return overrun_ > 0; }
+  // True when decoding read further past the end than the dropped flush
+  // bytes: the level was truncated.
+  bool overran() const noexcept { return overrun_ > kFlushDroppedBytes; }
   static constexpr bool kIsEncoder = false;
 
  private:

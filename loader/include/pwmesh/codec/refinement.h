@@ -52,6 +52,17 @@ struct RefinementModels {
   std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
   // Adaptive precision: a new vertex's shift, by the smaller of its parents' shifts.
   std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
+
+  // A detail is typically a sixteenth of its split edge's span: the exponent
+  // models of scale bucket s start from mode max(1, s - 4) (measured on the
+  // shared models, whose trained models peak there).
+  RefinementModels() {
+    for (int s = 0; s < kCoefficientScaleBuckets; ++s) {
+      IntegerModel prior;
+      setExponentPrior(prior, s > 5 ? s - 4 : 1);
+      std::fill_n(&coefficient[s * kCoefficientAxisContexts], kCoefficientAxisContexts, prior);
+    }
+  }
 };
 
 // One new vertex found while reading a level.
