@@ -25,9 +25,10 @@ std::vector<uint8_t> readAll(const std::string& path) {
   return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
-void checkGolden(const std::string& name, const test::TestMesh& mesh, const EncodeOptions& options) {
+void checkGolden(const std::string& name, const test::TestMesh& mesh, const EncodeOptions& options,
+                 const std::vector<AttributeInput>& attributes = {}) {
   SCOPED_TRACE(name);
-  auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options);
+  auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options, attributes);
   ASSERT_TRUE(encoded.isOk()) << encoded.status().message();
   if (std::getenv("PWMESH_UPDATE_GOLDEN")) {
     std::ofstream(goldenPath(name), std::ios::binary).write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
@@ -45,6 +46,22 @@ void checkGolden(const std::string& name, const test::TestMesh& mesh, const Enco
 }
 
 TEST(GoldenStream, UniformTorus) { checkGolden("torus_q12.pwm", test::makeTorus(24, 12), {}); }
+
+// The attribute models have their own starting guess: a texture coordinate
+// freezes it too. A planar projection has no seam, so every vertex is one wedge.
+TEST(GoldenStream, TorusWithTexcoords) {
+  const test::TestMesh torus = test::makeTorus(24, 12);
+  std::vector<float> uvs;
+  for (uint32_t v = 0; v < torus.vertexCount(); ++v)
+    for (int k = 0; k < 2; ++k) uvs.push_back((torus.positions[3 * size_t(v) + size_t(k)] + 1.35f) / 2.7f);
+  AttributeInput uv;
+  uv.descriptor.name = "TEXCOORD_0";
+  uv.descriptor.kind = codec::AttributeKind::Quantized;
+  uv.descriptor.components = 2;
+  uv.descriptor.bits = 12;
+  uv.values = uvs.data();
+  checkGolden("torus_texcoord_q12.pwm", torus, {}, {uv});
+}
 
 TEST(GoldenStream, OpenGridWgcQ10) {
   EncodeOptions options;

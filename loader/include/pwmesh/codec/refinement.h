@@ -63,6 +63,18 @@ struct RefinementModels {
       std::fill_n(&coefficient[s * kCoefficientAxisContexts], kCoefficientAxisContexts, prior);
     }
   }
+  // The attribute models, made at the first level that needs them: an
+  // attribute delta is typically a half of its parents' difference, so bucket
+  // b starts from mode max(1, b - 1).
+  void addAttributeModels(int stride) {
+    if (attribute.size() >= size_t(stride) * kAttributeScaleBuckets) return;
+    const size_t made = attribute.size();
+    attribute.resize(size_t(stride) * kAttributeScaleBuckets);
+    for (size_t j = made; j < attribute.size(); ++j) {
+      const int bucket = static_cast<int>(j % kAttributeScaleBuckets);
+      setExponentPrior(attribute[j], bucket > 2 ? bucket - 1 : 1);
+    }
+  }
 };
 
 // One new vertex found while reading a level.
@@ -504,7 +516,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   s.newShifts.clear();
   const int maxShift = grid.bits - kMinAdaptiveBits;
   const int stride = mesh.attributeStride;
-  if (models.attribute.size() < size_t(stride) * kAttributeScaleBuckets) models.attribute.resize(size_t(stride) * kAttributeScaleBuckets);
+  models.addAttributeModels(stride);
   bool ok = true;
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
