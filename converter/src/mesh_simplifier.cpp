@@ -64,6 +64,15 @@ class Simplifier {
   // surface error of each.
   int options(uint32_t v, const Ring& ring, Option* out) const;
   int splitOptions(uint32_t v, const Ring& ring, Option* out) const;
+  // The two polygons an option cuts the hole into: side X runs p1 .. p2 and
+  // side Y p2 .. p1 (none for a boundary vertex); with wedges, each polygon
+  // vertex's wedge on that side.
+  struct Sides {
+    uint32_t x[kMaxRing + 1], y[kMaxRing + 1];
+    uint32_t wedgeX[kMaxRing + 1], wedgeY[kMaxRing + 1];
+    int nx = 0, ny = 0;
+  };
+  void sidesOf(const Ring& ring, const Option& option, Sides& out) const;
   double holeError(uint32_t v, const Ring& ring, const Option& option) const;
   bool tryRemove(uint32_t v, const Ring& ring, const Option& option);
 
@@ -209,19 +218,34 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
 }
 
 // How far v lies from the zig-zag strips that fill its hole under `option`.
-double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option) const {
+void Simplifier::sidesOf(const Ring& ring, const Option& option, Sides& out) const {
   const int k = ring.size;
-  uint32_t sideX[kMaxRing + 1], sideY[kMaxRing + 1];
-  int nx = 0, ny = 0;
+  out.nx = out.ny = 0;
+  // Ring position t on a side whose fan triangles run from `begin` to `end - 1`.
+  auto wedgeAt = [&](int t, int end) { return t == end ? ring.to[(end + k - 1) % k] : ring.from[t % k]; };
   if (ring.boundary) {
-    for (int t = 0; t < k; ++t) sideX[nx++] = ring.v[t];
-  } else {
-    for (int t = 0; t <= option.s; ++t) sideX[nx++] = ring.v[(option.i + t) % k];
-    for (int t = option.s; t <= k; ++t) sideY[ny++] = ring.v[(option.i + t) % k];
+    for (int t = 0; t < k; ++t) {
+      if (hasWedges_) out.wedgeX[out.nx] = t == k - 1 ? ring.to[k - 2] : ring.from[t];
+      out.x[out.nx++] = ring.v[t];
+    }
+    return;
   }
+  for (int t = 0; t <= option.s; ++t) {
+    if (hasWedges_) out.wedgeX[out.nx] = wedgeAt(option.i + t, option.i + option.s);
+    out.x[out.nx++] = ring.v[(option.i + t) % k];
+  }
+  for (int t = option.s; t <= k; ++t) {
+    if (hasWedges_) out.wedgeY[out.ny] = wedgeAt(option.i + t, option.i + k);
+    out.y[out.ny++] = ring.v[(option.i + t) % k];
+  }
+}
+
+double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option) const {
+  Sides sides;
+  sidesOf(ring, option, sides);
   holeTriangles_.clear();
-  zigzagTriangulate(sideX, nullptr, nx - 2, holeTriangles_, nullptr);
-  if (ny) zigzagTriangulate(sideY, nullptr, ny - 2, holeTriangles_, nullptr);
+  zigzagTriangulate(sides.x, nullptr, sides.nx - 2, holeTriangles_, nullptr);
+  if (sides.ny) zigzagTriangulate(sides.y, nullptr, sides.ny - 2, holeTriangles_, nullptr);
   auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
   const Vec3d c = at(v);
   double nearest = std::numeric_limits<double>::infinity();
@@ -288,26 +312,10 @@ int Simplifier::splitOptions(uint32_t v, const Ring& ring, Option* out) const {
 
 bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   const int k = ring.size;
-  uint32_t sideX[kMaxRing + 1], sideY[kMaxRing + 1];
-  uint32_t wedgeX[kMaxRing + 1], wedgeY[kMaxRing + 1];  // each polygon vertex's wedge on that side
-  int nx = 0, ny = 0;
-  // Ring position t on a side whose fan triangles run from `begin` to `end - 1`.
-  auto wedgeAt = [&](int t, int end) { return t == end ? ring.to[(end + k - 1) % k] : ring.from[t % k]; };
-  if (ring.boundary) {
-    for (int t = 0; t < k; ++t) {
-      if (hasWedges_) wedgeX[nx] = t == k - 1 ? ring.to[k - 2] : ring.from[t];
-      sideX[nx++] = ring.v[t];
-    }
-  } else {
-    for (int t = 0; t <= option.s; ++t) {
-      if (hasWedges_) wedgeX[nx] = wedgeAt(option.i + t, option.i + option.s);
-      sideX[nx++] = ring.v[(option.i + t) % k];
-    }
-    for (int t = option.s; t <= k; ++t) {
-      if (hasWedges_) wedgeY[ny] = wedgeAt(option.i + t, option.i + k);
-      sideY[ny++] = ring.v[(option.i + t) % k];
-    }
-  }
+  Sides sides;
+  sidesOf(ring, option, sides);
+  const uint32_t *sideX = sides.x, *sideY = sides.y, *wedgeX = sides.wedgeX, *wedgeY = sides.wedgeY;
+  const int nx = sides.nx, ny = sides.ny;
   const size_t before = newTriangles_.size();
   const size_t wedgesBefore = newWedges_.size();
   zigzagTriangulate(sideX, hasWedges_ ? wedgeX : nullptr, nx - 2, newTriangles_, hasWedges_ ? &newWedges_ : nullptr);
