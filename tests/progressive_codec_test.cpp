@@ -1,12 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
+#include "pwmesh/bare_mesh.h"
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/encoder.h"
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/position_quantizer.h"
+#include "pwmesh/scene_reader.h"
 #include "test_meshes.h"
+#include "test_paths.h"
 
 namespace pwmesh {
 namespace {
@@ -140,6 +144,36 @@ TEST(ProgressiveCodec, AdaptivePrecisionStaysWithinItsBound) {
   EXPECT_LE(maxError, adaptive->maxErrorGridUnits);
   // The uniform stream is not within an adaptive check's bound by accident: it is exact.
   EXPECT_FALSE(checkSameOnGrid(sourceOnGrid(m, *adaptive), decodedMesh(d)).isOk());
+}
+
+// Neighbours from each vertex's own level: the sparse coarse levels get fewer
+// bits than any vertex does with neighbours from the final mesh, and the
+// check still finds every vertex within its bound, though a coarse cell may
+// now hold the sources of finer vertices too (spot has such cells).
+TEST(ProgressiveCodec, AdaptiveNeighboursFromEachLevelStayWithinTheirBound) {
+  Result<Scene> scene = readScene(test::sourceDir() + "/samples/spot.obj");
+  ASSERT_TRUE(scene.isOk()) << scene.status().message();
+  const BareMesh bare = bareMeshOf(scene->primitives[0]);
+  TestMesh m;
+  m.positions = bare.positions;
+  m.indices = bare.triangles;
+  EncodeOptions options;
+  options.adaptive = true;
+  auto final = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  options.neighbours = EncodeOptions::Neighbours::OwnLevel;
+  auto own = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  ASSERT_TRUE(final.isOk() && own.isOk());
+  const uint8_t finalMax = *std::max_element(final->precisionShifts.begin(), final->precisionShifts.end());
+  const uint8_t ownMax = *std::max_element(own->precisionShifts.begin(), own->precisionShifts.end());
+  EXPECT_GT(ownMax, finalMax);
+  codec::StreamDecoder d;
+  ASSERT_TRUE(d.decodeStream(own->bytes.data(), own->bytes.size()).isOk());
+  EXPECT_EQ(d.mesh().precisionShift, own->precisionShifts);
+  double maxError = 0;
+  Status within = checkWithinPrecision(sourceOnGrid(m, *own), decodedMesh(d), d.mesh().precisionShift, maxError);
+  EXPECT_TRUE(within.isOk()) << within.message();
+  EXPECT_LE(maxError, own->maxErrorGridUnits);
+  EXPECT_GT(maxError, final->maxErrorGridUnits);
 }
 
 TEST(ProgressiveCodec, Deterministic) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <numeric>
 
 namespace pwmesh {
 namespace {
@@ -11,8 +10,8 @@ namespace {
 // other vertex; ties go to the lower index, so the result is deterministic).
 class PointTree {
  public:
-  explicit PointTree(const std::vector<int32_t>& grid) : grid_(grid), order_(grid.size() / 3) {
-    std::iota(order_.begin(), order_.end(), 0u);
+  // Over a subset of the vertices.
+  PointTree(const std::vector<int32_t>& grid, std::vector<uint32_t> subset) : grid_(grid), order_(std::move(subset)) {
     build(0, order_.size(), 0);
   }
 
@@ -63,28 +62,45 @@ class PointTree {
   std::vector<uint32_t> order_;
 };
 
+// Qi rises from 4 until v and its neighbour u, both quantized at Qi, are
+// further apart than the threshold; the shift is Qm - Qi.
+int shiftFor(const std::vector<int32_t>& grid, uint32_t v, uint32_t u, int bits, int64_t threshold) {
+  int q = 4;
+  for (; q < bits; ++q) {
+    const int s = bits - q;
+    int64_t d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int64_t d = int64_t(grid[3 * size_t(v) + size_t(k)] >> s) - (grid[3 * size_t(u) + size_t(k)] >> s);
+      d2 += d * d;
+    }
+    if (d2 > threshold) break;
+  }
+  return bits - q;
+}
+
 }  // namespace
 
-std::vector<uint8_t> adaptivePrecisionShifts(const std::vector<int32_t>& grid, int bits, int64_t threshold) {
+std::vector<uint8_t> adaptivePrecisionShiftsByLevel(const std::vector<int32_t>& grid, int bits, int64_t threshold,
+                                                    const std::vector<uint32_t>& level) {
   const size_t n = grid.size() / 3;
   std::vector<uint8_t> shifts(n, 0);
-  if (n < 2) return shifts;
-  const PointTree tree(grid);
-  for (uint32_t v = 0; v < n; ++v) {
-    const uint32_t u = tree.nearest(v);
-    int q = 4;
-    for (; q < bits; ++q) {
-      const int s = bits - q;
-      int64_t d2 = 0;
-      for (int k = 0; k < 3; ++k) {
-        const int64_t d = int64_t(grid[3 * size_t(v) + size_t(k)] >> s) - (grid[3 * size_t(u) + size_t(k)] >> s);
-        d2 += d * d;
-      }
-      if (d2 > threshold) break;
-    }
-    shifts[v] = static_cast<uint8_t>(bits - q);
+  uint32_t top = 0;
+  for (uint32_t l : level) top = std::max(top, l);
+  // One k-d tree per level, over the vertices present once it is decoded.
+  for (uint32_t l = 0; l <= top; ++l) {
+    std::vector<uint32_t> subset;
+    for (uint32_t v = 0; v < n; ++v)
+      if (level[v] <= l) subset.push_back(v);
+    if (subset.size() < 2) continue;
+    const PointTree tree(grid, subset);
+    for (uint32_t v = 0; v < n; ++v)
+      if (level[v] == l) shifts[v] = static_cast<uint8_t>(shiftFor(grid, v, tree.nearest(v), bits, threshold));
   }
   return shifts;
+}
+
+std::vector<uint8_t> adaptivePrecisionShifts(const std::vector<int32_t>& grid, int bits, int64_t threshold) {
+  return adaptivePrecisionShiftsByLevel(grid, bits, threshold, std::vector<uint32_t>(grid.size() / 3, 0));
 }
 
 int32_t reconstructAtShift(int32_t value, int shift) {

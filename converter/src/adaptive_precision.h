@@ -15,6 +15,10 @@ namespace pwmesh {
 // vertices keep full precision.
 std::vector<uint8_t> adaptivePrecisionShifts(const std::vector<int32_t>& grid, int bits, int64_t threshold);
 
+// The same, but vertex v's neighbour is searched among the vertices u with
+// level[u] <= level[v]: the mesh of the level that introduces v.
+std::vector<uint8_t> adaptivePrecisionShiftsByLevel(const std::vector<int32_t>& grid, int bits, int64_t threshold,
+                                                    const std::vector<uint32_t>& level);
 // The position a decoder rebuilds: the centre of the vertex's coarse cell.
 int32_t reconstructAtShift(int32_t value, int shift);
 

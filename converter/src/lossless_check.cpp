@@ -130,7 +130,15 @@ Status checkWithinPrecision(const GridMesh& source, const GridMesh& decoded, con
   }
   std::vector<uint32_t> toSource(vd);
   std::vector<uint8_t> taken(vs, 0);
-  for (uint32_t v = 0; v < vd; ++v) {
+  // Finest precision first: a coarse cell may also hold the sources of finer
+  // vertices (when neighbours are searched level by level), and those are
+  // matched, and taken, before it. What is left in the cell is its own: a
+  // vertex whose cell held another vertex of its level or coarser would have
+  // been kept at a finer precision.
+  std::vector<uint32_t> byPrecision(vd);
+  for (uint32_t v = 0; v < vd; ++v) byPrecision[v] = v;
+  std::stable_sort(byPrecision.begin(), byPrecision.end(), [&](uint32_t a, uint32_t b) { return shifts[a] < shifts[b]; });
+  for (uint32_t v : byPrecision) {
     const int s = shifts[v];
     const Point d = pointOf(decoded, v);
     auto it = cells.find({s, {d[0] >> s, d[1] >> s, d[2] >> s}});

@@ -246,14 +246,20 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
   out.grid = computeQuantGrid(geometry.data(), geometryCount, options.quantBits);
   std::vector<int32_t> grid = quantizePositions(geometry.data(), geometryCount, out.grid);
   // Adaptive precision: every vertex is coded (and analysed) at the centre of its coarse cell.
+  // With neighbours from each vertex's own level, that waits for the analysis,
+  // which then runs on the exact positions.
   std::vector<uint8_t> shifts;
-  if (options.adaptive) {
-    shifts = adaptivePrecisionShifts(grid, options.quantBits, options.threshold);
+  auto applyShifts = [&] {
     for (size_t i = 0; i < grid.size(); ++i) {
       grid[i] = reconstructAtShift(grid[i], shifts[i / 3]);
       if (shifts[i / 3]) out.maxErrorGridUnits = std::max(out.maxErrorGridUnits, double(1 << (shifts[i / 3] - 1)));
     }
     out.maxError = out.maxErrorGridUnits * double(out.grid.delta());
+  };
+  const bool byLevel = options.adaptive && options.neighbours == EncodeOptions::Neighbours::OwnLevel;
+  if (options.adaptive && !byLevel) {
+    shifts = adaptivePrecisionShifts(grid, options.quantBits, options.threshold);
+    applyShifts();
   }
 
   // Triangles that repeat a vertex carry no surface; they are dropped and counted.
@@ -299,6 +305,13 @@ Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, c
     passes.push_back(std::move(removed));
   }
 
+  if (byLevel) {
+    std::vector<uint32_t> level(geometryCount, 0);  // 0: the base mesh
+    for (size_t p = 0; p < passes.size(); ++p)
+      for (const RemovedVertex& r : passes[p]) level[r.vertex] = static_cast<uint32_t>(passes.size() - p);
+    shifts = adaptivePrecisionShiftsByLevel(grid, options.quantBits, options.threshold, level);
+    applyShifts();
+  }
   // Base mesh: decoder numbering by first use, then the isolated vertices.
   std::vector<uint8_t> removedFlag(geometryCount, 0);
   for (const auto& pass : passes)

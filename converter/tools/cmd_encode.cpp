@@ -19,6 +19,7 @@ struct EncodeArgs {
   uint32_t baseVertices = 0;
   bool adaptive = false;
   int threshold = 200;
+  EncodeOptions::Neighbours neighbours = EncodeOptions::Neighbours::FinalMesh;
   bool json = false;
 };
 
@@ -35,6 +36,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
   options.baseVertices = args.baseVertices;
   options.adaptive = args.adaptive;
   options.threshold = args.threshold;
+  options.neighbours = args.neighbours;
   Result<EncodedStream> encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), options);
   if (!encoded) return fail(ctx, args.input + ": " + encoded.status().message());
   Status written = writeStreamFile(args.output, encoded->bytes);
@@ -59,6 +61,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
     j["adaptive"] = args.adaptive;
     if (args.adaptive) {
       j["threshold"] = args.threshold;
+      j["adaptiveNeighbours"] = args.neighbours == EncodeOptions::Neighbours::OwnLevel ? "level" : "final";
       j["errorBound"] = s.maxError;  // per axis, mesh units, on top of the Q-bit grid
     }
     j["levels"] = nlohmann::json::array();
@@ -99,6 +102,7 @@ void addEncodeCommand(CLI::App& app, Context& ctx) {
   cmd->add_flag("--adaptive", args->adaptive, "per-vertex adaptive precision; --quant is then the maximum precision Qm");
   cmd->add_option("--threshold", args->threshold, "adaptive: squared quantized nearest-neighbour distance to keep (default 200)")
       ->check(CLI::Range(1, 1 << 30));
+  addNeighboursOption(*cmd, args->neighbours);
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->callback([args, &ctx]() { runEncode(*args, ctx); });
 }

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <string>
+
+#include "pwmesh/encoder.h"
 
 namespace pwmesh::cli {
 
@@ -25,6 +28,16 @@ struct Context {
 
 // Prints "pwmesh: <message>" as one line on stderr and sets the exit code.
 void fail(Context& ctx, const std::string& message, int code = kExitError);
+
+// --adaptive-neighbours final|level, shared by encode and convert.
+inline void addNeighboursOption(CLI::App& cmd, EncodeOptions::Neighbours& out) {
+  const std::map<std::string, EncodeOptions::Neighbours> names{{"final", EncodeOptions::Neighbours::FinalMesh},
+                                                               {"level", EncodeOptions::Neighbours::OwnLevel}};
+  cmd.add_option("--adaptive-neighbours", out,
+                 "adaptive: look for each vertex's nearest neighbour in the final mesh (default) or in the level that "
+                 "introduces it (fewer bits, closer coarse levels, a coarser final level)")
+      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case));
+}
 
 void addInfoCommand(CLI::App& app, Context& ctx);
 void addEncodeCommand(CLI::App& app, Context& ctx);

@@ -18,6 +18,13 @@ struct EncodeOptions {
   // vertex is sent with only the bits its nearest-neighbour distance needs.
   bool adaptive = false;
   int threshold = 200;  // squared quantized distance a vertex must keep to its neighbour
+  // Where that neighbour is looked for. In the final mesh (the default), or
+  // among the vertices of the level that introduces the vertex, as the paper
+  // reads: coarse levels are sparse, so their vertices get fewer bits. The
+  // second makes the coarse levels closer at equal bytes and the final level
+  // coarser (docs/adaptive-threshold.md).
+  enum class Neighbours { FinalMesh, OwnLevel };
+  Neighbours neighbours = Neighbours::FinalMesh;
 };
 
 struct EncodedLevel {
