@@ -18,7 +18,8 @@ namespace pwmesh::codec {
 constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // A decoder refuses other majors. 2: side sizes coded step by step; 3: bit
 // models that slow down as they learn; 4: coefficient exponent models start
-// from a prior, and each level ends without the three zero bytes of its flush.
+// from a prior, and each level ends without the two or three zero bytes of its
+// flush.
 constexpr uint8_t kVersionMajor = 4;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 

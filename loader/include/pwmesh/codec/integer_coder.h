@@ -22,7 +22,7 @@ struct IntegerModel {
 // weighted 2^12 >> |e - mode| (plus 1; exponents above kMaxExponent weigh 1),
 // and each node's probability of a 0 the weight of its lower half over its
 // whole subtree. Small meshes code too few values to learn the models from
-// scratch; this guess saves 2 to 5% of them. `uses` starts at 4, so the
+// scratch; this guess saves 1.5 to 4% of them. `uses` starts at 4, so the
 // models still adapt fast.
 inline void setExponentPrior(IntegerModel& m, int mode) {
   uint32_t weight[1 << kExponentTreeBits];
