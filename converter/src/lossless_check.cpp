@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 namespace pwmesh {
 namespace {
@@ -136,7 +137,7 @@ Status checkWithinPrecision(const GridMesh& source, const GridMesh& decoded, con
   // vertex whose cell held another vertex of its level or coarser would have
   // been kept at a finer precision.
   std::vector<uint32_t> byPrecision(vd);
-  for (uint32_t v = 0; v < vd; ++v) byPrecision[v] = v;
+  std::iota(byPrecision.begin(), byPrecision.end(), 0u);
   std::stable_sort(byPrecision.begin(), byPrecision.end(), [&](uint32_t a, uint32_t b) { return shifts[a] < shifts[b]; });
   for (uint32_t v : byPrecision) {
     const int s = shifts[v];

@@ -61,7 +61,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
     j["adaptive"] = args.adaptive;
     if (args.adaptive) {
       j["threshold"] = args.threshold;
-      j["adaptiveNeighbours"] = args.neighbours == EncodeOptions::Neighbours::OwnLevel ? "level" : "final";
+      j["adaptiveNeighbours"] = neighboursName(args.neighbours);
       j["errorBound"] = s.maxError;  // per axis, mesh units, on top of the Q-bit grid
     }
     j["levels"] = nlohmann::json::array();

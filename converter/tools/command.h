@@ -29,14 +29,23 @@ struct Context {
 // Prints "pwmesh: <message>" as one line on stderr and sets the exit code.
 void fail(Context& ctx, const std::string& message, int code = kExitError);
 
-// --adaptive-neighbours final|level, shared by encode and convert.
+// --adaptive-neighbours final|level, shared by encode and convert; the same
+// names go in encode's JSON.
+inline const std::map<std::string, EncodeOptions::Neighbours>& neighboursNames() {
+  static const std::map<std::string, EncodeOptions::Neighbours> names{{"final", EncodeOptions::Neighbours::FinalMesh},
+                                                                      {"level", EncodeOptions::Neighbours::OwnLevel}};
+  return names;
+}
+inline std::string neighboursName(EncodeOptions::Neighbours n) {
+  for (const auto& [name, value] : neighboursNames())
+    if (value == n) return name;
+  return "";
+}
 inline void addNeighboursOption(CLI::App& cmd, EncodeOptions::Neighbours& out) {
-  const std::map<std::string, EncodeOptions::Neighbours> names{{"final", EncodeOptions::Neighbours::FinalMesh},
-                                                               {"level", EncodeOptions::Neighbours::OwnLevel}};
   cmd.add_option("--adaptive-neighbours", out,
                  "adaptive: look for each vertex's nearest neighbour in the final mesh (default) or in the level that "
                  "introduces it (fewer bits, closer coarse levels, a coarser final level)")
-      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(neighboursNames(), CLI::ignore_case));
 }
 
 void addInfoCommand(CLI::App& app, Context& ctx);

@@ -58,9 +58,9 @@ class RangeEncoder {
     // bytes, which are not stored; when the interval is too narrow for that, a
     // multiple of 2^16 (range >= 2^24, so one always fits) drops two.
     const uint64_t end = low_ + range_;
-    uint64_t value = (low_ + 0xFFFFFFu) & ~uint64_t(0xFFFFFFu);
+    uint64_t value = (low_ + (kTopValue - 1)) & ~uint64_t(kTopValue - 1);
     size_t dropped = kFlushDroppedBytes;
-    if (value + 0x1000000u > end) {
+    if (value + kTopValue > end) {
       value = (low_ + 0xFFFFu) & ~uint64_t(0xFFFFu);
       dropped = 2;
     }

@@ -3,7 +3,9 @@
 // decoder cannot disagree about models or their order.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 
 #include "pwmesh/codec/entropy_models.h"
 
@@ -18,6 +20,15 @@ struct IntegerModel {
   BitModel sign[3];  // by a hint of the sign: negative, none, positive
 };
 
+inline int bitLength(uint32_t v) {
+  int n = 0;
+  while (v) {
+    ++n;
+    v >>= 1;
+  }
+  return n;
+}
+
 // Starts m's exponent tree from a guess instead of from even odds: exponents
 // weighted 2^12 >> |e - mode| (plus 1; exponents above kMaxExponent weigh 1),
 // and each node's probability of a 0 the weight of its lower half over its
@@ -27,12 +38,10 @@ struct IntegerModel {
 inline void setExponentPrior(IntegerModel& m, int mode) {
   uint32_t weight[1 << kExponentTreeBits];
   for (int e = 0; e < (1 << kExponentTreeBits); ++e) {
-    const int distance = e > mode ? e - mode : mode - e;
-    weight[e] = e > kMaxExponent ? 1u : (4096u >> (distance < 12 ? distance : 12)) + 1u;
+    weight[e] = e > kMaxExponent ? 1u : (4096u >> std::min(std::abs(e - mode), 12)) + 1u;
   }
   for (unsigned node = 1; node < (1u << kExponentTreeBits); ++node) {
-    int depth = 0;
-    while ((node >> (depth + 1)) != 0) ++depth;
+    const int depth = bitLength(node) - 1;
     const unsigned span = (1u << kExponentTreeBits) >> depth, first = (node - (1u << depth)) * span;
     uint32_t lower = 0, all = 0;
     for (unsigned e = first; e < first + span; ++e) {
@@ -40,18 +49,9 @@ inline void setExponentPrior(IntegerModel& m, int mode) {
       if (e < first + span / 2) lower += weight[e];
     }
     const uint32_t p = static_cast<uint32_t>(uint64_t(lower) * kProbOne / all);
-    m.exponent[node].p = static_cast<uint16_t>(p < 64 ? 64 : (p > kProbOne - 64 ? kProbOne - 64 : p));
+    m.exponent[node].p = static_cast<uint16_t>(std::clamp<uint32_t>(p, 64, kProbOne - 64));
     m.exponent[node].uses = 4;
   }
-}
-
-inline int bitLength(uint32_t v) {
-  int n = 0;
-  while (v) {
-    ++n;
-    v >>= 1;
-  }
-  return n;
 }
 
 // `signHint` (-1, 0, +1) selects the sign model.

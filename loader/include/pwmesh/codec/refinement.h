@@ -59,7 +59,7 @@ struct RefinementModels {
   RefinementModels() {
     for (int s = 0; s < kCoefficientScaleBuckets; ++s) {
       IntegerModel prior;
-      setExponentPrior(prior, s > 5 ? s - 4 : 1);
+      setExponentPrior(prior, std::max(1, s - 4));
       std::fill_n(&coefficient[s * kCoefficientAxisContexts], kCoefficientAxisContexts, prior);
     }
   }
@@ -72,7 +72,7 @@ struct RefinementModels {
     attribute.resize(size_t(stride) * kAttributeScaleBuckets);
     for (size_t j = made; j < attribute.size(); ++j) {
       const int bucket = static_cast<int>(j % kAttributeScaleBuckets);
-      setExponentPrior(attribute[j], bucket > 2 ? bucket - 1 : 1);
+      setExponentPrior(attribute[j], std::max(1, bucket - 1));
     }
   }
 };
