@@ -73,6 +73,9 @@ TEST(GoldenStream, OpenGridWgcQ10) {
 TEST(GoldenStream, AdaptiveSphere) {
   EncodeOptions options;
   options.adaptive = true;
+  // The encoder would now undo this sphere as a 1:4 subdivision from its
+  // poles; the frozen stream is the general analysis's, which is just as valid.
+  options.subdivisionAware = false;
   const test::TestMesh sphere = test::makeSphere(16, 24);
   auto encoded = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), options);
   ASSERT_TRUE(encoded.isOk());

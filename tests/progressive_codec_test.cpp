@@ -113,6 +113,61 @@ TEST(ProgressiveCodec, WgcStaysLossless) {
   roundTrip(test::makeGrid(20), options, true, "grid wgc");
 }
 
+// A 1:4 subdivision is undone first, each of the last split's vertices along
+// the coarse edge it splits: the stream is smaller than the general
+// analysis's, and still lossless and deterministic.
+TEST(ProgressiveCodec, UndoesASubdivisionFirst) {
+  uint32_t firstAdded = 0;
+  const TestMesh m = test::makeSubdividedIcosahedron(4, &firstAdded);
+  EncodeOptions options;
+  roundTrip(m, options, true, "subdivided icosahedron");
+  auto aware = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  auto again = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  options.subdivisionAware = false;
+  auto general = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  ASSERT_TRUE(aware.isOk() && again.isOk() && general.isOk());
+  const uint32_t added = m.vertexCount() - firstAdded;
+  EXPECT_GE(aware->subdivisionMidpoints, added * 9 / 10);
+  EXPECT_LE(aware->subdivisionMidpoints, added);
+  EXPECT_EQ(general->subdivisionMidpoints, 0u);
+  EXPECT_LT(aware->bytes.size(), general->bytes.size());
+  EXPECT_EQ(aware->bytes, again->bytes);
+}
+
+// The subdivision's passes are kept only when they give the smaller stream;
+// meshes whose interior vertices all have valence 6 (no coarse vertex to
+// start from) or that have no interior get the general analysis alone. A UV
+// sphere is, topologically, a subdivision from its poles.
+TEST(ProgressiveCodec, SubdivisionPassesNeverCostBytes) {
+  struct Case {
+    const char* name;
+    TestMesh mesh;
+    bool mayHaveOne;
+  };
+  const Case cases[] = {{"torus", test::makeTorus(40, 24), false},
+                        {"grid", test::makeGrid(24), false},
+                        {"book", test::makeNonManifoldBook(3, 8), false},
+                        {"uv sphere", test::makeSphere(20, 32), true},
+                        {"icosahedron", test::makeSubdividedIcosahedron(3), true}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const TestMesh& m = c.mesh;
+    EncodeOptions options;
+    auto aware = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+    options.subdivisionAware = false;
+    auto general = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+    ASSERT_TRUE(aware.isOk() && general.isOk());
+    if (!c.mayHaveOne) {
+      EXPECT_EQ(aware->subdivisionMidpoints, 0u);
+    }
+    if (aware->subdivisionMidpoints == 0) {
+      EXPECT_EQ(aware->bytes, general->bytes);
+    } else {
+      EXPECT_LT(aware->bytes.size(), general->bytes.size());
+    }
+  }
+}
+
 TEST(ProgressiveCodec, IsolatedAndDegenerate) {
   TestMesh m = test::makeGrid(12);
   m.positions.insert(m.positions.end(), {5, 5, 5, 6, 6, 6});  // two isolated vertices

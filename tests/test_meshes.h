@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
 namespace pwmesh::test {
@@ -99,6 +101,50 @@ inline TestMesh makeNonManifoldBook(int pages, int n) {
         m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
       }
   }
+  return m;
+}
+
+// An icosahedron split 1:4 `levels` times, on a bumpy sphere: the mesh a
+// subdivision modeller outputs. Each split's new vertices are appended after
+// the old ones, so vertices [firstAdded, vertexCount) are the last split's.
+inline TestMesh makeSubdividedIcosahedron(int levels, uint32_t* firstAdded = nullptr) {
+  const float t = 1.618034f;
+  std::vector<float> p = {-1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t,
+                          0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t, 0, 1};
+  std::vector<uint32_t> f = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
+                             3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+  uint32_t first = 0;
+  for (int level = 0; level < levels; ++level) {
+    first = static_cast<uint32_t>(p.size() / 3);
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> midpoint;
+    auto mid = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto it = midpoint.find(key);
+      if (it != midpoint.end()) return it->second;
+      const uint32_t v = static_cast<uint32_t>(p.size() / 3);
+      for (int k = 0; k < 3; ++k) p.push_back((p[3 * size_t(a) + k] + p[3 * size_t(b) + k]) / 2);
+      midpoint.emplace(key, v);
+      return v;
+    };
+    std::vector<uint32_t> finer;
+    for (size_t i = 0; i < f.size(); i += 3) {
+      const uint32_t a = f[i], b = f[i + 1], c = f[i + 2], ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      finer.insert(finer.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+    }
+    f.swap(finer);
+    // On the sphere after every split, as Loop-like modellers smooth.
+    for (size_t v = 0; v < p.size(); v += 3) {
+      const float len = std::sqrt(p[v] * p[v] + p[v + 1] * p[v + 1] + p[v + 2] * p[v + 2]);
+      for (int k = 0; k < 3; ++k) p[v + size_t(k)] /= len;
+    }
+  }
+  TestMesh m;
+  m.indices = f;
+  for (size_t v = 0; v < p.size(); v += 3) {
+    const float r = 1.0f + 0.05f * std::sin(3.0f * p[v]) * std::cos(2.0f * p[v + 1]);
+    m.positions.insert(m.positions.end(), {r * p[v], r * p[v + 1], r * p[v + 2]});
+  }
+  if (firstAdded) *firstAdded = first;
   return m;
 }
 

@@ -64,6 +64,9 @@ class Simplifier {
   // surface error of each.
   int options(uint32_t v, const Ring& ring, Option* out) const;
   int splitOptions(uint32_t v, const Ring& ring, Option* out) const;
+  // The one option along v's coarse edge in options_.midpoints, if v has one
+  // and it is an option.
+  int alongCoarseEdge(uint32_t v, const Ring& ring, Option* out) const;
   // The two polygons an option cuts the hole into: side X runs p1 .. p2 and
   // side Y p2 .. p1 (none for a boundary vertex); with wedges, each polygon
   // vertex's wedge on that side.
@@ -310,6 +313,20 @@ int Simplifier::splitOptions(uint32_t v, const Ring& ring, Option* out) const {
   return n;
 }
 
+int Simplifier::alongCoarseEdge(uint32_t v, const Ring& ring, Option* out) const {
+  const CoarseEdge edge = (*options_.midpoints)[v];
+  if (!edge.exists() || ring.boundary) return 0;
+  const int n = splitOptions(v, ring, out);
+  for (int j = 0; j < n; ++j) {
+    const uint32_t p1 = ring.v[out[j].i], p2 = ring.v[(out[j].i + out[j].s) % ring.size];
+    if ((p1 == edge.a && p2 == edge.b) || (p1 == edge.b && p2 == edge.a)) {
+      out[0] = out[j];
+      return 1;
+    }
+  }
+  return 0;
+}
+
 bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   const int k = ring.size;
   Sides sides;
@@ -407,7 +424,7 @@ std::vector<RemovedVertex> Simplifier::run() {
   Option opts[kMaxRing * (kMaxRing - 3) / 2 + 1];
   for (uint32_t v = 0; v < vertexCount_; ++v) {
     if (firstFace_[v] == firstFace_[v + 1] || !ringOf(v, ring)) continue;
-    const int n = options(v, ring, opts);
+    const int n = options_.midpoints ? alongCoarseEdge(v, ring, opts) : options(v, ring, opts);
     if (n == 0) continue;
     const double valencePenalty = 0.02 * std::abs(ring.size - (ring.boundary ? 4 : 6));
     candidates.push_back({0, opts[0].score + valencePenalty, v, opts[0]});
@@ -446,7 +463,7 @@ std::vector<RemovedVertex> Simplifier::run() {
       std::push_heap(candidates.begin(), candidates.end(), later);
       continue;
     }
-    if (tryRemove(cand.v, ring, cand.best)) continue;
+    if (tryRemove(cand.v, ring, cand.best) || options_.midpoints) continue;
     // Rarely, an edge the best option needs was made by an earlier removal.
     const int n = options(cand.v, ring, opts);
     for (int j = 1; j < n; ++j)

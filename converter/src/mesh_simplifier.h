@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "subdivision_midpoints.h"
+
 namespace pwmesh {
 
 struct RemovedVertex {
@@ -31,6 +33,9 @@ struct SimplifierOptions {
   // vertex and the triangles that fill its hole, so that the coarse levels
   // keep to the surface (0: the split edge's midpoint alone decides).
   double surfaceErrorWeight = 0;
+  // When set: only the vertices with a coarse edge here are candidates, each
+  // taken out along that edge (see subdivision_midpoints.h).
+  const std::vector<CoarseEdge>* midpoints = nullptr;
 };
 
 // Removes one independent set of vertices. `triangles` (3 per triangle, over

@@ -20,6 +20,7 @@ struct EncodeArgs {
   bool adaptive = false;
   int threshold = 200;
   EncodeOptions::Neighbours neighbours = EncodeOptions::Neighbours::FinalMesh;
+  bool subdivisionAware = true;
   bool json = false;
 };
 
@@ -37,6 +38,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
   options.adaptive = args.adaptive;
   options.threshold = args.threshold;
   options.neighbours = args.neighbours;
+  options.subdivisionAware = args.subdivisionAware;
   Result<EncodedStream> encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), options);
   if (!encoded) return fail(ctx, args.input + ": " + encoded.status().message());
   Status written = writeStreamFile(args.output, encoded->bytes);
@@ -64,6 +66,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
       j["adaptiveNeighbours"] = neighboursName(args.neighbours);
       j["errorBound"] = s.maxError;  // per axis, mesh units, on top of the Q-bit grid
     }
+    j["subdivisionMidpoints"] = s.subdivisionMidpoints;
     j["levels"] = nlohmann::json::array();
     for (const EncodedLevel& l : s.levels)
       j["levels"].push_back({{"vertices", l.vertices}, {"triangles", l.triangles}, {"bytes", l.bytes}});
@@ -77,6 +80,8 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
   std::printf("%s -> %s: %u vertices, %u triangles, Q=%d%s\n", args.input.c_str(), args.output.c_str(), mesh.vertexCount(),
               mesh.triangleCount() - s.droppedDegenerateTriangles, args.quant, args.wgc ? ", WGC" : "");
   if (s.droppedDegenerateTriangles) std::printf("dropped %u degenerate triangles (a repeated vertex)\n", s.droppedDegenerateTriangles);
+  if (s.subdivisionMidpoints)
+    std::printf("a 1:4 subdivision: %u of its vertices taken out first, along their coarse edges\n", s.subdivisionMidpoints);
   std::printf("%6s %10s %10s %10s %8s\n", "level", "vertices", "triangles", "bytes", "bpv");
   uint64_t cumulative = 0;
   for (size_t i = 0; i < s.levels.size(); ++i) {
@@ -103,6 +108,7 @@ void addEncodeCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--threshold", args->threshold, "adaptive: squared quantized nearest-neighbour distance to keep (default 200)")
       ->check(CLI::Range(1, 1 << 30));
   addNeighboursOption(*cmd, args->neighbours);
+  addSubdivisionOption(*cmd, args->subdivisionAware);
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->callback([args, &ctx]() { runEncode(*args, ctx); });
 }

@@ -48,6 +48,11 @@ inline void addNeighboursOption(CLI::App& cmd, EncodeOptions::Neighbours& out) {
       ->transform(CLI::CheckedTransformer(neighboursNames(), CLI::ignore_case));
 }
 
+inline void addSubdivisionOption(CLI::App& cmd, bool& subdivisionAware) {
+  cmd.add_flag_callback("--no-subdivision", [&subdivisionAware] { subdivisionAware = false; },
+                        "do not try undoing a 1:4 subdivision first (halves the encode time on subdivided meshes)");
+}
+
 void addInfoCommand(CLI::App& app, Context& ctx);
 void addEncodeCommand(CLI::App& app, Context& ctx);
 void addDecodeCommand(CLI::App& app, Context& ctx);

@@ -25,6 +25,9 @@ struct EncodeOptions {
   // coarser (docs/adaptive-threshold.md).
   enum class Neighbours { FinalMesh, OwnLevel };
   Neighbours neighbours = Neighbours::FinalMesh;
+  // When the mesh is largely a 1:4 subdivision, also try taking the
+  // subdivision's vertices out first, and keep that stream if it is smaller.
+  bool subdivisionAware = true;
 };
 
 struct EncodedLevel {
@@ -45,6 +48,9 @@ struct EncodedStream {
   std::vector<uint32_t> decodedToSource;
   uint32_t droppedDegenerateTriangles = 0;  // a repeated vertex (after welding, with attributes)
   uint32_t droppedUnusedVertices = 0;       // attribute variants no triangle uses
+  // Vertices taken out along the coarse edges of a detected 1:4 subdivision
+  // (0 when none was found, or when the general analysis gave a smaller stream).
+  uint32_t subdivisionMidpoints = 0;
   // Adaptive mode: the largest position error the precision adds, per axis, in
   // grid units (half the coarsest cell) and in mesh units. 0 in uniform mode.
   double maxErrorGridUnits = 0;
