@@ -446,8 +446,11 @@ std::vector<RemovedVertex> Simplifier::run() {
   // removes about 27% of the vertices per pass instead of 24%, which means
   // fewer levels, fewer split bits and a faster decoder. The counts only
   // fall, so a popped candidate whose count has fallen goes back in.
-  auto later = [](const Candidate& a, const Candidate& b) {
-    if (a.freeNeighbours != b.freeNeighbours) return a.freeNeighbours > b.freeNeighbours;
+  // Undoing a subdivision, the coarse edges already fix which vertices can go
+  // together, and the smallest score first saves 1 to 2% more (mannequin).
+  const bool scoreFirst = options_.midpoints != nullptr;
+  auto later = [scoreFirst](const Candidate& a, const Candidate& b) {
+    if (!scoreFirst && a.freeNeighbours != b.freeNeighbours) return a.freeNeighbours > b.freeNeighbours;
     return a.score != b.score ? a.score > b.score : a.v > b.v;
   };
   std::make_heap(candidates.begin(), candidates.end(), later);
@@ -456,7 +459,7 @@ std::vector<RemovedVertex> Simplifier::run() {
     Candidate cand = candidates.back();
     candidates.pop_back();
     if (state_[cand.v] != 0 || !ringOf(cand.v, ring)) continue;
-    const int now = freeNeighbours(ring);
+    const int now = scoreFirst ? cand.freeNeighbours : freeNeighbours(ring);
     if (now < cand.freeNeighbours) {
       cand.freeNeighbours = now;
       candidates.push_back(cand);

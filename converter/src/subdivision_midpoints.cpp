@@ -6,7 +6,10 @@ namespace pwmesh {
 namespace {
 
 constexpr int kMaxValence = 32;
-constexpr size_t kSeedsTried = 16;
+// Seeds tried: the first few irregular vertices, and more only when one of
+// those already finds a subdivision (a better labelling saves up to 0.6%).
+constexpr size_t kFirstSeeds = 16;
+constexpr size_t kSeedsTried = 64;
 
 // Each vertex's ring in counter-clockwise order, when its triangles form one
 // closed, consistently oriented fan (an interior manifold vertex); otherwise
@@ -137,7 +140,9 @@ std::vector<CoarseEdge> findSubdivisionMidpoints(const std::vector<uint32_t>& tr
     if (rings.size(v) != 0 && rings.size(v) != 6) seeds.push_back(v);
   std::vector<CoarseEdge> best;
   size_t bestCount = 0;
-  for (uint32_t seed : seeds) {
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    if (i == kFirstSeeds && 2 * bestCount < vertexCount) break;
+    const uint32_t seed = seeds[i];
     size_t count = 0;
     std::vector<CoarseEdge> found = midpointsOf(rings, labelFrom(rings, seed, vertexCount), count);
     if (count > bestCount) {
