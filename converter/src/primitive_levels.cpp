@@ -99,6 +99,7 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
   summary.sourceTriangles = primitive.triangleCount();
   summary.bytes = out.stream.size();
   summary.attributes = encoded->attributes;
+  summary.subdivisionMidpoints = encoded->subdivisionMidpoints;
 
   // Decode our own stream level by level: what a loader sees is what we report.
   codec::StreamDecoder decoder;

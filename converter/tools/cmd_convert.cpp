@@ -141,6 +141,7 @@ void runConvert(ConvertArgs& args, Context& ctx) {
                                  {"levels", levels},
                                  {"bytes", p.bytes},
                                  {"bpv", vertices ? double(p.bytes) * 8 / vertices : 0.0},
+                                 {"subdivisionMidpoints", p.subdivisionMidpoints},
                                  {"dracoBytes", draco[i]}});
     }
     j["passedThrough"] = nlohmann::json::array();
@@ -158,6 +159,8 @@ void runConvert(ConvertArgs& args, Context& ctx) {
     const ConvertedPrimitive& p = converted->primitives[i];
     std::printf("mesh %d primitive %d: %u vertices, %u triangles, %zu attributes\n", p.mesh, p.primitive, p.sourceVertices,
                 p.sourceTriangles, p.attributes.size());
+    if (p.subdivisionMidpoints)
+      std::printf("a 1:4 subdivision: %u of its vertices taken out first, along their coarse edges\n", p.subdivisionMidpoints);
     std::printf("%6s %10s %10s %10s %12s\n", "level", "vertices", "triangles", "kB", "error");
     uint64_t cumulative = 0;
     for (size_t k = 0; k < p.levels.size(); ++k) {

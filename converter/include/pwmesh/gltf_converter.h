@@ -68,6 +68,7 @@ struct ConvertedPrimitive {
   std::vector<ConvertedLevel> levels;
   uint64_t bytes = 0;  // the whole stream
   std::vector<codec::AttributeDescriptor> attributes;
+  uint32_t subdivisionMidpoints = 0;  // as EncodedStream's: vertices of an undone 1:4 subdivision
 };
 
 // A file the GLB refers to, written next to it.
