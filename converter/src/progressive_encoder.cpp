@@ -449,15 +449,15 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
 
 }  // namespace
 
-// A subdivided mesh is encoded both ways and the smaller stream kept: taking
-// the subdivision's vertices out first usually saves 10 to 20%, but not on
-// every such mesh.
+// A subdivided mesh is encoded both ways and the smaller stream kept (the
+// general one on a tie): taking the subdivision's vertices out first saved 3
+// to 19% on the subdivided meshes measured, but nothing promises it will.
 Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, const uint32_t* indices, uint32_t triangleCount,
                                  const EncodeOptions& options, const std::vector<AttributeInput>& attributes) {
   Result<EncodedStream> first = encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, options.subdivisionAware);
   if (!first || first->subdivisionMidpoints == 0) return first;
   Result<EncodedStream> general = encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, false);
-  if (!general || general->bytes.size() <= first->bytes.size()) return general;
+  if (general && general->bytes.size() <= first->bytes.size()) return general;
   return first;
 }
 
