@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <numeric>
 
 namespace pwmesh {
 namespace {
@@ -84,17 +85,21 @@ std::vector<uint8_t> adaptivePrecisionShiftsByLevel(const std::vector<int32_t>& 
                                                     const std::vector<uint32_t>& level) {
   const size_t n = grid.size() / 3;
   std::vector<uint8_t> shifts(n, 0);
-  uint32_t top = 0;
-  for (uint32_t l : level) top = std::max(top, l);
+  // The vertices by level (stable, so each level keeps index order); the
+  // vertices present once level l is decoded are then a prefix.
+  std::vector<uint32_t> byLevel(n);
+  std::iota(byLevel.begin(), byLevel.end(), 0u);
+  std::stable_sort(byLevel.begin(), byLevel.end(), [&](uint32_t a, uint32_t b) { return level[a] < level[b]; });
   // One k-d tree per level, over the vertices present once it is decoded.
-  for (uint32_t l = 0; l <= top; ++l) {
-    std::vector<uint32_t> subset;
-    for (uint32_t v = 0; v < n; ++v)
-      if (level[v] <= l) subset.push_back(v);
-    if (subset.size() < 2) continue;
-    const PointTree tree(grid, subset);
-    for (uint32_t v = 0; v < n; ++v)
-      if (level[v] == l) shifts[v] = static_cast<uint8_t>(shiftFor(grid, v, tree.nearest(v), bits, threshold));
+  for (size_t begin = 0; begin < n;) {
+    size_t end = begin;
+    while (end < n && level[byLevel[end]] == level[byLevel[begin]]) ++end;
+    if (end >= 2) {
+      const PointTree tree(grid, std::vector<uint32_t>(byLevel.begin(), byLevel.begin() + ptrdiff_t(end)));
+      for (size_t i = begin; i < end; ++i)
+        shifts[byLevel[i]] = static_cast<uint8_t>(shiftFor(grid, byLevel[i], tree.nearest(byLevel[i]), bits, threshold));
+    }
+    begin = end;
   }
   return shifts;
 }

@@ -7,11 +7,10 @@
 
 #include "pwmesh/codec/format.h"
 #include "pwmesh/point_triangle_distance.h"
+#include "vertex_fans.h"
 
 namespace pwmesh {
 namespace {
-
-constexpr int kMaxRing = 2 * codec::kMaxSideVertices + 2;
 
 uint64_t edgeKey(uint32_t a, uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -25,27 +24,18 @@ Vec3 sub(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z
 Vec3 cross(const Vec3& a, const Vec3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
-// The ring of a vertex in counter-clockwise order, when its triangles form one
-// consistently oriented fan (closed for an interior vertex, open on a boundary).
-struct Ring {
-  uint32_t v[kMaxRing + 1];
-  int size = 0;
-  bool boundary = false;
-  // With wedges, for fan triangle t = (c, v[t], v[t+1]): the wedges at its three corners.
-  uint32_t centre[kMaxRing], from[kMaxRing], to[kMaxRing];
-};
-
 class Simplifier {
  public:
   Simplifier(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles, std::vector<uint32_t>& wedges,
              const SimplifierOptions& options)
-      : pos_(positions), tris_(triangles), wedges_(wedges), hasWedges_(!wedges.empty()), options_(options) {}
+      : pos_(positions), tris_(triangles), wedges_(wedges), hasWedges_(!wedges.empty()), options_(options),
+        vertexCount_(static_cast<uint32_t>(positions.size() / 3)), fans_(triangles, wedges, vertexCount_) {}
 
   std::vector<RemovedVertex> run();
 
  private:
   Vec3 point(uint32_t v) const { return {double(pos_[3 * v]), double(pos_[3 * v + 1]), double(pos_[3 * v + 2])}; }
-  bool ringOf(uint32_t v, Ring& ring) const;
+  bool ringOf(uint32_t v, Ring& ring) const { return fans_.ringOf(v, ring); }
   bool edgeExists(uint64_t key) const {
     return std::binary_search(edges_.begin(), edges_.end(), key) || newEdges_.count(key) != 0;
   }
@@ -85,8 +75,8 @@ class Simplifier {
   bool hasWedges_;
   SimplifierOptions options_;
   std::vector<uint32_t> newWedges_;
-  uint32_t vertexCount_ = 0;
-  std::vector<uint32_t> firstFace_, faceList_;  // vertex -> incident triangles (CSR)
+  uint32_t vertexCount_;
+  VertexFans fans_;  // of the fine mesh: built before the pass, which changes tris_ only at its end
   std::vector<uint64_t> edges_;                 // sorted undirected edges of the fine mesh
   std::unordered_set<uint64_t> newEdges_;       // edges created by this pass
   std::vector<uint8_t> state_;                  // 0 free, 1 locked (neighbour of a removed one), 2 removed
@@ -96,66 +86,6 @@ class Simplifier {
   std::vector<RemovedVertex> removed_;
   mutable std::vector<uint32_t> holeTriangles_;  // holeError's scratch
 };
-
-bool Simplifier::ringOf(uint32_t v, Ring& ring) const {
-  const uint32_t begin = firstFace_[v], end = firstFace_[v + 1];
-  const int faces = int(end - begin);
-  if (faces < 2 || faces > kMaxRing) return false;
-  uint32_t from[kMaxRing], to[kMaxRing];
-  uint32_t wc[kMaxRing], wf[kMaxRing], wt[kMaxRing];
-  for (int j = 0; j < faces; ++j) {
-    const size_t f = faceList_[begin + uint32_t(j)];
-    const uint32_t* t = &tris_[3 * f];
-    const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-    from[j] = t[(k + 1) % 3];
-    to[j] = t[(k + 2) % 3];
-    if (hasWedges_) {
-      wc[j] = wedges_[3 * f + size_t(k)];
-      wf[j] = wedges_[3 * f + size_t((k + 1) % 3)];
-      wt[j] = wedges_[3 * f + size_t((k + 2) % 3)];
-    }
-  }
-  // Each ring vertex may start and end at most one fan triangle.
-  int start = -1, starts = 0;
-  for (int j = 0; j < faces; ++j) {
-    bool hasPredecessor = false;
-    for (int i = 0; i < faces; ++i) {
-      if (i != j && from[i] == from[j]) return false;
-      if (i != j && to[i] == to[j]) return false;
-      if (to[i] == from[j]) hasPredecessor = true;
-    }
-    if (!hasPredecessor) {
-      start = j;
-      ++starts;
-    }
-  }
-  if (starts > 1) return false;
-  ring.boundary = starts == 1;
-  int j = ring.boundary ? start : 0;
-  ring.size = 0;
-  for (int step = 0; step < faces; ++step) {
-    if (hasWedges_) {
-      ring.centre[step] = wc[j];
-      ring.from[step] = wf[j];
-      ring.to[step] = wt[j];
-    }
-    ring.v[ring.size++] = from[j];
-    int next = -1;
-    for (int i = 0; i < faces; ++i)
-      if (from[i] == to[j]) next = i;
-    if (step + 1 < faces) {
-      if (next < 0) return false;
-      j = next;
-    } else if (ring.boundary) {
-      ring.v[ring.size++] = to[j];
-    } else if (to[j] != ring.v[0]) {
-      return false;  // several fans around one vertex
-    }
-  }
-  for (int a = 0; a < ring.size; ++a)
-    if (ring.v[a] == v) return false;
-  return true;
-}
 
 void Simplifier::markSharpVertices() {
   sharp_.assign(vertexCount_, 0);
@@ -370,7 +300,7 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   state_[v] = 2;
   for (int t = 0; t < k; ++t)
     if (state_[ring.v[t]] == 0) state_[ring.v[t]] = 1;
-  for (uint32_t j = firstFace_[v]; j < firstFace_[v + 1]; ++j) deadFace_[faceList_[j]] = 1;
+  for (uint32_t j = fans_.first(v); j < fans_.first(v + 1); ++j) deadFace_[fans_.faces()[j]] = 1;
   RemovedVertex r;
   r.vertex = v;
   r.p1 = sideX[0];
@@ -389,17 +319,7 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
 }
 
 std::vector<RemovedVertex> Simplifier::run() {
-  vertexCount_ = static_cast<uint32_t>(pos_.size() / 3);
   const size_t F = tris_.size() / 3;
-  firstFace_.assign(vertexCount_ + 1, 0);
-  for (uint32_t v : tris_) ++firstFace_[v + 1];
-  for (uint32_t v = 0; v < vertexCount_; ++v) firstFace_[v + 1] += firstFace_[v];
-  faceList_.resize(tris_.size());
-  {
-    std::vector<uint32_t> fill(firstFace_.begin(), firstFace_.end() - 1);
-    for (size_t f = 0; f < F; ++f)
-      for (int k = 0; k < 3; ++k) faceList_[fill[tris_[3 * f + size_t(k)]]++] = uint32_t(f);
-  }
   edges_.clear();
   edges_.reserve(tris_.size());
   for (size_t f = 0; f < F; ++f)
@@ -423,7 +343,7 @@ std::vector<RemovedVertex> Simplifier::run() {
   Ring ring;
   Option opts[kMaxRing * (kMaxRing - 3) / 2 + 1];
   for (uint32_t v = 0; v < vertexCount_; ++v) {
-    if (firstFace_[v] == firstFace_[v + 1] || !ringOf(v, ring)) continue;
+    if (fans_.isolated(v) || !ringOf(v, ring)) continue;
     const int n = options_.midpoints ? alongCoarseEdge(v, ring, opts) : options(v, ring, opts);
     if (n == 0) continue;
     const double valencePenalty = 0.02 * std::abs(ring.size - (ring.boundary ? 4 : 6));

@@ -319,17 +319,15 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     passes.push_back(std::move(removed));
   }
 
+  // The level that introduces each vertex; 0: the base mesh.
+  std::vector<uint32_t> levelOf(geometryCount, 0);
+  for (size_t p = 0; p < passes.size(); ++p)
+    for (const RemovedVertex& r : passes[p]) levelOf[r.vertex] = static_cast<uint32_t>(passes.size() - p);
   if (byLevel) {
-    std::vector<uint32_t> level(geometryCount, 0);  // 0: the base mesh
-    for (size_t p = 0; p < passes.size(); ++p)
-      for (const RemovedVertex& r : passes[p]) level[r.vertex] = static_cast<uint32_t>(passes.size() - p);
-    shifts = adaptivePrecisionShiftsByLevel(grid, options.quantBits, options.threshold, level);
+    shifts = adaptivePrecisionShiftsByLevel(grid, options.quantBits, options.threshold, levelOf);
     applyShifts();
   }
   // Base mesh: decoder numbering by first use, then the isolated vertices.
-  std::vector<uint8_t> removedFlag(geometryCount, 0);
-  for (const auto& pass : passes)
-    for (const RemovedVertex& r : pass) removedFlag[r.vertex] = 1;
   std::vector<uint32_t> order = breadthFirstOrder(triangles);
   std::vector<uint32_t> baseTriangles, baseWedges;
   baseTriangles.reserve(triangles.size());
@@ -348,7 +346,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     v = static_cast<uint32_t>(geometryToDecoded[v]);
   }
   for (uint32_t v = 0; v < geometryCount; ++v)
-    if (!removedFlag[v] && geometryToDecoded[v] < 0) decodedToGeometry.push_back(v);
+    if (levelOf[v] == 0 && geometryToDecoded[v] < 0) decodedToGeometry.push_back(v);
 
   codec::StreamHeader header;
   header.grid = out.grid;

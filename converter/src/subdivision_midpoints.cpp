@@ -2,62 +2,30 @@
 
 #include <algorithm>
 
+#include "vertex_fans.h"
+
 namespace pwmesh {
 namespace {
 
-constexpr int kMaxValence = 32;
 // Seeds tried: the first few irregular vertices, and more only when one of
 // those already finds a subdivision (a better labelling saves up to 0.6%).
 constexpr size_t kFirstSeeds = 16;
 constexpr size_t kSeedsTried = 64;
 
-// Each vertex's ring in counter-clockwise order, when its triangles form one
-// closed, consistently oriented fan (an interior manifold vertex); otherwise
-// an empty ring.
+// Every interior vertex's closed ring (VertexFans::ringOf), walked once and
+// kept: each seed's labelling reads them all again. Others have an empty ring.
 class Rings {
  public:
-  Rings(const std::vector<uint32_t>& triangles, uint32_t vertexCount) : begin_(vertexCount + 1, 0), size_(vertexCount, 0) {
-    std::vector<uint32_t> firstFace(vertexCount + 1, 0);
-    for (uint32_t v : triangles) ++firstFace[v + 1];
-    for (uint32_t v = 0; v < vertexCount; ++v) firstFace[v + 1] += firstFace[v];
-    std::vector<uint32_t> faces(triangles.size()), fill(firstFace.begin(), firstFace.end() - 1);
-    for (size_t c = 0; c < triangles.size(); ++c) faces[fill[triangles[c]]++] = static_cast<uint32_t>(c / 3);
+  Rings(const std::vector<uint32_t>& triangles, uint32_t vertexCount) : begin_(vertexCount, 0), size_(vertexCount, 0) {
+    const std::vector<uint32_t> noWedges;
+    const VertexFans fans(triangles, noWedges, vertexCount);
+    Ring ring;
     for (uint32_t v = 0; v < vertexCount; ++v) {
       begin_[v] = static_cast<uint32_t>(ring_.size());
-      const uint32_t n = firstFace[v + 1] - firstFace[v];
-      if (n < 3 || n > kMaxValence) continue;
-      uint32_t from[kMaxValence], to[kMaxValence];
-      for (uint32_t j = 0; j < n; ++j) {
-        const uint32_t* t = &triangles[3 * size_t(faces[firstFace[v] + j])];
-        const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-        from[j] = t[(k + 1) % 3];
-        to[j] = t[(k + 2) % 3];
-      }
-      // Chain the fan from its first triangle; it must come back round through every one.
-      uint32_t j = 0, walked = 0;
-      bool closed = false;
-      for (; walked < n; ++walked) {
-        ring_.push_back(from[j]);
-        uint32_t next = n, matches = 0;
-        for (uint32_t i = 0; i < n; ++i)
-          if (from[i] == to[j]) {
-            next = i;
-            ++matches;
-          }
-        if (matches != 1) break;
-        j = next;
-        if (j == 0) {
-          closed = walked + 1 == n;
-          break;
-        }
-      }
-      if (!closed) {
-        ring_.resize(begin_[v]);
-        continue;
-      }
-      size_[v] = static_cast<uint8_t>(n);
+      if (fans.isolated(v) || !fans.ringOf(v, ring) || ring.boundary) continue;
+      ring_.insert(ring_.end(), ring.v, ring.v + ring.size);
+      size_[v] = static_cast<uint8_t>(ring.size);
     }
-    begin_[vertexCount] = static_cast<uint32_t>(ring_.size());
   }
 
   int size(uint32_t v) const { return size_[v]; }
