@@ -13,20 +13,15 @@
 
 #include "loader_test_assets.h"
 #include "pwmesh/loader.h"
+#include "xorshift.h"
 
 namespace pwmesh {
 namespace {
 
-// xorshift64: small, fixed, the same on every platform.
 struct Mutator {
-  uint64_t state;
-  uint64_t next() {
-    state ^= state << 13;
-    state ^= state >> 7;
-    state ^= state << 17;
-    return state;
-  }
-  size_t below(size_t n) { return n ? static_cast<size_t>(next() % n) : 0; }
+  test::XorShift random;
+  uint64_t next() { return random.next(); }
+  size_t below(size_t n) { return random.below(n); }
 
   // Replaces one run of digits in the JSON chunk with a number a decoder must
   // not trust (0, a count past 32 bits, ...), padded with spaces to keep every
@@ -97,7 +92,7 @@ TEST(LoaderMutation, MutatedAssetsFailCleanlyOrDecodeToValidMeshes) {
       test::makeTestAsset({{0, &*adaptive}}).glb(),
   };
 
-  Mutator mutator{0x9E3779B97F4A7C15ull};
+  Mutator mutator{{0x9E3779B97F4A7C15ull}};
   int complete = 0, failed = 0;
   for (int trial = 0; trial < 8000; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
