@@ -332,14 +332,17 @@ std::vector<RemovedVertex> Simplifier::run() {
 
   // The candidates: every vertex that has a way out, scored by how far its
   // removal moves the surface.
+  // Kept small (16 bytes): the heap moves them about on every pop. Each
+  // vertex's first option (its ring cannot change while it is free) waits in
+  // bestOption instead.
   struct Candidate {
-    int freeNeighbours;  // candidates around it that are still free
     double score;
     uint32_t v;
-    Option best;  // its first option (its ring cannot change while it is free)
+    int32_t freeNeighbours;  // candidates around it that are still free
   };
   std::vector<Candidate> candidates;
   std::vector<uint8_t> isCandidate(vertexCount_, 0);
+  std::vector<Option> bestOption(vertexCount_);
   Ring ring;
   Option opts[kMaxRing * (kMaxRing - 3) / 2 + 1];
   for (uint32_t v = 0; v < vertexCount_; ++v) {
@@ -347,7 +350,8 @@ std::vector<RemovedVertex> Simplifier::run() {
     const int n = options_.midpoints ? alongCoarseEdge(v, ring, opts) : options(v, ring, opts);
     if (n == 0) continue;
     const double valencePenalty = 0.02 * std::abs(ring.size - (ring.boundary ? 4 : 6));
-    candidates.push_back({0, opts[0].score + valencePenalty, v, opts[0]});
+    candidates.push_back({opts[0].score + valencePenalty, v, 0});
+    bestOption[v] = opts[0];
     isCandidate[v] = 1;
   }
   auto freeNeighbours = [&](const Ring& r) {
@@ -386,7 +390,7 @@ std::vector<RemovedVertex> Simplifier::run() {
       std::push_heap(candidates.begin(), candidates.end(), later);
       continue;
     }
-    if (tryRemove(cand.v, ring, cand.best) || options_.midpoints) continue;
+    if (tryRemove(cand.v, ring, bestOption[cand.v]) || options_.midpoints) continue;
     // Rarely, an edge the best option needs was made by an earlier removal.
     const int n = options(cand.v, ring, opts);
     for (int j = 1; j < n; ++j)
