@@ -18,10 +18,7 @@
 namespace pwmesh {
 namespace {
 
-struct Mutator {
-  test::XorShift random;
-  uint64_t next() { return random.next(); }
-  size_t below(size_t n) { return random.below(n); }
+struct Mutator : test::XorShift {
 
   // Replaces one run of digits in the JSON chunk with a number a decoder must
   // not trust (0, a count past 32 bits, ...), padded with spaces to keep every

@@ -8,10 +8,10 @@
 
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "gltf_test_assets.h"
 #include "pwmesh/scene_reader.h"
 #include "test_paths.h"
 #include "xorshift.h"
@@ -61,10 +61,7 @@ std::vector<Seed> seeds() {
   };
 }
 
-struct Mutator {
-  test::XorShift random;
-  uint64_t next() { return random.next(); }
-  size_t below(size_t n) { return random.below(n); }
+struct Mutator : test::XorShift {
 
   void mutate(std::vector<uint8_t>& b) {
     static const char* kInserts[] = {"-1", "0", "4294967295", "99999999999", "nan", "inf", "1e39", "2147483648", " ", "\n", "/", "//", "#"};
@@ -93,7 +90,7 @@ TEST(MeshReaderMutation, MutatedFilesReadToValidScenesOrFailWithOneLine) {
   const std::vector<Seed> all = seeds();
   for (const Seed& seed : all) {  // the seeds themselves are valid
     const std::string path = test::tempPath(std::string("mutation_seed") + seed.extension);
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(seed.bytes.data()), static_cast<long>(seed.bytes.size()));
+    test::writeBytes(path, seed.bytes);
     Result<Scene> scene = readScene(path);
     ASSERT_TRUE(scene.isOk()) << scene.status().message();
     ASSERT_EQ(scene->primitives.size(), 1u);
@@ -109,7 +106,7 @@ TEST(MeshReaderMutation, MutatedFilesReadToValidScenesOrFailWithOneLine) {
     mutator.mutate(bytes);
     const std::string name = std::string("mutated") + seed.extension;
     const std::string path = test::tempPath(name);
-    std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(bytes.data()), static_cast<long>(bytes.size()));
+    test::writeBytes(path, bytes);
     Result<Scene> scene = readScene(path);
     if (!scene.isOk()) {
       const std::string& message = scene.status().message();
