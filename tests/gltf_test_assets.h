@@ -11,31 +11,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "byte_files.h"
 #include "test_paths.h"
 
 namespace pwmesh::test {
 
 using Json = nlohmann::json;
-
-inline std::string base64(const std::vector<uint8_t>& data) {
-  static const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < data.size(); i += 3) {
-    uint32_t chunk = uint32_t(data[i]) << 16;
-    if (i + 1 < data.size()) chunk |= uint32_t(data[i + 1]) << 8;
-    if (i + 2 < data.size()) chunk |= data[i + 2];
-    out += kAlphabet[(chunk >> 18) & 63];
-    out += kAlphabet[(chunk >> 12) & 63];
-    out += i + 1 < data.size() ? kAlphabet[(chunk >> 6) & 63] : '=';
-    out += i + 2 < data.size() ? kAlphabet[chunk & 63] : '=';
-  }
-  return out;
-}
-
-inline void writeBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-}
 
 inline void writeText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "byte_files.h"
 #include "node_tools.h"
 #include "pwmesh/encoder.h"
 #include "pwmesh/loader.h"
@@ -135,20 +136,6 @@ struct TestAsset {
   }
 };
 
-inline std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t n = uint32_t(bytes[i]) << 16 | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
-                       (i + 2 < bytes.size() ? uint32_t(bytes[i + 2]) : 0);
-    out.push_back(kDigits[(n >> 18) & 63]);
-    out.push_back(kDigits[(n >> 12) & 63]);
-    out.push_back(i + 1 < bytes.size() ? kDigits[(n >> 6) & 63] : '=');
-    out.push_back(i + 2 < bytes.size() ? kDigits[n & 63] : '=');
-  }
-  return out;
-}
-
 inline TestAsset makeTestAsset(const std::vector<AssetPrimitive>& primitives, AssetLayout layout = AssetLayout::Glb,
                                const std::string& baseName = "asset", size_t fillerBytes = 100) {
   using nlohmann::json;
@@ -215,12 +202,6 @@ inline TestAsset makeTestAsset(const std::vector<AssetPrimitive>& primitives, As
             {"accessors", accessors},
             {"meshes", meshes}};
   return a;
-}
-
-inline bool writeBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
-  std::ofstream f(path, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-  return bool(f);
 }
 
 // Writes the asset: a .glb, or a .gltf (plus its level files) in `directory`. Returns the main file's path.
