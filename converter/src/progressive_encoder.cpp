@@ -3,6 +3,7 @@
 // (refinement.h, base_mesh_coder.h) with an oracle that knows the answers.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -55,6 +56,18 @@ struct BaseOracle {
   int shift(uint32_t v) { return shifts.empty() ? 0 : shifts[decodedToSource[v]]; }
 };
 
+// 2 log2(1 + m) + 1: roughly what a coefficient of magnitude m costs (its
+// exponent, mantissa and sign). A table for the common magnitudes, since the
+// predictor choice asks 243 times per new vertex.
+double estimatedBits(int64_t m) {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(4096);
+    for (size_t i = 0; i < t.size(); ++i) t[i] = 2.0 * std::log2(1.0 + double(i)) + 1.0;
+    return t;
+  }();
+  return m < int64_t(table.size()) ? table[size_t(m)] : 2.0 * std::log2(1.0 + double(m)) + 1.0;
+}
+
 struct LevelOracle {
   using Split = codec::NoOracle::Split;
   const std::unordered_map<uint64_t, uint32_t>& byEdge;
@@ -64,7 +77,6 @@ struct LevelOracle {
   const codec::RangeEncoder& coder;
   const std::vector<int32_t>& wedgeValues;  // source wedges
   int stride;
-  int chosenPredictor = 0;
   double connectivityBits = 0;
   std::vector<uint32_t> order;       // removed[] index of each split, in decoder order
   std::vector<uint8_t> firstIsX;     // per split: the decoder's first side is side X
@@ -88,42 +100,63 @@ struct LevelOracle {
   int32_t wedgeValue(uint32_t i, int side, int c, int32_t prediction) {
     return wedgeValues[size_t(wedgeOf(i, side)) * size_t(stride) + size_t(c)] - prediction;
   }
-  int predictor() {
+  // The level's predictor weights (vertex_predictor.h). The first coding of a
+  // level estimates what the coefficients each choice leaves would cost
+  // (estimatedBits per coordinate) and codes the best choice without the
+  // curvature term; it also proposes the best one with it, when that looks at
+  // least 5% cheaper. A second coding of the level may force it (encodeOnce).
+  void predictor(const codec::MeshState& mesh, const codec::RefinementScratch& s, int& t, int& u) {
     connectivityBits = coder.cost();
-    return chosenPredictor;
+    if (forcedT >= 0) {
+      t = forcedT;
+      u = forcedU;
+      return;
+    }
+    constexpr int T = codec::kPredictorWeights, U = codec::kMaxCurvatureWeight + 1;
+    std::vector<double> cost(size_t(T) * U, 0.0);
+    for (uint32_t i = 0; i < s.splits.size(); ++i) {
+      const codec::SplitRecord& r = s.splits[i];
+      codec::PredictionInputs inputs;
+      codec::gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
+                                    s.polygon.data() + r.sideBegin[1], r.sideCount[1], true, inputs);
+      // In floating point, which is as good for an estimate and spares 243
+      // integer divisions per split.
+      for (int k = 0; k < 3; ++k) {
+        const double truth = grid[3 * size_t(removed[order[i]].vertex) + size_t(k)];
+        const double mid = 0.5 * double(inputs.ends[k]), towardsCentroid = double(inputs.sum[k]) / double(inputs.ring) - mid;
+        const double laplacian = double(inputs.curve[k]) / (2.0 * double(inputs.ringProduct));
+        for (int ct = 0; ct < T; ++ct)
+          for (int cu = 0; cu < U; ++cu) {
+            const double d = truth - std::floor(mid + ct / 8.0 * towardsCentroid + cu / 16.0 * laplacian + 0.5);
+            cost[size_t(ct) * U + size_t(cu)] += estimatedBits(static_cast<int64_t>(std::abs(d)));
+          }
+      }
+    }
+    curvedU = 1;
+    for (int ct = 0; ct < T; ++ct) {
+      if (cost[size_t(ct) * U] < cost[size_t(plainT) * U]) plainT = ct;
+      for (int cu = 1; cu < U; ++cu)
+        if (cost[size_t(ct) * U + size_t(cu)] < cost[size_t(curvedT) * U + size_t(curvedU)]) {
+          curvedT = ct;
+          curvedU = cu;
+        }
+    }
+    curvatureProposed = cost[size_t(curvedT) * U + size_t(curvedU)] < 0.95 * cost[size_t(plainT) * U];
+    t = plainT;
+    u = 0;
   }
   const std::vector<uint8_t>& shifts;  // per source vertex; empty in uniform mode
+  uint32_t maxGridValue;
+  // The predictor: forced by a later coding of the level, or chosen and proposed by the first.
+  int forcedT = -1, forcedU = 0;
+  int plainT = 0, curvedT = 0, curvedU = 0;
+  bool curvatureProposed = false;
   int shift(uint32_t i) { return shifts.empty() ? 0 : shifts[removed[order[i]].vertex]; }
   // `prediction` has already dropped the vertex's shift bits.
   int32_t coefficient(uint32_t i, int axis, int32_t prediction) {
     return (grid[3 * size_t(removed[order[i]].vertex) + size_t(axis)] >> shift(i)) - prediction;
   }
 };
-
-// Picks the predictor with the smallest estimated coefficient cost for a level,
-// using the same arithmetic as refineLevel.
-int choosePredictor(const std::vector<RemovedVertex>& removed, const std::vector<int32_t>& grid) {
-  double best = 0;
-  int bestIndex = 0;
-  for (int j = 0; j < codec::kPredictorCount; ++j) {
-    const int64_t quarters = codec::kPredictorCentroidQuarters[j];
-    double cost = 0;
-    for (const RemovedVertex& r : removed) {
-      const int64_t ring = r.ringSize;
-      for (int k = 0; k < 3; ++k) {
-        const int64_t pa = grid[3 * size_t(r.p1) + size_t(k)], pb = grid[3 * size_t(r.p2) + size_t(k)];
-        const int64_t pred = ((4 - quarters) * (pa + pb) * ring + 2 * quarters * r.ringSum[k] + 4 * ring) / (8 * ring);
-        const int64_t d = grid[3 * size_t(r.vertex) + size_t(k)] - pred;
-        cost += 2.0 * std::log2(1.0 + double(d < 0 ? -d : d)) + 1.0;
-      }
-    }
-    if (j == 0 || cost < best) {
-      best = cost;
-      bestIndex = j;
-    }
-  }
-  return bestIndex;
-}
 
 // How much a removal's distance from the surface weighs against its midpoint
 // score: 0.3 per mean edge length of the input. Measured on the shared models,
@@ -396,9 +429,6 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     std::unordered_map<uint64_t, uint32_t> byEdge;
     byEdge.reserve(removed.size() * 2);
     for (uint32_t i = 0; i < removed.size(); ++i) byEdge[edgeKey(removed[i].p1, removed[i].p2)] = i;
-    codec::RangeEncoder coder;
-    LevelOracle oracle{byEdge, removed, decodedToGeometry, grid, coder, wedgeValues, stride, 0, 0, {}, {}, shifts};
-    oracle.chosenPredictor = choosePredictor(removed, grid);
     codec::LevelEntry& entry = header.levels[passes.size() - p];
     entry.vertexCount = mesh.vertexCount() + static_cast<uint32_t>(removed.size());
     uint32_t addedTriangles = 0, addedWedges = 0;
@@ -408,23 +438,59 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     }
     entry.triangleCount = mesh.triangleCount() + addedTriangles;
     entry.wedgeCount = mesh.wedgeCount() + addedWedges;
-    Status status = codec::refineLevel(coder, oracle, models, scratch, mesh, out.grid, entry, maxima, p == 0);
-    if (!status) return Status(StatusCode::Internal, "encoder could not replay its own analysis: " + status.message());
-    if (oracle.order.size() != removed.size())
+    // Codes the level into `coder` and the given state, with the predictor
+    // forced to (t, u), or with the estimate's choice when t < 0.
+    auto codeLevel = [&](codec::RangeEncoder& coder, LevelOracle& oracle, int t, int u, codec::RefinementModels& m,
+                         codec::RefinementScratch& sc, codec::MeshState& me) -> Status {
+      oracle.forcedT = t;
+      oracle.forcedU = u;
+      Status st = codec::refineLevel(coder, oracle, m, sc, me, out.grid, entry, maxima, p == 0);
+      if (!st) return Status(StatusCode::Internal, "encoder could not replay its own analysis: " + st.message());
+      return Status::ok();
+    };
+    auto newOracle = [&](const codec::RangeEncoder& coder) {
+      return std::make_unique<LevelOracle>(
+          LevelOracle{byEdge, removed, decodedToGeometry, grid, coder, wedgeValues, stride, 0, {}, {}, shifts, out.grid.maxValue()});
+    };
+    // The estimate does not see the coefficients' sign hints, which the
+    // curvature term weakens: a proposed curvature term is kept only if coding
+    // the level with it really saves at least 2% of what the level codes after
+    // its connectivity (geometry and attributes), for it slows the decoder.
+    // The second coding starts from a copy of the state the first began with.
+    codec::RefinementModels modelsBefore = models;
+    codec::RefinementScratch scratchBefore = scratch;
+    codec::MeshState meshBefore = mesh;
+    auto coder = std::make_unique<codec::RangeEncoder>();
+    std::unique_ptr<LevelOracle> oracle = newOracle(*coder);
+    PWMESH_RETURN_IF_ERROR(codeLevel(*coder, *oracle, -1, 0, models, scratch, mesh));
+    if (oracle->curvatureProposed) {
+      auto curvedCoder = std::make_unique<codec::RangeEncoder>();
+      std::unique_ptr<LevelOracle> curvedOracle = newOracle(*curvedCoder);
+      PWMESH_RETURN_IF_ERROR(codeLevel(*curvedCoder, *curvedOracle, oracle->curvedT, oracle->curvedU, modelsBefore,
+                                       scratchBefore, meshBefore));
+      if (curvedCoder->cost() < coder->cost() - 0.02 * (coder->cost() - oracle->connectivityBits)) {
+        std::swap(models, modelsBefore);
+        std::swap(scratch, scratchBefore);
+        std::swap(mesh, meshBefore);
+        coder = std::move(curvedCoder);
+        oracle = std::move(curvedOracle);
+      }
+    }
+    if (oracle->order.size() != removed.size())
       return Status(StatusCode::Internal, "encoder lost vertices between analysis and coding");
-    for (uint32_t i = 0; i < oracle.order.size(); ++i) {
-      decodedToGeometry.push_back(removed[oracle.order[i]].vertex);
+    for (uint32_t i = 0; i < oracle->order.size(); ++i) {
+      decodedToGeometry.push_back(removed[oracle->order[i]].vertex);
       if (withWedges) {
-        decodedWedgeToSource.push_back(oracle.wedgeOf(i, 0));
-        if (oracle.wedgeOf(i, 0) != oracle.wedgeOf(i, 1)) decodedWedgeToSource.push_back(oracle.wedgeOf(i, 1));
+        decodedWedgeToSource.push_back(oracle->wedgeOf(i, 0));
+        if (oracle->wedgeOf(i, 0) != oracle->wedgeOf(i, 1)) decodedWedgeToSource.push_back(oracle->wedgeOf(i, 1));
       }
     }
     EncodedLevel level;
     level.vertices = mesh.vertexCount();
     level.triangles = mesh.triangleCount();
-    level.connectivityBits = oracle.connectivityBits;
-    level.geometryBits = coder.cost() - oracle.connectivityBits;
-    payloads.push_back(coder.finish());
+    level.connectivityBits = oracle->connectivityBits;
+    level.geometryBits = coder->cost() - oracle->connectivityBits;
+    payloads.push_back(coder->finish());
     out.levels.push_back(level);
   }
 

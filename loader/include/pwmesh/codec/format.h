@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 4: the constants and the level table. The
+// The pwmesh bitstream, version 5: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -19,8 +19,9 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // A decoder refuses other majors. 2: side sizes coded step by step; 3: bit
 // models that slow down as they learn; 4: coefficient exponent models start
 // from a prior, and each level ends without the two or three zero bytes of its
-// flush.
-constexpr uint8_t kVersionMajor = 4;
+// flush; 5: each level's predictor weighs the ring centroid in eighths, coded
+// adaptively, and may add a curvature term (vertex_predictor.h).
+constexpr uint8_t kVersionMajor = 5;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision

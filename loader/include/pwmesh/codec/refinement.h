@@ -23,6 +23,7 @@
 #include "pwmesh/codec/format.h"
 #include "pwmesh/codec/integer_coder.h"
 #include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/codec/vertex_predictor.h"
 #include "pwmesh/status.h"
 
 namespace pwmesh::codec {
@@ -38,9 +39,6 @@ constexpr int kSideContexts = kSideKinds * kSideSteps * kSideLengthBuckets * 4; 
 constexpr int kCoefficientScaleBuckets = 16;
 constexpr int kCoefficientAxisContexts = 9;  // the axis's share of the normal x the earlier axes' magnitude
 constexpr int kAttributeScaleBuckets = 8;
-constexpr int kPredictorCount = 4;
-// Weight of the ring centroid against the split edge's midpoint, in quarters.
-constexpr int kPredictorCentroidQuarters[kPredictorCount] = {0, 2, 3, 4};
 
 // Adaptive models of the refinement levels. They persist from level to level,
 // so decoding level k needs levels 0..k-1 first (as it must anyway).
@@ -52,6 +50,10 @@ struct RefinementModels {
   std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
   // Adaptive precision: a new vertex's shift, by the smaller of its parents' shifts.
   std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
+  // Each level's predictor (see vertex_predictor.h): the centroid's weight t,
+  // and whether a curvature term follows.
+  FrequencyModel predictorWeight = FrequencyModel(kPredictorWeights);
+  BitModel curvature;
 
   // A detail is typically a sixteenth of its split edge's span: the exponent
   // models of scale bucket s start from mode max(1, s - 4) (measured on the
@@ -121,7 +123,8 @@ struct NoOracle {
     int firstSide = 0, secondSide = 0;
   };
   Split splitAt(const MeshState&, uint32_t /*halfEdge*/) { return {}; }
-  int predictor() { return 0; }
+  // The level's predictor weights t and u (see vertex_predictor.h).
+  void predictor(const MeshState&, const RefinementScratch&, int& /*t*/, int& /*u*/) {}
   int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
   int32_t wedgeValue(uint32_t /*split*/, int /*side*/, int /*component*/, int32_t /*prediction*/) { return 0; }
   int shift(uint32_t /*split*/) { return 0; }
@@ -502,8 +505,13 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
 
   // 2. Geometry: a prediction from the ring plus a coded detail coefficient.
-  const int predictor = static_cast<int>(coder.codeDirect(2, static_cast<uint32_t>(Coder::kIsEncoder ? oracle.predictor() : 0)));
-  const int64_t quarters = kPredictorCentroidQuarters[predictor];
+  int weightT = 0, weightU = 0;
+  if constexpr (Coder::kIsEncoder) oracle.predictor(mesh, s, weightT, weightU);
+  weightT = coder.codeSymbol(models.predictorWeight, weightT);
+  if (coder.codeBit(models.curvature, weightU > 0 ? 1 : 0))
+    weightU = 1 + static_cast<int>(coder.codeDirect(kCurvatureWeightBits, static_cast<uint32_t>(weightU - 1)));
+  else
+    weightU = 0;
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
   // The new vertices go straight to the end of mesh.positions (their
   // predictions read old vertices only); a failure takes them off again.
@@ -521,22 +529,15 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
     const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
-    int64_t sum[3] = {0, 0, 0};
-    int64_t ring = 0;
+    PredictionInputs inputs;
+    gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
+                           s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
     int64_t span = 0;
-    for (int side = 0; side < 2; ++side) {
-      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
-      for (int t = 1; t <= r.sideCount[side]; ++t, ++ring)
-        for (int k = 0; k < 3; ++k) sum[k] += mesh.positions[3 * P[t] + k];
-    }
-    ring += 2;
     int32_t prediction[3];
     for (int k = 0; k < 3; ++k) {
       const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
-      sum[k] += pa + pb;
       span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
-      // round(((4-q)/4) * (pa+pb)/2 + (q/4) * sum/ring), all terms non-negative
-      prediction[k] = static_cast<int32_t>(((4 - quarters) * (pa + pb) * ring + 2 * quarters * sum[k] + 4 * ring) / (8 * ring));
+      prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
     }
     // Adaptive precision: the vertex is sent without its `shift` low bits and
     // rebuilt at the centre of its cell; the prediction drops the same bits.
