@@ -307,13 +307,10 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   r.p2 = sideX[nx - 1];
   r.sideX = static_cast<uint8_t>(nx - 2);
   r.sideY = static_cast<uint8_t>(ny ? ny - 2 : 0);
-  r.ringSize = k;
   if (hasWedges_) {
     r.wedgeX = ring.centre[ring.boundary ? 0 : option.i];
     r.wedgeY = ring.boundary ? r.wedgeX : ring.centre[(option.i + option.s) % k];
   }
-  for (int t = 0; t < k; ++t)
-    for (int a = 0; a < 3; ++a) r.ringSum[a] += pos_[3 * size_t(ring.v[t]) + size_t(a)];
   removed_.push_back(r);
   return true;
 }

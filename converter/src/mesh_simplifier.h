@@ -20,8 +20,6 @@ struct RemovedVertex {
   uint32_t p1 = 0, p2 = 0;  // the coarse edge c splits; side X is left of p2->p1
   uint8_t sideX = 0;        // ring vertices strictly between p1 and p2, counter-clockwise
   uint8_t sideY = 0;        // the same on the other side; 0 for a boundary vertex
-  int64_t ringSum[3] = {0, 0, 0};  // sum of the ring's positions, for choosing a predictor
-  int ringSize = 0;
   uint32_t wedgeX = 0, wedgeY = 0;  // the vertex's wedge on each side (equal unless a seam runs p1-c-p2)
 };
 
