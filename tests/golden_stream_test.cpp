@@ -18,18 +18,20 @@
 namespace pwmesh {
 namespace {
 
-std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v5/" + name; }
+std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v6/" + name; }
 
 std::vector<uint8_t> readAll(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
+// `lifted`, when given, says whether the encoder lifted the stream.
 void checkGolden(const std::string& name, const test::TestMesh& mesh, const EncodeOptions& options,
-                 const std::vector<AttributeInput>& attributes = {}) {
+                 const std::vector<AttributeInput>& attributes = {}, bool* lifted = nullptr) {
   SCOPED_TRACE(name);
   auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options, attributes);
   ASSERT_TRUE(encoded.isOk()) << encoded.status().message();
+  if (lifted) *lifted = encoded->lifted;
   if (std::getenv("PWMESH_UPDATE_GOLDEN")) {
     std::ofstream(goldenPath(name), std::ios::binary).write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
   }
@@ -59,18 +61,48 @@ TEST(GoldenStream, SubdividedIcosahedron) {
 
 // The attribute models have their own starting guess: a texture coordinate
 // freezes it too. A planar projection has no seam, so every vertex is one wedge.
-TEST(GoldenStream, TorusWithTexcoords) {
-  const test::TestMesh torus = test::makeTorus(24, 12);
+std::vector<float> planarTexcoords(const test::TestMesh& mesh) {
   std::vector<float> uvs;
-  for (uint32_t v = 0; v < torus.vertexCount(); ++v)
-    for (int k = 0; k < 2; ++k) uvs.push_back((torus.positions[3 * size_t(v) + size_t(k)] + 1.35f) / 2.7f);
+  for (uint32_t v = 0; v < mesh.vertexCount(); ++v)
+    for (int k = 0; k < 2; ++k) uvs.push_back((mesh.positions[3 * size_t(v) + size_t(k)] + 1.35f) / 2.7f);
+  return uvs;
+}
+
+AttributeInput texcoordInput(const std::vector<float>& uvs) {
   AttributeInput uv;
   uv.descriptor.name = "TEXCOORD_0";
   uv.descriptor.kind = codec::AttributeKind::Quantized;
   uv.descriptor.components = 2;
   uv.descriptor.bits = 12;
   uv.values = uvs.data();
-  checkGolden("torus_texcoord_q12.pwm", torus, {}, {uv});
+  return uv;
+}
+
+TEST(GoldenStream, TorusWithTexcoords) {
+  const test::TestMesh torus = test::makeTorus(24, 12);
+  const std::vector<float> uvs = planarTexcoords(torus);
+  checkGolden("torus_texcoord_q12.pwm", torus, {}, {texcoordInput(uvs)});
+}
+
+// The lifting update step (kFlagLifting): a smooth sphere, whose coarse levels
+// lift, and the textured torus, through the wedge path.
+TEST(GoldenStream, LiftedSphere) {
+  EncodeOptions options;
+  options.lifting = true;
+  options.subdivisionAware = false;
+  bool lifted = false;
+  checkGolden("sphere_lifted_q12.pwm", test::makeSphere(16, 24), options, {}, &lifted);
+  EXPECT_TRUE(lifted) << "no level of the sphere lifts any more";
+}
+
+TEST(GoldenStream, LiftedTorusWithTexcoords) {
+  EncodeOptions options;
+  options.lifting = true;
+  const test::TestMesh torus = test::makeTorus(24, 12);
+  const std::vector<float> uvs = planarTexcoords(torus);
+  bool lifted = false;
+  checkGolden("torus_texcoord_lifted_q12.pwm", torus, options, {texcoordInput(uvs)}, &lifted);
+  EXPECT_TRUE(lifted) << "no level of the torus lifts any more";
 }
 
 TEST(GoldenStream, OpenGridWgcQ10) {
@@ -95,10 +127,10 @@ TEST(GoldenStream, AdaptiveSphere) {
   EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
 }
 
-// Streams of older major versions stay in tests/golden/v1 to v4. This
+// Streams of older major versions stay in tests/golden/v1 to v5. This
 // decoder must refuse them as an unknown version, not as corrupt data or a crash.
 TEST(GoldenStream, OlderMajorVersionIsRefusedAsUnsupported) {
-  for (int major : {1, 2, 3, 4}) {
+  for (int major : {1, 2, 3, 4, 5}) {
     for (const char* name : {"torus_q12.pwm", "grid_q10_wgc.pwm", "sphere_adaptive.pwm"}) {
       SCOPED_TRACE(std::to_string(major) + "/" + name);
       const std::vector<uint8_t> old = readAll(test::sourceDir() + "/tests/golden/v" + std::to_string(major) + "/" + name);

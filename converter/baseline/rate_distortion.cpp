@@ -111,6 +111,14 @@ Result<CompareReport> compareMesh(const BareMesh& mesh, const CompareOptions& op
     r.oursGeometryBpv += l.geometryBits / mesh.vertexCount();
   }
   PWMESH_RETURN_IF_ERROR(measureLevels(mesh, *stream, samples, r.ours));
+  if (options.lifting) {
+    EncodeOptions lifting = uniform;
+    lifting.lifting = true;
+    auto l = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), lifting);
+    if (!l) return l.status();
+    r.liftedBpvIncrease = double(l->bytes.size()) / double(stream->bytes.size()) - 1;
+    PWMESH_RETURN_IF_ERROR(measureLevels(mesh, *l, samples, r.oursLifted));
+  }
   if (options.adaptive) {
     EncodeOptions adaptive = uniform;
     adaptive.adaptive = true;
@@ -157,6 +165,10 @@ Result<CompareReport> compareMesh(const BareMesh& mesh, const CompareOptions& op
   r.bdRateVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.ours));
   if (options.adaptive) r.bdRateAdaptiveVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.oursAdaptive));
   r.levelsBelowLodChain = pointsBelow(ratePoints(r.lodChain), ratePoints(r.ours));
+  if (options.lifting) {
+    r.bdRateLiftedVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.oursLifted));
+    r.liftedLevelsBelowLodChain = pointsBelow(ratePoints(r.lodChain), ratePoints(r.oursLifted));
+  }
 
   // Decode speed, in this run, against Draco at the same quantization.
   r.speed.triangles = mesh.triangleCount();
@@ -225,16 +237,20 @@ std::string compareReportJson(const CompareReport& r, const std::string& input) 
   j["ours"] = summary(r.ours);
   j["ours"]["connectivityBpv"] = r.oursConnectivityBpv;
   j["ours"]["geometryBpv"] = r.oursGeometryBpv;
+  j["oursLifted"] = summary(r.oursLifted);
+  j["oursLifted"]["bpvIncrease"] = r.liftedBpvIncrease;
   j["oursAdaptive"] = summary(r.oursAdaptive);
   j["oursAdaptive"]["errorBound"] = r.adaptiveErrorBound;
   j["draco"] = {{"cl10", curve(r.dracoCl10, true)}, {"cl7", curve(r.dracoCl7, true)}};
   j["lodChain"] = curve(r.lodChain, false);
   j["bdRateVsDraco"] = optional(r.bdRateVsDraco);
   j["bdRateAdaptiveVsDraco"] = optional(r.bdRateAdaptiveVsDraco);
+  j["bdRateLiftedVsDraco"] = optional(r.bdRateLiftedVsDraco);
   j["levelsBelowLodChain"] = {{"compared", r.levelsBelowLodChain.compared}, {"below", r.levelsBelowLodChain.below}};
+  j["liftedLevelsBelowLodChain"] = {{"compared", r.liftedLevelsBelowLodChain.compared}, {"below", r.liftedLevelsBelowLodChain.below}};
   j["bpvAtRmsDiag"] = {
-      {"1e-3", {{"ours", reach(r.ours, 1e-3)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-3)}, {"dracoCl10", reach(r.dracoCl10, 1e-3)}}},
-      {"1e-4", {{"ours", reach(r.ours, 1e-4)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-4)}, {"dracoCl10", reach(r.dracoCl10, 1e-4)}}}};
+      {"1e-3", {{"ours", reach(r.ours, 1e-3)}, {"oursLifted", reach(r.oursLifted, 1e-3)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-3)}, {"dracoCl10", reach(r.dracoCl10, 1e-3)}}},
+      {"1e-4", {{"ours", reach(r.ours, 1e-4)}, {"oursLifted", reach(r.oursLifted, 1e-4)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-4)}, {"dracoCl10", reach(r.dracoCl10, 1e-4)}}}};
   const SpeedReport& s = r.speed;
   auto rate = [&](double ms) { return ms > 0 ? double(s.triangles) / (ms * 1e3) : 0.0; };  // million triangles per second
   j["speed"] = {{"triangles", s.triangles},
@@ -258,6 +274,7 @@ std::string compareReportSvg(const CompareReport& r, const std::string& title) {
     const char* colour;
   };
   const Series series[] = {{&r.ours, "pwmesh levels", "#d62728"},
+                           {&r.oursLifted, "pwmesh lifted", "#9467bd"},
                            {&r.oursAdaptive, "pwmesh adaptive", "#ff7f0e"},
                            {&r.dracoCl10, "Draco cl10 (qp sweep)", "#1f77b4"},
                            {&r.dracoCl7, "Draco cl7 (qp sweep)", "#17becf"},

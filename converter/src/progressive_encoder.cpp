@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "adaptive_precision.h"
+#include "lifting_analysis.h"
 #include "mesh_simplifier.h"
 #include "subdivision_midpoints.h"
 #include "pwmesh/codec/base_mesh_coder.h"
@@ -152,8 +153,14 @@ struct LevelOracle {
   int plainT = 0, curvedT = 0, curvedU = 0;
   bool curvatureProposed = false;
   int shift(uint32_t i) { return shifts.empty() ? 0 : shifts[removed[order[i]].vertex]; }
-  // `prediction` has already dropped the vertex's shift bits.
+  // A level of a lifted stream after (coarser than) a lifted pass: its details
+  // and lifting weight come from the analysis (liftPass).
+  const LiftedLevel* lifted = nullptr;
+  int lifting() const { return lifted ? lifted->lambda : 0; }
+  // `prediction` has already dropped the vertex's shift bits (and means
+  // nothing on a lifted level, whose details come from the analysis).
   int32_t coefficient(uint32_t i, int axis, int32_t prediction) {
+    if (lifted) return lifted->details[3 * size_t(order[i]) + size_t(axis)];
     return (grid[3 * size_t(removed[order[i]].vertex) + size_t(axis)] >> shift(i)) - prediction;
   }
 };
@@ -218,6 +225,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     return Status(StatusCode::InvalidArgument, "levels must be in 1..64");
   if (attributes.size() > codec::kMaxAttributes) return Status(StatusCode::InvalidArgument, "more than 32 attributes");
   if (vertexCount == 0) return Status(StatusCode::InvalidArgument, "the mesh has no vertices");
+  if (options.lifting && options.adaptive) return Status(StatusCode::InvalidArgument, "lifting needs uniform precision (not --adaptive)");
   for (size_t i = 0; i < 3 * size_t(vertexCount); ++i)
     if (!std::isfinite(positions[i]))
       return Status(StatusCode::InvalidArgument, "vertex " + std::to_string(i / 3) + " has a coordinate that is not finite");
@@ -333,6 +341,11 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   simplifier.midpoints = midpoints.empty() ? nullptr : &midpoints;
   size_t firstMidpointPass = 0;
   std::vector<std::vector<RemovedVertex>> passes;
+  // Lifting runs with the analysis, fine to coarse (lifting_analysis.h); if a
+  // position would leave the decoder's bounds, the stream is coded without it.
+  bool lifting = options.lifting;
+  std::vector<int32_t> lifted = lifting ? grid : std::vector<int32_t>();
+  std::vector<LiftedLevel> liftedLevels;
   uint32_t remaining = geometryCount;
   while (passes.size() + 1 < options.maxLevels && (options.baseVertices == 0 || remaining > options.baseVertices)) {
     std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges;
@@ -346,6 +359,20 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       out.subdivisionMidpoints += static_cast<uint32_t>(removed.size());
     }
     if (removed.size() < kMinRemovedPerLevel) break;
+    if (lifting) {
+      // The finest pass never lifts: moving the last coarse level's vertices
+      // off the surface costs it more than it gains (horse: +11% RMS). A pass
+      // finer than every lifted one is coded as without lifting.
+      const bool anyLifted = std::any_of(liftedLevels.begin(), liftedLevels.end(), [](const LiftedLevel& l) { return l.lambda > 0; });
+      LiftedLevel level;
+      if (!passes.empty() || anyLifted) {
+        const int lambda = passes.empty() ? 0 : codec::kDefaultLiftingWeight;
+        if (!liftPass(lifted, triangles, coarse, removed, static_cast<int>(out.grid.maxValue()), lambda, level))
+          return Status(StatusCode::Internal, "lifting could not analyse a pass");
+        if (level.lambda == 0 && !anyLifted) level = LiftedLevel();  // still exact: code it as without lifting
+      }
+      liftedLevels.push_back(std::move(level));
+    }
     remaining -= static_cast<uint32_t>(removed.size());
     triangles.swap(coarse);
     cornerWedges.swap(coarseWedges);
@@ -384,6 +411,9 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   codec::StreamHeader header;
   header.grid = out.grid;
   if (options.adaptive) header.flags |= codec::kFlagAdaptive;
+  lifting = lifting && std::any_of(liftedLevels.begin(), liftedLevels.end(), [](const LiftedLevel& l) { return l.lambda > 0; });
+  if (lifting) header.flags |= codec::kFlagLifting;
+  out.lifted = lifting;
   header.attributes = out.attributes;
   header.levels.resize(passes.size() + 1);
   header.levels[0].vertexCount = static_cast<uint32_t>(decodedToGeometry.size());
@@ -410,10 +440,11 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   std::vector<std::vector<uint8_t>> payloads;
   {
     codec::RangeEncoder coder;
-    BaseOracle oracle{baseTriangles, baseWedges, grid, decodedToGeometry, isolatedWedge, wedgeValues, stride,
+    BaseOracle oracle{baseTriangles, baseWedges, lifting ? lifted : grid, decodedToGeometry, isolatedWedge, wedgeValues, stride,
                       wedgeToDecoded, decodedWedgeToSource, shifts};
     codec::BaseMeshModels models;
-    PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, header.levels[0], out.grid, maxima, options.adaptive));
+    PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, header.levels[0], out.grid, maxima, options.adaptive, lifting,
+                                        passes.empty()));
     EncodedLevel level;
     level.vertices = mesh.vertexCount();
     level.triangles = mesh.triangleCount();
@@ -449,8 +480,10 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       return Status::ok();
     };
     auto newOracle = [&](const codec::RangeEncoder& coder) {
-      return std::make_unique<LevelOracle>(
+      auto made = std::make_unique<LevelOracle>(
           LevelOracle{byEdge, removed, decodedToGeometry, grid, coder, wedgeValues, stride, 0, {}, {}, shifts, out.grid.maxValue()});
+      if (lifting && liftedLevels[p].analysed) made->lifted = &liftedLevels[p];
+      return made;
     };
     // The estimate does not see the coefficients' sign hints, which the
     // curvature term weakens: a proposed curvature term is kept only if coding
@@ -462,7 +495,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     codec::MeshState meshBefore = mesh;
     auto coder = std::make_unique<codec::RangeEncoder>();
     std::unique_ptr<LevelOracle> oracle = newOracle(*coder);
-    PWMESH_RETURN_IF_ERROR(codeLevel(*coder, *oracle, -1, 0, models, scratch, mesh));
+    PWMESH_RETURN_IF_ERROR(codeLevel(*coder, *oracle, lifting && liftedLevels[p].analysed ? liftedLevels[p].weightT : -1, 0, models, scratch, mesh));
     if (oracle->curvatureProposed) {
       auto curvedCoder = std::make_unique<codec::RangeEncoder>();
       std::unique_ptr<LevelOracle> curvedOracle = newOracle(*curvedCoder);
@@ -494,6 +527,13 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     out.levels.push_back(level);
   }
 
+  // Lifting is exact only if the analysis predicted as the decoder does: the
+  // last level must be the grid itself.
+  if (lifting)
+    for (size_t v = 0; v < decodedToGeometry.size(); ++v)
+      for (int k = 0; k < 3; ++k)
+        if (mesh.positions[3 * v + size_t(k)] != grid[3 * size_t(decodedToGeometry[v]) + size_t(k)])
+          return Status(StatusCode::Internal, "lifting did not restore vertex " + std::to_string(v));
   if (options.adaptive)
     for (uint32_t v : decodedToGeometry) out.precisionShifts.push_back(shifts[v]);
   if (withWedges) {

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 struct CompareArgs {
   std::string input, all, out = "compare-report.md", plot;
   int quant = 12, threshold = 200;
-  bool adaptive = true, json = false;
+  bool adaptive = true, lifting = true, json = false;
   uint64_t samples = 50000;
   int runs = 7;
 };
@@ -42,6 +42,13 @@ void printHuman(const CompareReport& r, const std::string& input) {
   for (size_t i = 0; i < r.ours.size(); ++i)
     std::printf("%8zu %10u %8.2f %12.3e %12.3e\n", i, r.ours[i].vertices, r.ours[i].bpv, r.ours[i].rmsDiag, r.ours[i].hausdorffDiag);
   std::printf("  final: %.2f bpv (connectivity %.2f, geometry %.2f)\n", r.ours.back().bpv, r.oursConnectivityBpv, r.oursGeometryBpv);
+  if (!r.oursLifted.empty()) {
+    std::printf("pwmesh lifted (cumulative):\n%8s %10s %8s %12s %12s\n", "level", "vertices", "bpv", "rms/diag", "hausdorff/diag");
+    for (size_t i = 0; i < r.oursLifted.size(); ++i)
+      std::printf("%8zu %10u %8.2f %12.3e %12.3e\n", i, r.oursLifted[i].vertices, r.oursLifted[i].bpv, r.oursLifted[i].rmsDiag,
+                  r.oursLifted[i].hausdorffDiag);
+    std::printf("  final: %.2f bpv (%+.1f%% against the unlifted stream)\n", r.oursLifted.back().bpv, 100 * r.liftedBpvIncrease);
+  }
   if (!r.oursAdaptive.empty())
     std::printf("pwmesh adaptive: %.2f bpv, rms/diag %.3e, error bound %.3g per axis\n", r.oursAdaptive.back().bpv,
                 r.oursAdaptive.back().rmsDiag, r.adaptiveErrorBound);
@@ -55,6 +62,10 @@ void printHuman(const CompareReport& r, const std::string& input) {
   }
   std::printf("levels below the LOD chain at equal cumulative bytes: %d of the %d in its range\n", r.levelsBelowLodChain.below,
               r.levelsBelowLodChain.compared);
+  if (!r.oursLifted.empty())
+    std::printf("lifted levels below the LOD chain: %d of the %d in its range; BD-rate vs Draco cl10 %s\n",
+                r.liftedLevelsBelowLodChain.below, r.liftedLevelsBelowLodChain.compared,
+                r.bdRateLiftedVsDraco ? fmt("%+.1f%%", *r.bdRateLiftedVsDraco).c_str() : "n/a");
   std::printf("BD-rate vs Draco cl10: %s (adaptive: %s)\n", r.bdRateVsDraco ? fmt("%+.1f%%", *r.bdRateVsDraco).c_str() : "n/a",
               r.bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r.bdRateAdaptiveVsDraco).c_str() : "n/a");
   const SpeedReport& s = r.speed;
@@ -68,6 +79,7 @@ CompareOptions optionsOf(const CompareArgs& a) {
   CompareOptions o;
   o.quant = a.quant;
   o.adaptive = a.adaptive;
+  o.lifting = a.lifting;
   o.threshold = a.threshold;
   o.distanceSamples = a.samples;
   o.speedRuns = a.runs;
@@ -104,9 +116,11 @@ void runAll(const CompareArgs& args, Context& ctx) {
                    "bounding-box diagonal. BD-rate: average rate difference against Draco cl10's qp sweep at equal RMS "
                    "(negative: pwmesh needs fewer bits). Below LOD chain: of pwmesh's levels within the cumulative rates of the discrete "
                    "LOD chain (meshoptimizer simplification at 1/16, 1/8, ..., 1, each LOD Draco cl10 at Q), those with less error "
-                   "than the chain at the same cumulative rate. Speeds are medians of this run, single thread.\n\n"
-                   "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | below LOD chain | decode Mtri/s | vs cl7 |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+                   "than the chain at the same cumulative rate. Lifted: the same stream with the lifting update step (`--lifting`), "
+                   "its size against the unlifted one, its BD-rate and its levels below the LOD chain. Speeds are medians of this "
+                   "run, single thread.\n\n"
+                   "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | below LOD chain | lifted: size | lifted: BD-rate | lifted: below LOD chain | decode Mtri/s | vs cl7 |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const fs::path& file : files) {
     Result<BareMesh> mesh = loadMesh(file.string());
     if (!mesh) {
@@ -136,7 +150,12 @@ void runAll(const CompareArgs& args, Context& ctx) {
           (d10 ? fmt("%.2f", ours / d10->bpv) : "-") + " | " + (r->bdRateVsDraco ? fmt("%+.1f%%", *r->bdRateVsDraco) : "n/a") + " | " +
           (r->bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r->bdRateAdaptiveVsDraco) : "n/a") + " | " +
           std::to_string(r->levelsBelowLodChain.below) + " of " + std::to_string(r->levelsBelowLodChain.compared) + " | " +
-          fmt("%.2f", s.triangles / (s.oursDecodeMs * 1e3)) + " | " + fmt("%.2fx", s.dracoCl7DecodeMs / s.oursDecodeMs) + " |\n";
+          (r->oursLifted.empty() ? std::string("- | - | -")
+                                 : fmt("%+.1f%%", 100 * r->liftedBpvIncrease) + " | " +
+                                       (r->bdRateLiftedVsDraco ? fmt("%+.1f%%", *r->bdRateLiftedVsDraco) : "n/a") + " | " +
+                                       std::to_string(r->liftedLevelsBelowLodChain.below) + " of " +
+                                       std::to_string(r->liftedLevelsBelowLodChain.compared)) +
+          " | " + fmt("%.2f", s.triangles / (s.oursDecodeMs * 1e3)) + " | " + fmt("%.2fx", s.dracoCl7DecodeMs / s.oursDecodeMs) + " |\n";
     std::fprintf(stderr, "compare: %s done\n", stem.c_str());
   }
   md += "\nPlots: one `<model>-q" + std::to_string(args.quant) + ".svg` per model next to this report.\n";
@@ -159,6 +178,7 @@ void addCompareCommand(CLI::App& app, Context& ctx) {
   cmd->add_option("--samples", args->samples, "area samples per direction for each distance");
   cmd->add_option("--runs", args->runs, "decode timing runs (the median is reported)");
   cmd->add_flag("!--no-adaptive", args->adaptive, "skip the adaptive-precision curve");
+  cmd->add_flag("!--no-lifting", args->lifting, "skip the lifted curve");
   cmd->add_option("--threshold", args->threshold, "adaptive curve: squared quantized nearest-neighbour distance to keep (default 200)")
       ->check(CLI::Range(1, 1 << 30));
   cmd->add_flag("--json", args->json, "print a JSON report");

@@ -199,6 +199,7 @@ void addConvertCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(1, 1 << 30));
   addNeighboursOption(*cmd, o.encode.neighbours);
   addSubdivisionOption(*cmd, o.encode.subdivisionAware);
+  addLiftingOption(*cmd, o.encode.lifting);
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->add_flag("--quiet", args->quiet, "print only warnings and errors (and no progress bar)");
   // For tests: the progress bar's delay (it is drawn only on a terminal).

@@ -21,6 +21,7 @@ struct EncodeArgs {
   int threshold = 200;
   EncodeOptions::Neighbours neighbours = EncodeOptions::Neighbours::FinalMesh;
   bool subdivisionAware = true;
+  bool lifting = false;
   bool json = false;
 };
 
@@ -39,6 +40,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
   options.threshold = args.threshold;
   options.neighbours = args.neighbours;
   options.subdivisionAware = args.subdivisionAware;
+  options.lifting = args.lifting;
   Result<EncodedStream> encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), options);
   if (!encoded) return fail(ctx, args.input + ": " + encoded.status().message());
   Status written = writeStreamFile(args.output, encoded->bytes);
@@ -67,6 +69,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
       j["errorBound"] = s.maxError;  // per axis, mesh units, on top of the Q-bit grid
     }
     j["subdivisionMidpoints"] = s.subdivisionMidpoints;
+    j["lifting"] = s.lifted;
     j["levels"] = nlohmann::json::array();
     for (const EncodedLevel& l : s.levels)
       j["levels"].push_back({{"vertices", l.vertices}, {"triangles", l.triangles}, {"bytes", l.bytes}});
@@ -80,6 +83,7 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
   std::printf("%s -> %s: %u vertices, %u triangles, Q=%d%s\n", args.input.c_str(), args.output.c_str(), mesh.vertexCount(),
               mesh.triangleCount() - s.droppedDegenerateTriangles, args.quant, args.wgc ? ", WGC" : "");
   if (s.droppedDegenerateTriangles) std::printf("dropped %u degenerate triangles (a repeated vertex)\n", s.droppedDegenerateTriangles);
+  if (args.lifting && !s.lifted) std::printf("lifting left out: a lifted position would have left the grid's bounds\n");
   if (s.subdivisionMidpoints)
     std::printf("a 1:4 subdivision: %u of its vertices taken out first, along their coarse edges\n", s.subdivisionMidpoints);
   std::printf("%6s %10s %10s %10s %8s\n", "level", "vertices", "triangles", "bytes", "bpv");
@@ -109,6 +113,7 @@ void addEncodeCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(1, 1 << 30));
   addNeighboursOption(*cmd, args->neighbours);
   addSubdivisionOption(*cmd, args->subdivisionAware);
+  addLiftingOption(*cmd, args->lifting);
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->callback([args, &ctx]() { runEncode(*args, ctx); });
 }

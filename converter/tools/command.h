@@ -53,6 +53,11 @@ inline void addSubdivisionOption(CLI::App& cmd, bool& subdivisionAware) {
                         "do not try undoing a 1:4 subdivision first (halves the encode time on subdivided meshes)");
 }
 
+inline void addLiftingOption(CLI::App& cmd, bool& lifting) {
+  cmd.add_flag("--lifting", lifting,
+               "lifting update step: coarse levels closer to the surface, for a slightly larger stream (uniform precision only)");
+}
+
 void addInfoCommand(CLI::App& app, Context& ctx);
 void addEncodeCommand(CLI::App& app, Context& ctx);
 void addDecodeCommand(CLI::App& app, Context& ctx);

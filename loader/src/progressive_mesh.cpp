@@ -35,6 +35,7 @@ struct ProgressiveMesh::State {
 
   MeshDelta delta;
   std::vector<uint32_t> rewritten;
+  uint32_t changedFirst = 0, changedEnd = 0;  // old output vertices a lifted level rewrote, this delta
 
   explicit State(const LoaderOptions& o)
       : options(o), decoder(o.limits), positions(o.allocator), quantizedPositions(o.allocator), indices(o.allocator) {}
@@ -120,11 +121,39 @@ struct ProgressiveMesh::State {
     for (size_t a = 0; a < h.attributes.size(); ++a) attributeViews[a].name = h.attributes[a].name;
   }
 
+  // The output vertices (wedges) below w0 whose position the last level moved
+  // back (lifting), as one range: [first, end), empty when it did not lift.
+  std::pair<uint32_t, uint32_t> liftedOutputRange(uint32_t w0) const {
+    const codec::MeshState& mesh = decoder.mesh();
+    const uint32_t first = decoder.liftedFirst(), end = decoder.liftedEnd();
+    if (first >= end) return {0, 0};
+    if (!mesh.hasWedges()) return {std::min(first, w0), std::min(end, w0)};
+    uint32_t wFirst = w0, wEnd = 0;
+    for (uint32_t w = 0; w < w0; ++w) {
+      const uint32_t v = mesh.wedgeVertex[w];
+      if (v >= first && v < end) {
+        wFirst = std::min(wFirst, w);
+        wEnd = w + 1;
+      }
+    }
+    return wFirst < wEnd ? std::make_pair(wFirst, wEnd) : std::make_pair(0u, 0u);
+  }
+
   // Brings the output from (vertexCount, triangleCount) to the decoder's mesh.
   void updateOutput(const std::vector<uint32_t>& rewrittenSlots) {
     const codec::MeshState& mesh = decoder.mesh();
     const codec::QuantGrid& grid = decoder.header().grid;
-    const uint32_t w0 = vertexCount, w1 = mesh.wedgeCount();
+    const uint32_t w1 = mesh.wedgeCount();
+    // A lifted level moved old vertices back: their positions are written
+    // again with the new ones (the range is contiguous, so a few unchanged
+    // ones between them are rewritten with the same values).
+    const std::pair<uint32_t, uint32_t> moved = liftedOutputRange(vertexCount);
+    const uint32_t w0 = moved.first < moved.second ? moved.first : vertexCount;
+    if (moved.first < moved.second) {
+      if (changedFirst >= changedEnd) changedFirst = moved.first, changedEnd = moved.second;
+      changedFirst = std::min(changedFirst, moved.first);
+      changedEnd = std::max(changedEnd, moved.second);
+    }
     const uint32_t f0 = triangleCount, f1 = mesh.triangleCount();
     if (floatOutput()) {
       for (uint32_t w = w0; w < w1; ++w) {
@@ -135,9 +164,10 @@ struct ProgressiveMesh::State {
       positions.resize(3 * size_t(w1));
       for (size_t a = 0; a < attributes.size(); ++a) {
         const codec::AttributeDescriptor& d = decoder.header().attributes[a];
-        float* out = attributes[a].data() + size_t(w0) * d.components;
-        codec::dequantizeAttribute(d, firstCoded(a, w0), mesh.attributeStride, w1 - w0, out);
-        if (d.name.rfind("WEIGHTS_", 0) == 0) renormalize(out, w1 - w0, d.components);
+        const uint32_t a0 = vertexCount;  // attributes never move
+        float* out = attributes[a].data() + size_t(a0) * d.components;
+        codec::dequantizeAttribute(d, firstCoded(a, a0), mesh.attributeStride, w1 - a0, out);
+        if (d.name.rfind("WEIGHTS_", 0) == 0) renormalize(out, w1 - a0, d.components);
         attributes[a].resize(size_t(w1) * d.components);
         attributeViews[a].data = attributes[a].data();
       }
@@ -147,7 +177,7 @@ struct ProgressiveMesh::State {
       quantizedPositions.resize(size_t(w1) * positionLayout.vertexBytes());
       for (size_t a = 0; a < quantizedAttributes.size(); ++a) {
         QuantizedData& layout = attributeViews[a].quantized;
-        detail::storeQuantized(layout, firstCoded(a, 0), size_t(mesh.attributeStride), w0, w1, quantizedAttributes[a].data());
+        detail::storeQuantized(layout, firstCoded(a, 0), size_t(mesh.attributeStride), vertexCount, w1, quantizedAttributes[a].data());
         quantizedAttributes[a].resize(size_t(w1) * layout.vertexBytes());
         layout.data = quantizedAttributes[a].data();
       }
@@ -185,6 +215,7 @@ struct ProgressiveMesh::State {
     delta.appendedVertices.first = vertexCount;
     delta.appendedTriangles.first = triangleCount;
     rewritten.clear();
+    changedFirst = changedEnd = 0;
   }
 
   void endDelta() {
@@ -192,6 +223,10 @@ struct ProgressiveMesh::State {
     rewritten.erase(std::unique(rewritten.begin(), rewritten.end()), rewritten.end());
     delta.appendedVertices.count = vertexCount - delta.appendedVertices.first;
     delta.appendedTriangles.count = triangleCount - delta.appendedTriangles.first;
+    // Only vertices that existed before this delta count as changed; later
+    // ones are in appendedVertices whatever happened to them.
+    const uint32_t end = std::min(changedEnd, delta.appendedVertices.first);
+    delta.changedVertices = changedFirst < end ? IndexRange{changedFirst, end - changedFirst} : IndexRange{};
     delta.rewrittenTriangleCount = static_cast<uint32_t>(rewritten.size());
     delta.rewrittenTriangles = rewritten.empty() ? nullptr : rewritten.data();
   }

@@ -21,7 +21,8 @@ Status StreamDecoder::decodeBase(const uint8_t* data, size_t size) {
   MeshState mesh;
   BaseMeshModels models;
   const std::vector<int32_t> maxima = attributeMaxima(*header);
-  PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, base, header->grid, maxima, (header->flags & kFlagAdaptive) != 0).withContext("level 0"));
+  PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, base, header->grid, maxima, (header->flags & kFlagAdaptive) != 0,
+                                      (header->flags & kFlagLifting) != 0, header->levels.size() == 1).withContext("level 0"));
   attributeMaxima_ = maxima;
   header_ = std::move(*header);
   mesh_ = std::move(mesh);
@@ -59,6 +60,8 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
     return status.withContext("level " + std::to_string(level));
   }
   ++levelsDecoded_;
+  liftedFirst_ = scratch_.liftedFirst;
+  liftedEnd_ = scratch_.liftedEnd;
   // After the last level only the mesh (and the list of rewritten slots) is
   // needed: give the working buffers back (refineLevel has released the twins).
   if (finalLevel) {

@@ -28,6 +28,10 @@ struct EncodeOptions {
   // When the mesh is largely a 1:4 subdivision, also try taking the
   // subdivision's vertices out first, and keep that stream if it is smaller.
   bool subdivisionAware = true;
+  // The lifting update step (loader/include/pwmesh/codec/lifting.h): the
+  // coarse levels follow the surface more closely, for a slightly larger
+  // stream; still lossless at the last level. Uniform precision only.
+  bool lifting = false;
 };
 
 struct EncodedLevel {
@@ -56,6 +60,9 @@ struct EncodedStream {
   double maxErrorGridUnits = 0;
   double maxError = 0;
   std::vector<uint8_t> precisionShifts;  // per decoded vertex, adaptive mode only
+  // The stream lifts (EncodeOptions::lifting, unless a lifted position would
+  // have left the bounds a decoder accepts; then it is coded without).
+  bool lifted = false;
 };
 
 // One vertex attribute to carry through the levels. The descriptor's name,

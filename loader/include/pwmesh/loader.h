@@ -216,10 +216,11 @@ struct IndexRange {
 // GPU buffers instead of re-uploading them:
 //   * vertices appendedVertices.first.. are new: upload them (all attributes,
 //     in either OutputFormat; a vertex's bytes never change once written);
-//   * changedVertices lists existing vertices whose values changed. It is always
-//     empty in bitstream version 1: a refinement only adds vertices (there is no
-//     lifting update step moving old ones). Kept so that a later version with
-//     one does not change the API;
+//   * changedVertices is a range of existing vertices whose positions changed:
+//     a level of a lifted stream (bitstream 6, kFlagLifting) moves old
+//     vertices back by the lifting update step. Re-upload their positions (the
+//     range may hold some unchanged ones too; attributes never change). It is
+//     empty for streams without lifting;
 //   * triangle slots rewrittenTriangles[i] (all below appendedTriangles.first)
 //     now hold other indices: a refinement rewrites the slots of the triangles it
 //     replaces with the first triangles of each new fan;
@@ -229,7 +230,7 @@ struct MeshDelta {
   uint32_t firstLevel = 0;     // the first level this call decoded
   uint32_t levelsDecoded = 0;  // how many levels it decoded (0: nothing changed)
   IndexRange appendedVertices;
-  IndexRange changedVertices;  // always empty in version 1, see above
+  IndexRange changedVertices;  // empty unless the stream lifts, see above
   const uint32_t* rewrittenTriangles = nullptr;  // ascending triangle slots
   uint32_t rewrittenTriangleCount = 0;
   IndexRange appendedTriangles;

@@ -1,5 +1,5 @@
 // Rate-distortion comparison of pwmesh against its baselines in one run:
-// every pwmesh level (uniform and adaptive), single-rate Draco over a qp
+// every pwmesh level (uniform, lifted and adaptive), single-rate Draco over a qp
 // sweep, and a discrete LOD chain (meshoptimizer's simplifier, each LOD
 // compressed with Draco), plus decode speed ratios against Draco.
 #pragma once
@@ -28,6 +28,7 @@ struct RdPoint {
 struct CompareOptions {
   int quant = 12;
   bool adaptive = true;            // also measure adaptive precision
+  bool lifting = true;             // also measure the lifted stream (EncodeOptions::lifting)
   int threshold = 200;
   uint64_t distanceSamples = 50000;  // area samples per direction per measurement
   int speedRuns = 7;               // decode timings: median of this many runs
@@ -43,14 +44,17 @@ struct SpeedReport {
 struct CompareReport {
   int quant = 12;
   uint32_t vertices = 0, triangles = 0;
-  std::vector<RdPoint> ours, oursAdaptive, dracoCl10, dracoCl7, lodChain;
+  std::vector<RdPoint> ours, oursLifted, oursAdaptive, dracoCl10, dracoCl7, lodChain;
+  double liftedBpvIncrease = 0;       // the lifted stream's size over the uniform one's, minus 1
   double oursConnectivityBpv = 0, oursGeometryBpv = 0;
   double adaptiveErrorBound = 0;      // per axis, mesh units
   std::optional<double> bdRateVsDraco;          // ours (uniform) against Draco cl10, percent
   std::optional<double> bdRateAdaptiveVsDraco;  // ours adaptive against Draco cl10
+  std::optional<double> bdRateLiftedVsDraco;    // ours lifted against Draco cl10
   // Our levels (uniform) within the LOD chain's range of cumulative rates, and
   // those with less error than the chain at the same rate.
   CurveBelow levelsBelowLodChain;
+  CurveBelow liftedLevelsBelowLodChain;  // the same for the lifted stream
   SpeedReport speed;
 };
 

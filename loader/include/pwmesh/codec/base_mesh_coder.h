@@ -21,6 +21,7 @@
 #include "pwmesh/codec/entropy_models.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/codec/integer_coder.h"
+#include "pwmesh/codec/lifting.h"
 #include "pwmesh/codec/mesh_state.h"
 #include "pwmesh/status.h"
 
@@ -51,7 +52,8 @@ struct NoBaseOracle {
 
 template <class Coder, class Oracle>
 Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshState& mesh, const LevelEntry& level,
-                    const QuantGrid& grid, const std::vector<int32_t>& attributeMaxima, bool adaptive = false) {
+                    const QuantGrid& grid, const std::vector<int32_t>& attributeMaxima, bool adaptive = false,
+                    bool lifting = false, bool finalLevel = true) {
   const uint32_t V = level.vertexCount, F = level.triangleCount, W = level.wedgeCount;
   const int stride = static_cast<int>(attributeMaxima.size());
   mesh.positions.assign(3 * size_t(V), 0);
@@ -71,6 +73,9 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
   std::vector<int64_t> newestWedge(stride > 0 ? V : 0, -1);  // per vertex: its newest wedge
   std::vector<int64_t> olderWedge;                           // per wedge: the same vertex's previous wedge
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
+  // A lifted base may lie off the grid, unless it is the last level (lifting.h).
+  const PositionBounds bounds = positionBounds(grid, lifting, finalLevel);
+  mesh.lifting = lifting;
   bool ok = true;
   uint32_t next = 0;
 
@@ -89,7 +94,7 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
       const int32_t target = Coder::kIsEncoder ? (oracle.position(v, k) >> shift) : 0;
       const int32_t d = codeInteger(coder, models.coordinate[kind][k], target - p, ok);
       const int64_t value = int64_t(p) + d;
-      if (!ok || value < 0 || value > (maxValue >> shift)) return false;
+      if (!ok || value < (bounds.low >> shift) || value > (bounds.high >> shift)) return false;
       mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>((value << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
     }
     return true;

@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 5: the constants and the level table. The
+// The pwmesh bitstream, version 6: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -20,11 +20,13 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // models that slow down as they learn; 4: coefficient exponent models start
 // from a prior, and each level ends without the two or three zero bytes of its
 // flush; 5: each level's predictor weighs the ring centroid in eighths, coded
-// adaptively, and may add a curvature term (vertex_predictor.h).
-constexpr uint8_t kVersionMajor = 5;
+// adaptively, and may add a curvature term (vertex_predictor.h); 6: a stream
+// may lift (kFlagLifting, lifting.h).
+constexpr uint8_t kVersionMajor = 6;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision
+constexpr uint8_t kFlagLifting = 2;   // header flag: each level codes a lifting weight (lifting.h)
 constexpr int kMinQuantBits = 4;
 constexpr int kMinAdaptiveBits = 4;    // a vertex keeps at least this many bits per coordinate
 constexpr int kShiftContexts = 8;

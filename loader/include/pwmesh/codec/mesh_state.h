@@ -53,6 +53,9 @@ struct MeshState {
   // low bits its position was not sent with. Empty in uniform mode.
   bool adaptive = false;
   std::vector<uint8_t> precisionShift;
+  // Lifting (stream flag kFlagLifting): each level codes a lifting weight, and
+  // positions before the last level may lie off the grid (lifting.h).
+  bool lifting = false;
 
   // Heap bytes of every vector above: a new one goes in here too.
   size_t memoryBytes() const {

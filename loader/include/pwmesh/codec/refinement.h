@@ -22,6 +22,7 @@
 #include "pwmesh/codec/entropy_models.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/codec/integer_coder.h"
+#include "pwmesh/codec/lifting.h"
 #include "pwmesh/codec/mesh_state.h"
 #include "pwmesh/codec/vertex_predictor.h"
 #include "pwmesh/status.h"
@@ -54,6 +55,8 @@ struct RefinementModels {
   // and whether a curvature term follows.
   FrequencyModel predictorWeight = FrequencyModel(kPredictorWeights);
   BitModel curvature;
+  // In a lifted stream: whether the level lifts (its weight follows as direct bits).
+  BitModel lifting;
 
   // A detail is typically a sixteenth of its split edge's span: the exponent
   // models of scale bucket s start from mode max(1, s - 4) (measured on the
@@ -106,13 +109,17 @@ struct RefinementScratch {
   bool marksDirty = false;
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
+  std::vector<int32_t> details;        // a lifted level's coefficients, 3 per split, until its coarse vertices are restored
+  // The old vertices a lifted level moved lie in [liftedFirst, liftedEnd);
+  // empty when the level did not lift.
+  uint32_t liftedFirst = 0, liftedEnd = 0;
 
   // Heap bytes of every buffer above: a new one goes in here too.
   size_t memoryBytes() const {
     return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
            capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(inSplit) +
            capacityBytes(newWedgeValues) +
-           capacityBytes(newShifts);
+           capacityBytes(newShifts) + capacityBytes(details);
   }
 };
 
@@ -128,6 +135,8 @@ struct NoOracle {
   int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
   int32_t wedgeValue(uint32_t /*split*/, int /*side*/, int /*component*/, int32_t /*prediction*/) { return 0; }
   int shift(uint32_t /*split*/) { return 0; }
+  // The level's lifting weight (lifting.h), 0 for none.
+  int lifting() { return 0; }
 };
 
 namespace detail {
@@ -512,12 +521,45 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     weightU = 1 + static_cast<int>(coder.codeDirect(kCurvatureWeightBits, static_cast<uint32_t>(weightU - 1)));
   else
     weightU = 0;
+  // A lifted level codes every coefficient first (its contexts see the moved
+  // coarse vertices), then puts the coarse vertices back, then predicts.
+  int lift = 0;
+  if (mesh.lifting) {
+    const int known = Coder::kIsEncoder ? oracle.lifting() : 0;
+    if (coder.codeBit(models.lifting, known > 0 ? 1 : 0))
+      lift = 1 + static_cast<int>(coder.codeDirect(kLiftingWeightBits, static_cast<uint32_t>(known - 1)));
+    if (lift > 0 && weightU > 0) return corrupt("a lifted level has a curvature term");
+  }
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
+  const PositionBounds bounds = positionBounds(grid, mesh.lifting, finalLevel);
   // The new vertices go straight to the end of mesh.positions (their
-  // predictions read old vertices only); a failure takes them off again.
+  // predictions read old vertices only); a failure takes them off again, and
+  // puts back the coarse vertices a lifted level restored (`restored` splits).
   mesh.positions.resize(3 * (size_t(V0) + added));
+  s.details.clear();
+  s.liftedFirst = s.liftedEnd = 0;
+  uint32_t restored = 0;
+  // Moves the ends of split i by `sign` times its lifting move.
+  auto moveEnds = [&](uint32_t i, int sign) {
+    const SplitRecord& r = s.splits[i];
+    const int shift = mesh.adaptive ? s.newShifts[i] : 0;
+    const uint32_t ends[2] = {mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)};
+    int64_t moved[2][3];
+    for (int e = 0; e < 2; ++e)
+      for (int k = 0; k < 3; ++k) {
+        moved[e][k] = mesh.positions[3 * size_t(ends[e]) + size_t(k)] +
+                      sign * liftingMove(lift, int64_t(s.details[3 * size_t(i) + size_t(k)]) * (int64_t(1) << shift));
+        // Far outside what any valid stream holds, and within int32.
+        if (moved[e][k] < -(int64_t(1) << 30) || moved[e][k] > (int64_t(1) << 30)) return false;
+      }
+    for (int e = 0; e < 2; ++e)
+      for (int k = 0; k < 3; ++k) mesh.positions[3 * size_t(ends[e]) + size_t(k)] = static_cast<int32_t>(moved[e][k]);
+    return true;
+  };
   auto failGeometry = [&](Status status) {
+    while (restored > 0) moveEnds(--restored, +1);
     mesh.positions.resize(3 * size_t(V0));
+    s.liftedFirst = s.liftedEnd = 0;
     return status;
   };
   s.newWedgeValues.clear();
@@ -529,15 +571,17 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
     const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
-    PredictionInputs inputs;
-    gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
-                           s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
     int64_t span = 0;
-    int32_t prediction[3];
+    int32_t prediction[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k) {
       const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
       span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
-      prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
+    }
+    if (lift == 0) {
+      PredictionInputs inputs;
+      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
+                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
+      for (int k = 0; k < 3; ++k) prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
     }
     // Adaptive precision: the vertex is sent without its `shift` low bits and
     // rebuilt at the centre of its cell; the prediction drops the same bits.
@@ -550,7 +594,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       span >>= shift;
       s.newShifts.push_back(static_cast<uint8_t>(shift));
     }
-    const int scale = std::min(bitLength(static_cast<uint32_t>(span)), kCoefficientScaleBuckets - 1);
+    const int scale = std::min(bitLength(static_cast<uint32_t>(std::min<int64_t>(span, UINT32_MAX))), kCoefficientScaleBuckets - 1);
     // The detail mostly lies along the surface normal, estimated from the
     // split edge and the two apexes: its axis shares select the models and its
     // sign (the surface is oriented) hints at the detail's sign.
@@ -575,10 +619,15 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], Coder::kIsEncoder ? oracle.coefficient(i, k, prediction[k]) : 0, ok, hint);
       earlier = std::max(earlier, detail::coefficientClass(d[k]));
     }
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 3 && lift == 0; ++k) {
       const int64_t v = int64_t(prediction[k]) + d[k];
-      if (!ok || v < 0 || v > (maxValue >> shift)) return failGeometry(corrupt("a vertex falls outside the quantization grid"));
+      if (!ok || v < (bounds.low >> shift) || v > (bounds.high >> shift))
+        return failGeometry(corrupt("a vertex falls outside the quantization grid"));
       mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
+    }
+    if (lift > 0) {
+      if (!ok) return failGeometry(corrupt("a coefficient is out of range"));
+      s.details.insert(s.details.end(), d, d + 3);
     }
     // Attributes of the new wedges, predicted from the parents' wedges on the same side.
     for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
@@ -604,6 +653,47 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
   if constexpr (!Coder::kIsEncoder) {
     if (coder.overran()) return failGeometry(Status(StatusCode::Truncated, "level ends before its last symbol"));
+  }
+  if (lift > 0) {
+    // Restore the coarse vertices, then predict from them as an unlifted level would.
+    uint32_t first = UINT32_MAX, end = 0;
+    for (; restored < added; ++restored) {
+      if (!moveEnds(restored, -1)) return failGeometry(corrupt("a lifted vertex moves out of range"));
+      const SplitRecord& r = s.splits[restored];
+      first = std::min({first, mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)});
+      end = std::max({end, mesh.from(r.firstHalfEdge) + 1, mesh.to(r.firstHalfEdge) + 1});
+    }
+    for (uint32_t i = 0; i < added; ++i) {
+      const SplitRecord& r = s.splits[i];
+      for (uint32_t v : {mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)})
+        for (int k = 0; k < 3; ++k) {
+          const int64_t p = mesh.positions[3 * size_t(v) + size_t(k)];
+          if (p < bounds.low || p > bounds.high) return failGeometry(corrupt("a lifted vertex moves out of range"));
+        }
+    }
+    for (uint32_t i = 0; i < added; ++i) {
+      const SplitRecord& r = s.splits[i];
+      PredictionInputs inputs;
+      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
+                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], false, inputs);
+      const int shift = mesh.adaptive ? s.newShifts[i] : 0;
+      for (int k = 0; k < 3; ++k) {
+        const int64_t v = int64_t(predictAxis(inputs, k, weightT, 0, maxValue) >> shift) + s.details[3 * size_t(i) + size_t(k)];
+        if (v < (bounds.low >> shift) || v > (bounds.high >> shift))
+          return failGeometry(corrupt("a vertex falls outside the quantization grid"));
+        mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
+      }
+    }
+    if (added > 0) {
+      s.liftedFirst = first;
+      s.liftedEnd = end;
+    }
+  }
+  // The last level of a lifted stream lies on the grid: the vertices no later
+  // level moved back are checked here.
+  if (mesh.lifting && finalLevel) {
+    for (size_t j = 0; j < 3 * size_t(V0); ++j)
+      if (mesh.positions[j] < 0 || mesh.positions[j] > maxValue) return failGeometry(corrupt("the last level lies off the grid"));
   }
 
   // 3. Topology: replace each hole by the fan around its new vertex. The first m

@@ -1,0 +1,101 @@
+#include "lifting_analysis.h"
+
+#include <cmath>
+
+#include "pwmesh/codec/lifting.h"
+#include "pwmesh/codec/vertex_predictor.h"
+#include "pwmesh/triangle_bvh.h"
+#include "vertex_fans.h"
+
+namespace pwmesh {
+namespace {
+
+// 2 log2(1 + m) + 1, the estimate the level oracle uses for a coefficient.
+double estimatedBits(double m) { return 2.0 * std::log2(1.0 + m) + 1.0; }
+
+// The sum of squared distances from `points` (fine positions) to the coarse
+// mesh with the given positions.
+double squaredDistanceSum(const std::vector<float>& coarsePositions, const std::vector<uint32_t>& coarseTriangles,
+                          const std::vector<Vec3d>& points) {
+  if (coarseTriangles.empty()) return 0;
+  const TriangleBvh bvh(coarsePositions.data(), coarseTriangles.data(), coarseTriangles.size() / 3);
+  double sum = 0;
+  uint32_t hint = TriangleBvh::kNoHint;
+  for (const Vec3d& p : points) {
+    const TriangleBvh::Nearest n = bvh.nearest(p, hint);
+    hint = n.triangle;
+    sum += n.squaredDistance;
+  }
+  return sum;
+}
+
+}  // namespace
+
+bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fineTriangles, const std::vector<uint32_t>& coarseTriangles,
+              const std::vector<RemovedVertex>& removed, int maxValue, int lambda, LiftedLevel& out) {
+  const uint32_t vertexCount = static_cast<uint32_t>(positions.size() / 3);
+  const std::vector<uint32_t> noWedges;
+  const VertexFans fans(fineTriangles, noWedges, vertexCount);
+  // What the decoder's gatherPredictionInputs sums: the split edge's ends and
+  // c's whole ring (the two sides' polygons are that ring).
+  std::vector<codec::PredictionInputs> inputs(removed.size());
+  Ring ring;
+  for (size_t i = 0; i < removed.size(); ++i) {
+    const RemovedVertex& r = removed[i];
+    if (!fans.ringOf(r.vertex, ring)) return false;  // the pass removed it, so it has one
+    codec::PredictionInputs& in = inputs[i];
+    for (int k = 0; k < 3; ++k) {
+      in.ends[k] = int64_t(positions[3 * size_t(r.p1) + size_t(k)]) + positions[3 * size_t(r.p2) + size_t(k)];
+      in.sum[k] = 0;
+      for (int t = 0; t < ring.size; ++t) in.sum[k] += positions[3 * size_t(ring.v[t]) + size_t(k)];
+    }
+    in.ring = ring.size;
+  }
+  // The weight whose details look cheapest, as the level oracle estimates it.
+  double cost[codec::kPredictorWeights] = {};
+  for (size_t i = 0; i < removed.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double truth = positions[3 * size_t(removed[i].vertex) + size_t(k)];
+      const double mid = 0.5 * double(inputs[i].ends[k]), towards = double(inputs[i].sum[k]) / double(inputs[i].ring) - mid;
+      for (int t = 0; t < codec::kPredictorWeights; ++t)
+        cost[t] += estimatedBits(std::fabs(truth - std::floor(mid + t / 8.0 * towards + 0.5)));
+    }
+  out.analysed = true;
+  out.weightT = 0;
+  out.lambda = 0;
+  for (int t = 1; t < codec::kPredictorWeights; ++t)
+    if (cost[t] < cost[out.weightT]) out.weightT = t;
+  out.details.resize(3 * removed.size());
+  for (size_t i = 0; i < removed.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      out.details[3 * i + size_t(k)] =
+          positions[3 * size_t(removed[i].vertex) + size_t(k)] - codec::predictAxis(inputs[i], k, out.weightT, 0, maxValue);
+  if (lambda <= 0) return true;
+
+  // The moves, summed apart so that `positions` stays as it is unless they help.
+  std::vector<int64_t> lifted(positions.begin(), positions.end());
+  std::vector<uint8_t> moved(vertexCount, 0);
+  for (size_t i = 0; i < removed.size(); ++i)
+    for (uint32_t v : {removed[i].p1, removed[i].p2}) {
+      moved[v] = 1;
+      for (int k = 0; k < 3; ++k) lifted[3 * size_t(v) + size_t(k)] += codec::liftingMove(lambda, out.details[3 * i + size_t(k)]);
+    }
+  for (int64_t p : lifted)
+    if (p < -(int64_t(maxValue) + 1) || p > 2 * int64_t(maxValue) + 1) return true;
+  // Does the coarse surface come closer to the fine vertices it stands for?
+  std::vector<Vec3d> points;
+  points.reserve(removed.size() * 3);
+  auto at = [&](uint32_t v) {
+    return Vec3d{double(positions[3 * size_t(v)]), double(positions[3 * size_t(v) + 1]), double(positions[3 * size_t(v) + 2])};
+  };
+  for (const RemovedVertex& r : removed) points.push_back(at(r.vertex));
+  for (uint32_t v = 0; v < vertexCount; ++v)
+    if (moved[v]) points.push_back(at(v));
+  const std::vector<float> plain(positions.begin(), positions.end()), moves(lifted.begin(), lifted.end());
+  if (squaredDistanceSum(moves, coarseTriangles, points) >= squaredDistanceSum(plain, coarseTriangles, points)) return true;
+  out.lambda = lambda;
+  for (size_t j = 0; j < lifted.size(); ++j) positions[j] = static_cast<int32_t>(lifted[j]);
+  return true;
+}
+
+}  // namespace pwmesh
