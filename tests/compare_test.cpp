@@ -89,6 +89,14 @@ TEST(Compare, ReportAgainstDracoOnATorus) {
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"bdRateVsDraco\""), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"levelsBelowLodChain\""), std::string::npos);
+  // The lifted curve: the same levels, the same last level (lossless), a finite BD-rate.
+  ASSERT_EQ(r->oursLifted.size(), r->ours.size());
+  for (size_t k = 0; k < r->ours.size(); ++k) EXPECT_EQ(r->oursLifted[k].vertices, r->ours[k].vertices);
+  EXPECT_NEAR(r->oursLifted.back().rmsDiag, r->ours.back().rmsDiag, 1e-9);
+  ASSERT_TRUE(r->bdRateLiftedVsDraco.has_value());
+  EXPECT_TRUE(std::isfinite(*r->bdRateLiftedVsDraco));
+  EXPECT_GT(r->liftedBpvIncrease, -0.5);
+  EXPECT_NE(compareReportJson(*r, "torus").find("\"oursLifted\""), std::string::npos);
 }
 
 }  // namespace

@@ -69,6 +69,12 @@ struct Streams {
   EncodedStream attributed = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12));
 };
 
+// Streams whose coarse levels lift (bitstream 6's kFlagLifting): their deltas move old vertices.
+struct LiftedStreams {
+  EncodedStream plain = test::encodeTestMesh(test::makeTorus(24, 12), 12, true);
+  EncodedStream attributed = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12), true);
+};
+
 Result<ProgressiveAsset> assetOf(const std::vector<uint8_t>& glb, const LoaderOptions& options = {}) {
   return ProgressiveAsset::fromBytes(glb.data(), glb.size(), options);
 }
@@ -77,6 +83,7 @@ Result<ProgressiveAsset> assetOf(const std::vector<uint8_t>& glb, const LoaderOp
 // applying each delta to a copy of the previous buffers reproduces the view.
 void checkLevelByLevel(const EncodedStream& s) {
   ASSERT_GE(s.levels.size(), 3u);
+  uint32_t levelsThatMoved = 0;
   const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
   Result<ProgressiveAsset> asset = assetOf(glb);
   ASSERT_TRUE(asset.isOk()) << asset.status().message();
@@ -105,7 +112,11 @@ void checkLevelByLevel(const EncodedStream& s) {
     const MeshDelta d = mesh->delta();
     EXPECT_EQ(d.firstLevel, k);
     EXPECT_EQ(d.levelsDecoded, 1u);
-    EXPECT_EQ(d.changedVertices.count, 0u);
+    if (!s.lifted) {
+      EXPECT_EQ(d.changedVertices.count, 0u) << "only lifting moves old vertices";
+    }
+    ASSERT_LE(d.changedVertices.first + d.changedVertices.count, d.appendedVertices.first);
+    levelsThatMoved += d.changedVertices.count > 0 ? 1 : 0;
     EXPECT_EQ(d.appendedVertices.first, gpuPositions.size() / 3);
     EXPECT_EQ(d.appendedVertices.first + d.appendedVertices.count, v.vertexCount);
     EXPECT_EQ(d.appendedTriangles.first, gpuIndices.size() / 3);
@@ -115,6 +126,8 @@ void checkLevelByLevel(const EncodedStream& s) {
     } else {
       EXPECT_GT(d.rewrittenTriangleCount, 0u);
     }
+    std::memcpy(gpuPositions.data() + 3 * size_t(d.changedVertices.first), v.positions + 3 * size_t(d.changedVertices.first),
+                12 * size_t(d.changedVertices.count));
     gpuPositions.insert(gpuPositions.end(), v.positions + 3 * size_t(d.appendedVertices.first), v.positions + 3 * size_t(v.vertexCount));
     for (uint32_t i = 0; i < d.rewrittenTriangleCount; ++i) {
       const uint32_t t = d.rewrittenTriangles[i];
@@ -129,10 +142,23 @@ void checkLevelByLevel(const EncodedStream& s) {
     EXPECT_EQ(std::memcmp(gpuIndices.data(), v.indices, gpuIndices.size() * 4), 0) << "patching the index buffer must equal rebuilding it";
   }
   EXPECT_FALSE(mesh->decodeNext(asset->levelBytes(0, 0)).isOk()) << "every level is decoded";
+  if (s.lifted) {
+    EXPECT_GT(levelsThatMoved, 0u) << "a lifted stream whose deltas never move a vertex";
+  }
 }
 
 TEST(LoaderDecode, LevelByLevelWithoutAttributes) { checkLevelByLevel(Streams().plain); }
 TEST(LoaderDecode, LevelByLevelWithAttributes) { checkLevelByLevel(Streams().attributed); }
+TEST(LoaderDecode, LevelByLevelLiftedWithoutAttributes) {
+  const LiftedStreams s;
+  ASSERT_TRUE(s.plain.lifted);
+  checkLevelByLevel(s.plain);
+}
+TEST(LoaderDecode, LevelByLevelLiftedWithAttributes) {
+  const LiftedStreams s;
+  ASSERT_TRUE(s.attributed.lifted);
+  checkLevelByLevel(s.attributed);
+}
 
 TEST(LoaderDecode, DecodeToMatchesLevelByLevelAndItsDeltaCoversEveryLevel) {
   Streams s;

@@ -81,12 +81,15 @@ TEST(LoaderMutation, MutatedAssetsFailCleanlyOrDecodeToValidMeshes) {
   Result<EncodedStream> adaptive =
       encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), adaptiveOptions);
   ASSERT_TRUE(adaptive.isOk());
+  const EncodedStream lifted = test::encodeAttributedMesh(test::makeAttributedTorus(16, 8), true);
+  ASSERT_TRUE(lifted.lifted);
   ASSERT_GE(attributed.levels.size(), 3u);
   ASSERT_GE(plain.levels.size(), 3u);
   // Two primitives in one asset, and each stream on its own.
   const std::vector<std::vector<uint8_t>> originals = {
       test::makeTestAsset({{0, &attributed}, {1, &plain}}).glb(),
       test::makeTestAsset({{0, &*adaptive}}).glb(),
+      test::makeTestAsset({{0, &lifted}}).glb(),
   };
 
   Mutator mutator{{0x9E3779B97F4A7C15ull}};

@@ -53,13 +53,14 @@ void expectSameLayout(const QuantizedData& a, const QuantizedData& b) {
 }
 
 // The integers of every vertex: in the type's range and in [0, 2^bits - 1]
-// where bits are given, padding 0, and a vertex a multiple of 4 bytes.
-void checkIntegers(const QuantizedData& q, uint32_t vertexCount) {
+// where bits are given (up to 2^(bits+1) - 1 for the positions of a lifted
+// level before the last, A.3's bounds), padding 0, and a vertex a multiple of 4 bytes.
+void checkIntegers(const QuantizedData& q, uint32_t vertexCount, bool liftedPositions = false) {
   ASSERT_NE(q.data, nullptr);
   ASSERT_GE(q.stride, q.components);
   EXPECT_EQ(q.vertexBytes(), q.stride * bytesOf(q.componentType));
   EXPECT_EQ(q.vertexBytes() % 4, 0u);
-  const int64_t bitsMax = q.bits > 0 ? (int64_t(1) << q.bits) - 1 : typeMaximum(q.componentType);
+  const int64_t bitsMax = q.bits > 0 ? (int64_t(1) << (q.bits + (liftedPositions ? 1 : 0))) - 1 : typeMaximum(q.componentType);
   for (uint32_t v = 0; v < vertexCount; ++v) {
     for (uint32_t c = 0; c < q.components; ++c) {
       const int64_t x = q.value(v, c);
@@ -75,12 +76,16 @@ void checkIntegers(const QuantizedData& q, uint32_t vertexCount) {
   }
 }
 
+// What the integer q would dequantize to on component c.
+float linearAt(const QuantizedData& q, int64_t value, uint32_t c) { return static_cast<float>(value) * q.scale[c] + q.offset[c]; }
+
 float linear(const QuantizedData& q, uint32_t v, uint32_t c) {
   return static_cast<float>(q.value(v, c)) * q.scale[c] + q.offset[c];
 }
 
 // The Quantized view `qv`, dequantized, against the Float32 view `fv`.
-void expectDequantizesToFloats(const MeshView& qv, const MeshView& fv) {
+// `lifted`: a level of a lifted stream before the last.
+void expectDequantizesToFloats(const MeshView& qv, const MeshView& fv, bool lifted) {
   ASSERT_EQ(qv.vertexCount, fv.vertexCount);
   ASSERT_EQ(qv.triangleCount, fv.triangleCount);
   EXPECT_EQ(qv.positions, nullptr);
@@ -91,9 +96,15 @@ void expectDequantizesToFloats(const MeshView& qv, const MeshView& fv) {
   expectSameLayout(p, fv.quantizedPositions);
   EXPECT_EQ(p.components, 3u);
   EXPECT_EQ(p.componentType, p.bits <= 16 ? kComponentUnsignedShort : kComponentUnsignedInt);
-  checkIntegers(p, qv.vertexCount);
+  checkIntegers(p, qv.vertexCount, lifted);
+  // A lifted level before the last may hold a position below the grid (A.3's
+  // bounds): its unsigned integer is clamped to 0, and it is the only difference.
+  const float low[3] = {linearAt(p, 0, 0), linearAt(p, 0, 1), linearAt(p, 0, 2)};
   for (uint32_t v = 0; v < qv.vertexCount; ++v)
-    for (uint32_t k = 0; k < 3; ++k) ASSERT_FLOAT_EQ(linear(p, v, k), fv.positions[3 * v + k]) << "vertex " << v;
+    for (uint32_t k = 0; k < 3; ++k) {
+      if (fv.positions[3 * v + k] < low[k]) ASSERT_EQ(p.value(v, k), 0) << "vertex " << v;
+      else ASSERT_FLOAT_EQ(linear(p, v, k), fv.positions[3 * v + k]) << "vertex " << v;
+    }
 
   ASSERT_EQ(qv.attributeCount, fv.attributeCount);
   for (size_t a = 0; a < qv.attributeCount; ++a) {
@@ -140,7 +151,8 @@ std::vector<std::vector<uint8_t>> quantizedBytes(const MeshView& v) {
 }
 
 // Every primitive of the asset, decoded level by level in both formats.
-void checkAsset(const std::vector<uint8_t>& glb) {
+// `lifted`: its streams lift (positions before the last level may leave the grid).
+void checkAsset(const std::vector<uint8_t>& glb, bool lifted = false) {
   LoaderOptions quantized;
   quantized.outputFormat = OutputFormat::Quantized;
   Result<ProgressiveAsset> qAsset = ProgressiveAsset::fromBytes(glb.data(), glb.size(), quantized);
@@ -159,7 +171,7 @@ void checkAsset(const std::vector<uint8_t>& glb) {
       ASSERT_TRUE(qs.isOk()) << qs.message();
       ASSERT_TRUE(fs.isOk()) << fs.message();
       const MeshView qv = q->view();
-      expectDequantizesToFloats(qv, f->view());
+      expectDequantizesToFloats(qv, f->view(), lifted && k + 1 < q->levelCount());
       const MeshDelta qd = q->delta(), fd = f->delta();
       EXPECT_EQ(qd.appendedVertices.first, fd.appendedVertices.first);
       EXPECT_EQ(qd.appendedVertices.count, fd.appendedVertices.count);
@@ -167,12 +179,20 @@ void checkAsset(const std::vector<uint8_t>& glb) {
       EXPECT_EQ(qd.appendedTriangles.count, fd.appendedTriangles.count);
       ASSERT_EQ(qd.rewrittenTriangleCount, fd.rewrittenTriangleCount);
       EXPECT_TRUE(std::equal(qd.rewrittenTriangles, qd.rewrittenTriangles + qd.rewrittenTriangleCount, fd.rewrittenTriangles));
-      // Vertices below appendedVertices.first keep their bytes.
+      // Vertices below appendedVertices.first keep their bytes, but for the
+      // positions of changedVertices (a lifted level), the same in both formats.
       const std::vector<std::vector<uint8_t>> now = quantizedBytes(qv);
       EXPECT_EQ(qd.appendedVertices.first + qd.appendedVertices.count, qv.vertexCount);
+      EXPECT_EQ(qd.changedVertices.first, fd.changedVertices.first);
+      EXPECT_EQ(qd.changedVertices.count, fd.changedVertices.count);
+      const size_t positionBytes = qv.quantizedPositions.vertexBytes();
       for (size_t b = 0; b < before.size(); ++b) {
         ASSERT_GE(now[b].size(), before[b].size());
-        EXPECT_TRUE(std::equal(before[b].begin(), before[b].end(), now[b].begin())) << "buffer " << b << " changed below the appended range";
+        for (size_t i = 0; i < before[b].size(); ++i) {
+          const size_t vertex = b == 0 ? i / positionBytes : SIZE_MAX;
+          if (vertex >= qd.changedVertices.first && vertex < size_t(qd.changedVertices.first) + qd.changedVertices.count) continue;
+          ASSERT_EQ(before[b][i], now[b][i]) << "buffer " << b << " changed below the appended range, at byte " << i;
+        }
       }
       before = now;
     }
@@ -194,6 +214,12 @@ std::vector<uint8_t> convertedGlb(const std::string& path) {
 TEST(LoaderQuantized, AttributedTorusEveryAttributeKind) {
   const EncodedStream s = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12));
   checkAsset(test::makeTestAsset({{0, &s}}).glb());
+}
+
+TEST(LoaderQuantized, LiftedTorusEveryAttributeKind) {
+  const EncodedStream s = test::encodeAttributedMesh(test::makeAttributedTorus(24, 12), true);
+  ASSERT_TRUE(s.lifted);
+  checkAsset(test::makeTestAsset({{0, &s}}).glb(), true);
 }
 
 TEST(LoaderQuantized, WidePositionsComeAsUInt32) {

@@ -74,16 +74,19 @@ inline std::vector<AttributeInput> attributeInputs(const AttributedMesh& m) {
   return inputs;
 }
 
-inline EncodedStream encodeTestMesh(const TestMesh& mesh, int quantBits = 12) {
+inline EncodedStream encodeTestMesh(const TestMesh& mesh, int quantBits = 12, bool lifting = false) {
   EncodeOptions options;
   options.quantBits = quantBits;
+  options.lifting = lifting;
   Result<EncodedStream> s = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), options);
   return s.isOk() ? std::move(*s) : EncodedStream{};
 }
 
-inline EncodedStream encodeAttributedMesh(const AttributedMesh& mesh) {
+inline EncodedStream encodeAttributedMesh(const AttributedMesh& mesh, bool lifting = false) {
+  EncodeOptions options;
+  options.lifting = lifting;
   Result<EncodedStream> s = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(),
-                                       static_cast<uint32_t>(mesh.indices.size() / 3), {}, attributeInputs(mesh));
+                                       static_cast<uint32_t>(mesh.indices.size() / 3), options, attributeInputs(mesh));
   return s.isOk() ? std::move(*s) : EncodedStream{};
 }
 

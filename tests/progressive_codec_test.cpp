@@ -77,8 +77,8 @@ void roundTrip(const TestMesh& mesh, const EncodeOptions& options, bool manifold
   EXPECT_TRUE(same.isOk()) << same.message();
 }
 
-TEST(ProgressiveCodec, LosslessOnGeneratedMeshes) {
-  EncodeOptions options;
+// An open grid, a torus, a sphere, several components and a non-manifold book.
+void roundTripGeneratedMeshes(const EncodeOptions& options) {
   roundTrip(test::makeGrid(24), options, true, "open grid");
   roundTrip(test::makeTorus(40, 24), options, true, "torus");
   roundTrip(test::makeSphere(20, 32), options, true, "sphere");
@@ -88,6 +88,8 @@ TEST(ProgressiveCodec, LosslessOnGeneratedMeshes) {
   roundTrip(several, options, true, "several components");
   roundTrip(test::makeNonManifoldBook(3, 8), options, false, "non-manifold book");
 }
+
+TEST(ProgressiveCodec, LosslessOnGeneratedMeshes) { roundTripGeneratedMeshes({}); }
 
 // Squared edge lengths (the contexts) pass 2^32 from Q = 16: every grid size must decode exactly.
 TEST(ProgressiveCodec, LosslessFromCoarseToFineGrids) {
@@ -249,6 +251,108 @@ TEST(ProgressiveCodec, TruncatedStreamsFailCleanly) {
     Status st = d.decodeStream(bytes.data(), n);
     ASSERT_FALSE(st.isOk()) << "prefix of " << n << " bytes decoded completely";
     // Whatever was decoded is a valid mesh.
+    for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
+  }
+}
+
+// The lifting update step (bitstream 6, kFlagLifting) on every generated mesh:
+// lossless at the last level, valid at every level, and deterministic.
+TEST(ProgressiveCodec, LiftingStaysLossless) {
+  EncodeOptions options;
+  options.lifting = true;
+  roundTripGeneratedMeshes(options);
+  for (int q : {6, 16, 20}) {
+    options.quantBits = q;
+    roundTrip(test::makeTorus(40, 24), options, true, ("lifted torus at Q=" + std::to_string(q)).c_str());
+  }
+  const TestMesh sphere = test::makeSphere(20, 32);
+  options.quantBits = 12;
+  auto a = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), options);
+  auto b = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), options);
+  ASSERT_TRUE(a.isOk() && b.isOk());
+  EXPECT_TRUE(a->lifted) << "a smooth sphere should lift";
+  EXPECT_EQ(a->bytes, b->bytes);
+  EXPECT_EQ(a->bytes[7] & codec::kFlagLifting, codec::kFlagLifting);
+}
+
+// Lossless with lifting on real meshes too, when the shared models are here.
+TEST(ProgressiveCodec, LiftedSharedModelsStayLossless) {
+  int checked = 0;
+  for (const char* name : {"fandisk.obj", "horse.off", "cow.obj", "venus_body.off"}) {
+    const std::string path = test::sharedModel(name);
+    if (path.empty()) continue;
+    SCOPED_TRACE(name);
+    Result<Scene> scene = readScene(path);
+    ASSERT_TRUE(scene.isOk()) << scene.status().message();
+    const BareMesh mesh = bareMeshOf(scene->primitives[0]);
+    EncodeOptions options;
+    options.lifting = true;
+    auto s = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), options);
+    ASSERT_TRUE(s.isOk()) << s.status().message();
+    EXPECT_TRUE(s->lifted);
+    codec::StreamDecoder decoder;
+    ASSERT_TRUE(decoder.decodeStream(s->bytes.data(), s->bytes.size()).isOk());
+    GridMesh source{quantizePositions(mesh.positions.data(), mesh.vertexCount(), s->grid), mesh.triangles};
+    const Status same = checkSameOnGrid(source, decodedMesh(decoder));
+    EXPECT_TRUE(same.isOk()) << same.message();
+    ++checked;
+  }
+  if (checked == 0) GTEST_SKIP() << "no shared model found";
+}
+
+TEST(ProgressiveCodec, LiftingNeedsUniformPrecision) {
+  const TestMesh sphere = test::makeSphere(8, 12);
+  EncodeOptions options;
+  options.lifting = true;
+  options.adaptive = true;
+  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), options);
+  ASSERT_FALSE(s.isOk());
+  EXPECT_EQ(s.status().code(), StatusCode::InvalidArgument);
+}
+
+// A lifted level that fails (bad bytes) after moving its coarse vertices back
+// must put them where they were: the mesh of the last good level stays intact.
+TEST(ProgressiveCodec, FailedLiftedLevelLeavesTheMeshAlone) {
+  const TestMesh sphere = test::makeSphere(20, 32);
+  EncodeOptions options;
+  options.lifting = true;
+  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), options);
+  ASSERT_TRUE(s.isOk() && s->lifted);
+  const std::vector<uint8_t>& bytes = s->bytes;
+  codec::StreamDecoder probe;
+  ASSERT_TRUE(probe.decodeBase(bytes.data(), bytes.size()).isOk());
+  const uint32_t levels = probe.levelCount();
+  uint32_t seed = 777;
+  int failures = 0;
+  for (uint32_t level = 2; level < levels; ++level) {
+    for (int trial = 0; trial < 40; ++trial) {
+      codec::StreamDecoder d;
+      ASSERT_TRUE(d.decodeStream(bytes.data(), bytes.size(), level - 1).isOk());
+      const codec::MeshState before = d.mesh();
+      const uint64_t offset = d.levelOffset(level);
+      const size_t length = s->levels[level].bytes;
+      std::vector<uint8_t> bad(bytes.begin() + std::ptrdiff_t(offset), bytes.begin() + std::ptrdiff_t(offset + length));
+      seed = seed * 1664525u + 1013904223u;
+      bad[seed % bad.size()] ^= static_cast<uint8_t>(1u << (seed >> 29));
+      if (d.decodeNext(bad.data(), bad.size()).isOk()) continue;
+      ++failures;
+      EXPECT_EQ(d.mesh().positions, before.positions) << "level " << level;
+      EXPECT_EQ(d.mesh().triangles, before.triangles) << "level " << level;
+      EXPECT_EQ(d.mesh().twins, before.twins) << "level " << level;
+    }
+  }
+  EXPECT_GT(failures, 0);
+}
+
+TEST(ProgressiveCodec, TruncatedLiftedStreamsFailCleanly) {
+  TestMesh m = test::makeSphere(16, 24);
+  EncodeOptions options;
+  options.lifting = true;
+  auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  ASSERT_TRUE(s.isOk() && s->lifted);
+  for (size_t n = 0; n < s->bytes.size(); ++n) {
+    codec::StreamDecoder d;
+    ASSERT_FALSE(d.decodeStream(s->bytes.data(), n).isOk()) << "prefix of " << n << " bytes decoded completely";
     for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
   }
 }
