@@ -1,10 +1,12 @@
 #include "lifting_analysis.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pwmesh/codec/lifting.h"
 #include "pwmesh/codec/vertex_predictor.h"
-#include "pwmesh/triangle_bvh.h"
+#include "pwmesh/point_triangle_distance.h"
 #include "vertex_fans.h"
 
 namespace pwmesh {
@@ -13,18 +15,27 @@ namespace {
 // 2 log2(1 + m) + 1, the estimate the level oracle uses for a coefficient.
 double estimatedBits(double m) { return 2.0 * std::log2(1.0 + m) + 1.0; }
 
-// The sum of squared distances from `points` (fine positions) to the coarse
-// mesh with the given positions.
-double squaredDistanceSum(const std::vector<float>& coarsePositions, const std::vector<uint32_t>& coarseTriangles,
-                          const std::vector<Vec3d>& points) {
-  if (coarseTriangles.empty()) return 0;
-  const TriangleBvh bvh(coarsePositions.data(), coarseTriangles.data(), coarseTriangles.size() / 3);
+// The sum over `points` (fine positions, each with the coarse vertices whose
+// triangles lie next to it) of the squared distance to the nearest of those
+// coarse triangles, with the coarse mesh at `coarse` positions. Local, so that
+// a pass costs what it removes; the removed vertex's hole is among the
+// triangles round its split edge's ends.
+struct NearPoint {
+  Vec3d point;
+  uint32_t around[2];  // coarse vertices; the second may repeat the first
+};
+double squaredDistanceSum(const std::vector<int64_t>& coarse, const VertexFans& coarseFans, const std::vector<uint32_t>& coarseTriangles,
+                          const std::vector<NearPoint>& points) {
+  auto at = [&](uint32_t v) { return Vec3d{double(coarse[3 * size_t(v)]), double(coarse[3 * size_t(v) + 1]), double(coarse[3 * size_t(v) + 2])}; };
   double sum = 0;
-  uint32_t hint = TriangleBvh::kNoHint;
-  for (const Vec3d& p : points) {
-    const TriangleBvh::Nearest n = bvh.nearest(p, hint);
-    hint = n.triangle;
-    sum += n.squaredDistance;
+  for (const NearPoint& p : points) {
+    double best = std::numeric_limits<double>::infinity();
+    for (uint32_t v : p.around)
+      for (uint32_t j = coarseFans.first(v); j < coarseFans.first(v + 1); ++j) {
+        const uint32_t* t = &coarseTriangles[3 * size_t(coarseFans.faces()[j])];
+        best = std::min(best, closestPointOnTriangle(p.point, at(t[0]), at(t[1]), at(t[2])).squaredDistance);
+      }
+    if (best < std::numeric_limits<double>::infinity()) sum += best;
   }
   return sum;
 }
@@ -82,17 +93,20 @@ bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fine
     }
   for (int64_t p : lifted)
     if (p < -(int64_t(maxValue) + 1) || p > 2 * int64_t(maxValue) + 1) return true;
-  // Does the coarse surface come closer to the fine vertices it stands for?
-  std::vector<Vec3d> points;
+  // Does the coarse surface come closer to the fine vertices it stands for:
+  // each removed vertex, and each moved one at its place before the move?
+  const VertexFans coarseFans(coarseTriangles, noWedges, vertexCount);
+  std::vector<NearPoint> points;
   points.reserve(removed.size() * 3);
   auto at = [&](uint32_t v) {
     return Vec3d{double(positions[3 * size_t(v)]), double(positions[3 * size_t(v) + 1]), double(positions[3 * size_t(v) + 2])};
   };
-  for (const RemovedVertex& r : removed) points.push_back(at(r.vertex));
+  for (const RemovedVertex& r : removed) points.push_back({at(r.vertex), {r.p1, r.p2}});
   for (uint32_t v = 0; v < vertexCount; ++v)
-    if (moved[v]) points.push_back(at(v));
-  const std::vector<float> plain(positions.begin(), positions.end()), moves(lifted.begin(), lifted.end());
-  if (squaredDistanceSum(moves, coarseTriangles, points) >= squaredDistanceSum(plain, coarseTriangles, points)) return true;
+    if (moved[v]) points.push_back({at(v), {v, v}});
+  const std::vector<int64_t> plain(positions.begin(), positions.end());
+  if (squaredDistanceSum(lifted, coarseFans, coarseTriangles, points) >= squaredDistanceSum(plain, coarseFans, coarseTriangles, points))
+    return true;
   out.lambda = lambda;
   for (size_t j = 0; j < lifted.size(); ++j) positions[j] = static_cast<int32_t>(lifted[j]);
   return true;
