@@ -64,6 +64,7 @@ struct LevelRecord {
   std::vector<uint32_t> indices;    // the whole index buffer after the level
   std::vector<uint32_t> rewritten;  // the level's rewritten triangle slots
   uint32_t appendedFirst = 0, vertexCount = 0, appendedVertices = 0;
+  uint32_t changedVertices = 0;  // old vertices whose positions a lifted level moved (MeshDelta::changedVertices)
   uint64_t bytes = 0;  // the level's compressed bytes
 };
 
@@ -83,14 +84,19 @@ struct Model {
 };
 
 const char* const kModels[] = {"feline.off", "armadillo.obj", "horse.off", "fandisk.obj", "SheenCloth.glb"};
+// The same converted with the lifting update step (`pwmesh convert --lifting`).
+constexpr const char* kLiftedSuffix = "+lifting";
+const char* const kLiftedModels[] = {"feline.off+lifting", "horse.off+lifting", "fandisk.obj+lifting", "SheenCloth.glb+lifting"};
 
 void buildModel(Model& m) {
-  const std::string path = sharedModel(m.file);
+  const bool lifted = m.file.size() > std::strlen(kLiftedSuffix) && m.file.compare(m.file.size() - std::strlen(kLiftedSuffix), std::string::npos, kLiftedSuffix) == 0;
+  const std::string path = sharedModel(lifted ? m.file.substr(0, m.file.size() - std::strlen(kLiftedSuffix)) : m.file);
   if (path.empty()) return void(m.error = "not in the shared models");
   pwmesh::Result<pwmesh::Scene> scene = pwmesh::readScene(path);
   if (!scene) return void(m.error = scene.status().message());
   if (scene->primitives.size() != 1) return void(m.error = "not a single primitive");
-  const pwmesh::ConvertOptions convert;  // what `pwmesh convert` uses
+  pwmesh::ConvertOptions convert;  // what `pwmesh convert` uses
+  convert.encode.lifting = lifted;
   pwmesh::Result<pwmesh::ConvertResult> converted = pwmesh::convertScene(*scene, convert);
   if (!converted) return void(m.error = converted.status().message());
   m.glb = std::move(converted->glb);
@@ -129,6 +135,7 @@ void buildModel(Model& m) {
     r.appendedFirst = d.appendedTriangles.first;
     r.vertexCount = v.vertexCount;
     r.appendedVertices = d.appendedVertices.count;
+    r.changedVertices = d.changedVertices.count;
     r.bytes = bytes.size;
     m.streamBytes += bytes.size;
     m.stream.insert(m.stream.end(), bytes.data, bytes.data + bytes.size);
@@ -149,7 +156,7 @@ Model& model(const std::string& file) {
   if (it != cache.end()) return it->second;
   Model& m = cache[file];
   m.file = file;
-  m.name = file.substr(0, file.find('.'));
+  m.name = file.substr(0, file.find('.')) + (file.find(kLiftedSuffix) != std::string::npos ? "_lifted" : "");
   buildModel(m);
   if (!m.ok()) std::fprintf(stderr, "loader_bench: %s: %s, skipped\n", file.c_str(), m.error.c_str());
   return m;
@@ -416,6 +423,29 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
                  timeOf(first, 1e6, "%.0f").c_str());
   }
 
+  std::fprintf(out, "\n### Lifted streams (`pwmesh convert --lifting`) against the same models without lifting, same run\n\n");
+  std::fprintf(out, "| model | kB (lifted / plain) | all levels ms (lifted / plain) | time ratio | codec alone ms (lifted / plain) | "
+                    "moved positions re-uploaded over all levels MB | delta MB (lifted / plain) |\n|---|--:|--:|--:|--:|--:|--:|\n");
+  for (const char* file : kLiftedModels) {
+    const Model& l = model(file);
+    const Model& m = model(std::string(file).substr(0, std::string(file).size() - std::strlen(kLiftedSuffix)));
+    if (!l.ok() || !m.ok()) continue;
+    auto deltaBytes = [](const Model& x) {
+      size_t d = 0;
+      for (const LevelRecord& r : x.levels)
+        d += size_t(r.appendedVertices) * x.vertexStride + size_t(r.changedVertices) * 12 + (r.rewritten.size() + r.indices.size() / 3 - r.appendedFirst) * 12;
+      return d;
+    };
+    size_t moved = 0;
+    for (const LevelRecord& r : l.levels) moved += size_t(r.changedVertices) * 12;
+    const Sample* la = rep.find("BM_DecodeAll/" + l.name);
+    const Sample* ma = rep.find("BM_DecodeAll/" + m.name);
+    std::fprintf(out, "| %s | %.1f / %.1f | %s / %s | %s | %s / %s | %s | %s / %s |\n", m.name.c_str(), double(l.streamBytes) / 1e3,
+                 double(m.streamBytes) / 1e3, timeOf(la, 1e3).c_str(), timeOf(ma, 1e3).c_str(),
+                 ratio(counterOf(ma, "triangles/s"), counterOf(la, "triangles/s")).c_str(), timeOf(rep.find("BM_CodecOnly/" + l.name), 1e3).c_str(),
+                 timeOf(rep.find("BM_CodecOnly/" + m.name), 1e3).c_str(), mb(moved).c_str(), mb(deltaBytes(l)).c_str(), mb(deltaBytes(m)).c_str());
+  }
+
   std::fprintf(out, "\n### Peak memory while decoding, against the final mesh uncompressed\n\n");
   std::fprintf(out, "Without an allocator (the default: the index buffer is the decoder's own), and with a counting allocator (indices copied into its memory; its bytes are in the heap peak too).\n\n");
   std::fprintf(out, "| model | final mesh MB | decodeTo(last): heap peak MB | × final | held after MB | × final | memoryBytes() MB | "
@@ -442,7 +472,7 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
     size_t delta = 0, appendRebuild = 0, full = 0;
     for (const LevelRecord& r : m.levels) {
       const size_t triangles = r.indices.size() / 3, vertexBytes = size_t(r.appendedVertices) * m.vertexStride;
-      delta += vertexBytes + (r.rewritten.size() + triangles - r.appendedFirst) * 12;
+      delta += vertexBytes + size_t(r.changedVertices) * 12 + (r.rewritten.size() + triangles - r.appendedFirst) * 12;
       appendRebuild += vertexBytes + triangles * 12;
       full += size_t(r.vertexCount) * m.vertexStride + triangles * 12;
     }
@@ -465,7 +495,8 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
     for (size_t k = 0; k < m.levels.size(); ++k) {
       const LevelRecord& r = m.levels[k];
       const size_t triangles = r.indices.size() / 3;
-      const size_t delta = size_t(r.appendedVertices) * m.vertexStride + (r.rewritten.size() + triangles - r.appendedFirst) * 12;
+      const size_t delta = size_t(r.appendedVertices) * m.vertexStride + size_t(r.changedVertices) * 12 +
+                           (r.rewritten.size() + triangles - r.appendedFirst) * 12;
       const size_t full = size_t(r.vertexCount) * m.vertexStride + triangles * 12;
       std::fprintf(out, "| %zu | %u | %zu | %llu | %zu | %zu | %zu |\n", k, r.vertexCount, triangles, (unsigned long long)r.bytes,
                    r.rewritten.size(), delta, full);
@@ -508,6 +539,12 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_IndexPatch/" + name).c_str(), BM_IndexUpload, file, Upload::Patch)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_IndexDirtySpan/" + name).c_str(), BM_IndexUpload, file, Upload::DirtySpan)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_IndexRebuild/" + name).c_str(), BM_IndexUpload, file, Upload::Rebuild)->Unit(benchmark::kMicrosecond);
+  }
+  for (const char* file : kLiftedModels) {
+    const std::string base(file, std::strlen(file) - std::strlen(kLiftedSuffix));
+    const std::string name = base.substr(0, base.find('.')) + "_lifted";
+    benchmark::RegisterBenchmark(("BM_DecodeAll/" + name).c_str(), BM_DecodeAll, file)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_CodecOnly/" + name).c_str(), BM_CodecOnly, file)->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;

@@ -100,6 +100,7 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
   summary.bytes = out.stream.size();
   summary.attributes = encoded->attributes;
   summary.subdivisionMidpoints = encoded->subdivisionMidpoints;
+  summary.lifted = encoded->lifted;
 
   // Decode our own stream level by level: what a loader sees is what we report.
   codec::StreamDecoder decoder;

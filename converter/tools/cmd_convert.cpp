@@ -142,6 +142,7 @@ void runConvert(ConvertArgs& args, Context& ctx) {
                                  {"bytes", p.bytes},
                                  {"bpv", vertices ? double(p.bytes) * 8 / vertices : 0.0},
                                  {"subdivisionMidpoints", p.subdivisionMidpoints},
+                                 {"lifting", p.lifted},
                                  {"dracoBytes", draco[i]}});
     }
     j["passedThrough"] = nlohmann::json::array();

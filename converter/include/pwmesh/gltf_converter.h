@@ -69,6 +69,7 @@ struct ConvertedPrimitive {
   uint64_t bytes = 0;  // the whole stream
   std::vector<codec::AttributeDescriptor> attributes;
   uint32_t subdivisionMidpoints = 0;  // as EncodedStream's: vertices of an undone 1:4 subdivision
+  bool lifted = false;                // as EncodedStream's: the stream lifts (EncodeOptions::lifting)
 };
 
 // A file the GLB refers to, written next to it.
