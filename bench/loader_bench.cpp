@@ -64,7 +64,7 @@ struct LevelRecord {
   std::vector<uint32_t> indices;    // the whole index buffer after the level
   std::vector<uint32_t> rewritten;  // the level's rewritten triangle slots
   uint32_t appendedFirst = 0, vertexCount = 0, appendedVertices = 0;
-  uint32_t changedVertices = 0;  // old vertices whose positions a lifted level moved (MeshDelta::changedVertices)
+  uint32_t changedVertices = 0;  // old vertices whose positions a lifted level moved (MeshDelta::changedVertexList)
   uint64_t bytes = 0;  // the level's compressed bytes
 };
 
@@ -135,7 +135,7 @@ void buildModel(Model& m) {
     r.appendedFirst = d.appendedTriangles.first;
     r.vertexCount = v.vertexCount;
     r.appendedVertices = d.appendedVertices.count;
-    r.changedVertices = d.changedVertices.count;
+    r.changedVertices = d.changedVertexCount;
     r.bytes = bytes.size;
     m.streamBytes += bytes.size;
     m.stream.insert(m.stream.end(), bytes.data, bytes.data + bytes.size);

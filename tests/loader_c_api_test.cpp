@@ -2,11 +2,13 @@
 // codes and messages on the handles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 
 #include "loader_test_assets.h"
 #include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/loader.h"
 #include "pwmesh/pwmesh_c.h"
 #include "test_paths.h"
 
@@ -194,6 +196,37 @@ TEST(LoaderCApi, QuantizedOutputDequantizesToTheFloatOutput) {
   EXPECT_EQ(0, std::memcmp(&fd.appended_vertices_first, &qd.appended_vertices_first, 4 * sizeof(uint32_t)));
   EXPECT_EQ(fd.rewritten_triangle_count, qd.rewritten_triangle_count);
   for (pwmesh_mesh* m : meshes) pwmesh_mesh_destroy(m);
+}
+
+// A lifted stream's deltas list the moved vertices, as the C++ API does.
+TEST(LoaderCApi, LiftedDeltaListsTheMovedVertices) {
+  const EncodedStream s = test::encodeTestMesh(test::makeTorus(24, 12), 12, true);
+  ASSERT_TRUE(s.lifted);
+  const std::vector<uint8_t> glb = test::makeTestAsset({{0, &s}}).glb();
+  pwmesh_asset* asset = nullptr;
+  ASSERT_EQ(pwmesh_asset_open_bytes(glb.data(), glb.size(), nullptr, &asset), PWMESH_OK) << pwmesh_asset_error(asset);
+  pwmesh_mesh* mesh = nullptr;
+  ASSERT_EQ(pwmesh_asset_create_mesh(asset, 0, &mesh), PWMESH_OK);
+  Result<ProgressiveAsset> cpp = ProgressiveAsset::fromBytes(glb.data(), glb.size());
+  ASSERT_TRUE(cpp.isOk());
+  Result<ProgressiveMesh> reference = cpp->createMesh(0);
+  ASSERT_TRUE(reference.isOk());
+  uint32_t moved = 0;
+  for (uint32_t k = 0; k < pwmesh_mesh_level_count(mesh); ++k) {
+    ASSERT_EQ(pwmesh_mesh_decode_to(mesh, k), PWMESH_OK) << pwmesh_mesh_error(mesh);
+    ASSERT_TRUE(reference->decodeTo(k).isOk());
+    pwmesh_mesh_delta delta;
+    pwmesh_mesh_get_delta(mesh, &delta);
+    const MeshDelta d = reference->delta();
+    ASSERT_EQ(delta.changed_vertex_count, d.changedVertexCount);
+    EXPECT_TRUE(std::equal(d.changedVertexList, d.changedVertexList + d.changedVertexCount, delta.changed_vertex_list));
+    EXPECT_EQ(delta.changed_vertices_first, d.changedVertices.first);
+    EXPECT_EQ(delta.changed_vertices_count, d.changedVertices.count);
+    moved += delta.changed_vertex_count;
+  }
+  EXPECT_GT(moved, 0u);
+  pwmesh_mesh_destroy(mesh);
+  pwmesh_asset_destroy(asset);
 }
 
 TEST(LoaderCApi, FailuresLeaveAHandleWithTheMessage) {

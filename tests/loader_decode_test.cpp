@@ -116,7 +116,20 @@ void checkLevelByLevel(const EncodedStream& s) {
       EXPECT_EQ(d.changedVertices.count, 0u) << "only lifting moves old vertices";
     }
     ASSERT_LE(d.changedVertices.first + d.changedVertices.count, d.appendedVertices.first);
-    levelsThatMoved += d.changedVertices.count > 0 ? 1 : 0;
+    levelsThatMoved += d.changedVertexCount > 0 ? 1 : 0;
+    EXPECT_EQ(d.changedVertexCount == 0, d.changedVertices.count == 0);
+    for (uint32_t i = 0; i < d.changedVertexCount; ++i) {
+      const uint32_t w = d.changedVertexList[i];
+      ASSERT_GE(w, d.changedVertices.first);
+      ASSERT_LT(w, d.changedVertices.first + d.changedVertices.count);
+      if (i > 0) {
+        ASSERT_LT(d.changedVertexList[i - 1], w);
+      }
+    }
+    if (d.changedVertexCount > 0) {
+      EXPECT_EQ(d.changedVertexList[0], d.changedVertices.first);
+      EXPECT_EQ(d.changedVertexList[d.changedVertexCount - 1] + 1, d.changedVertices.first + d.changedVertices.count);
+    }
     EXPECT_EQ(d.appendedVertices.first, gpuPositions.size() / 3);
     EXPECT_EQ(d.appendedVertices.first + d.appendedVertices.count, v.vertexCount);
     EXPECT_EQ(d.appendedTriangles.first, gpuIndices.size() / 3);
@@ -126,8 +139,11 @@ void checkLevelByLevel(const EncodedStream& s) {
     } else {
       EXPECT_GT(d.rewrittenTriangleCount, 0u);
     }
-    std::memcpy(gpuPositions.data() + 3 * size_t(d.changedVertices.first), v.positions + 3 * size_t(d.changedVertices.first),
-                12 * size_t(d.changedVertices.count));
+    // Only the listed positions are uploaded again: the rest must not have moved.
+    for (uint32_t i = 0; i < d.changedVertexCount; ++i) {
+      const size_t w = d.changedVertexList[i];
+      std::memcpy(gpuPositions.data() + 3 * w, v.positions + 3 * w, 12);
+    }
     gpuPositions.insert(gpuPositions.end(), v.positions + 3 * size_t(d.appendedVertices.first), v.positions + 3 * size_t(v.vertexCount));
     for (uint32_t i = 0; i < d.rewrittenTriangleCount; ++i) {
       const uint32_t t = d.rewrittenTriangles[i];

@@ -4,6 +4,8 @@
 // vertices are new in both formats alike.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cstring>
 #include <limits>
 #include <string>
@@ -183,14 +185,14 @@ void checkAsset(const std::vector<uint8_t>& glb, bool lifted = false) {
       // positions of changedVertices (a lifted level), the same in both formats.
       const std::vector<std::vector<uint8_t>> now = quantizedBytes(qv);
       EXPECT_EQ(qd.appendedVertices.first + qd.appendedVertices.count, qv.vertexCount);
-      EXPECT_EQ(qd.changedVertices.first, fd.changedVertices.first);
-      EXPECT_EQ(qd.changedVertices.count, fd.changedVertices.count);
+      ASSERT_EQ(qd.changedVertexCount, fd.changedVertexCount);
+      EXPECT_TRUE(std::equal(qd.changedVertexList, qd.changedVertexList + qd.changedVertexCount, fd.changedVertexList));
+      const std::set<uint32_t> moved(qd.changedVertexList, qd.changedVertexList + qd.changedVertexCount);
       const size_t positionBytes = qv.quantizedPositions.vertexBytes();
       for (size_t b = 0; b < before.size(); ++b) {
         ASSERT_GE(now[b].size(), before[b].size());
         for (size_t i = 0; i < before[b].size(); ++i) {
-          const size_t vertex = b == 0 ? i / positionBytes : SIZE_MAX;
-          if (vertex >= qd.changedVertices.first && vertex < size_t(qd.changedVertices.first) + qd.changedVertices.count) continue;
+          if (b == 0 && moved.count(static_cast<uint32_t>(i / positionBytes))) continue;
           ASSERT_EQ(before[b][i], now[b][i]) << "buffer " << b << " changed below the appended range, at byte " << i;
         }
       }

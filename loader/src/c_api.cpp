@@ -263,6 +263,8 @@ void pwmesh_mesh_get_delta(const pwmesh_mesh* mesh, pwmesh_mesh_delta* out) {
   out->rewritten_triangle_count = d.rewrittenTriangleCount;
   out->appended_triangles_first = d.appendedTriangles.first;
   out->appended_triangles_count = d.appendedTriangles.count;
+  out->changed_vertex_list = d.changedVertexList;
+  out->changed_vertex_count = d.changedVertexCount;
 }
 
 }  // extern "C"

@@ -35,7 +35,8 @@ struct ProgressiveMesh::State {
 
   MeshDelta delta;
   std::vector<uint32_t> rewritten;
-  uint32_t changedFirst = 0, changedEnd = 0;  // old output vertices a lifted level rewrote, this delta
+  std::vector<uint32_t> changed;     // old output vertices a lifted level moved, this delta (then sorted, unique)
+  std::vector<uint8_t> movedMark;    // collectMovedOutput's scratch, per vertex
 
   explicit State(const LoaderOptions& o)
       : options(o), decoder(o.limits), positions(o.allocator), quantizedPositions(o.allocator), indices(o.allocator) {}
@@ -121,22 +122,28 @@ struct ProgressiveMesh::State {
     for (size_t a = 0; a < h.attributes.size(); ++a) attributeViews[a].name = h.attributes[a].name;
   }
 
-  // The output vertices (wedges) below w0 whose position the last level moved
-  // back (lifting), as one range: [first, end), empty when it did not lift.
-  std::pair<uint32_t, uint32_t> liftedOutputRange(uint32_t w0) const {
+  // Appends to `changed` the output vertices (wedges) below w0 whose position
+  // the last level moved back (lifting), and returns the lowest, or w0 when
+  // none moved.
+  uint32_t collectMovedOutput(uint32_t w0) {
     const codec::MeshState& mesh = decoder.mesh();
-    const uint32_t first = decoder.liftedFirst(), end = decoder.liftedEnd();
-    if (first >= end) return {0, 0};
-    if (!mesh.hasWedges()) return {std::min(first, w0), std::min(end, w0)};
-    uint32_t wFirst = w0, wEnd = 0;
-    for (uint32_t w = 0; w < w0; ++w) {
-      const uint32_t v = mesh.wedgeVertex[w];
-      if (v >= first && v < end) {
-        wFirst = std::min(wFirst, w);
-        wEnd = w + 1;
-      }
+    const std::vector<uint32_t>& lifted = decoder.liftedVertices();
+    if (lifted.empty()) return w0;
+    uint32_t lowest = w0;
+    const size_t before = changed.size();
+    if (!mesh.hasWedges()) {
+      for (uint32_t v : lifted)
+        if (v < w0) changed.push_back(v);
+    } else {
+      // A vertex has a wedge per seam side: find them through a mark per vertex.
+      movedMark.assign(mesh.vertexCount(), 0);
+      for (uint32_t v : lifted) movedMark[v] = 1;
+      for (uint32_t w = 0; w < w0; ++w)
+        if (movedMark[mesh.wedgeVertex[w]]) changed.push_back(w);
+      codec::releaseMemory(movedMark);
     }
-    return wFirst < wEnd ? std::make_pair(wFirst, wEnd) : std::make_pair(0u, 0u);
+    for (size_t i = before; i < changed.size(); ++i) lowest = std::min(lowest, changed[i]);
+    return lowest;
   }
 
   // Brings the output from (vertexCount, triangleCount) to the decoder's mesh.
@@ -144,16 +151,9 @@ struct ProgressiveMesh::State {
     const codec::MeshState& mesh = decoder.mesh();
     const codec::QuantGrid& grid = decoder.header().grid;
     const uint32_t w1 = mesh.wedgeCount();
-    // A lifted level moved old vertices back: their positions are written
-    // again with the new ones (the range is contiguous, so a few unchanged
-    // ones between them are rewritten with the same values).
-    const std::pair<uint32_t, uint32_t> moved = liftedOutputRange(vertexCount);
-    const uint32_t w0 = moved.first < moved.second ? moved.first : vertexCount;
-    if (moved.first < moved.second) {
-      if (changedFirst >= changedEnd) changedFirst = moved.first, changedEnd = moved.second;
-      changedFirst = std::min(changedFirst, moved.first);
-      changedEnd = std::max(changedEnd, moved.second);
-    }
+    // A lifted level moved old vertices back: positions are written again
+    // from the lowest of them on (the ones between keep their values).
+    const uint32_t w0 = collectMovedOutput(vertexCount);
     const uint32_t f0 = triangleCount, f1 = mesh.triangleCount();
     if (floatOutput()) {
       for (uint32_t w = w0; w < w1; ++w) {
@@ -215,7 +215,7 @@ struct ProgressiveMesh::State {
     delta.appendedVertices.first = vertexCount;
     delta.appendedTriangles.first = triangleCount;
     rewritten.clear();
-    changedFirst = changedEnd = 0;
+    changed.clear();
   }
 
   void endDelta() {
@@ -225,8 +225,12 @@ struct ProgressiveMesh::State {
     delta.appendedTriangles.count = triangleCount - delta.appendedTriangles.first;
     // Only vertices that existed before this delta count as changed; later
     // ones are in appendedVertices whatever happened to them.
-    const uint32_t end = std::min(changedEnd, delta.appendedVertices.first);
-    delta.changedVertices = changedFirst < end ? IndexRange{changedFirst, end - changedFirst} : IndexRange{};
+    changed.erase(std::remove_if(changed.begin(), changed.end(), [&](uint32_t w) { return w >= delta.appendedVertices.first; }), changed.end());
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    delta.changedVertexList = changed.empty() ? nullptr : changed.data();
+    delta.changedVertexCount = static_cast<uint32_t>(changed.size());
+    delta.changedVertices = changed.empty() ? IndexRange{} : IndexRange{changed.front(), changed.back() + 1 - changed.front()};
     delta.rewrittenTriangleCount = static_cast<uint32_t>(rewritten.size());
     delta.rewrittenTriangles = rewritten.empty() ? nullptr : rewritten.data();
   }
@@ -398,7 +402,7 @@ size_t ProgressiveMesh::memoryBytes() const {
   size_t n = s.positions.capacityBytes() + s.quantizedPositions.capacityBytes() + s.indices.capacityBytes();
   for (const auto& a : s.attributes) n += a.capacityBytes();
   for (const auto& a : s.quantizedAttributes) n += a.capacityBytes();
-  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity();
+  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity() + 4 * s.changed.capacity();
 }
 
 const AttributeView* MeshView::findAttribute(std::string_view name) const {

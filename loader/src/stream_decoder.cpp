@@ -60,14 +60,13 @@ Status StreamDecoder::decodeNext(const uint8_t* data, size_t size) {
     return status.withContext("level " + std::to_string(level));
   }
   ++levelsDecoded_;
-  liftedFirst_ = scratch_.liftedFirst;
-  liftedEnd_ = scratch_.liftedEnd;
   // After the last level only the mesh (and the list of rewritten slots) is
   // needed: give the working buffers back (refineLevel has released the twins).
   if (finalLevel) {
-    std::vector<uint32_t> rewritten = std::move(scratch_.holeFaces);
+    std::vector<uint32_t> rewritten = std::move(scratch_.holeFaces), lifted = std::move(scratch_.liftedVertices);
     scratch_ = RefinementScratch();
     scratch_.holeFaces = std::move(rewritten);
+    scratch_.liftedVertices = std::move(lifted);
   }
   return Status::ok();
 }

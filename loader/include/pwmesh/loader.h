@@ -216,11 +216,12 @@ struct IndexRange {
 // GPU buffers instead of re-uploading them:
 //   * vertices appendedVertices.first.. are new: upload them (all attributes,
 //     in either OutputFormat; a vertex's bytes never change once written);
-//   * changedVertices is a range of existing vertices whose positions changed:
-//     a level of a lifted stream (bitstream 6, kFlagLifting) moves old
-//     vertices back by the lifting update step. Re-upload their positions (the
-//     range may hold some unchanged ones too; attributes never change). It is
-//     empty for streams without lifting;
+//   * changedVertexList[i] (ascending, all below appendedVertices.first) are
+//     existing vertices whose positions changed: a level of a lifted stream
+//     (bitstream 6, kFlagLifting) moves old vertices back by the lifting update
+//     step. Re-upload their positions (attributes never change), or the whole
+//     range changedVertices, which spans them. Both are empty for streams
+//     without lifting;
 //   * triangle slots rewrittenTriangles[i] (all below appendedTriangles.first)
 //     now hold other indices: a refinement rewrites the slots of the triangles it
 //     replaces with the first triangles of each new fan;
@@ -230,7 +231,9 @@ struct MeshDelta {
   uint32_t firstLevel = 0;     // the first level this call decoded
   uint32_t levelsDecoded = 0;  // how many levels it decoded (0: nothing changed)
   IndexRange appendedVertices;
-  IndexRange changedVertices;  // empty unless the stream lifts, see above
+  IndexRange changedVertices;  // from the first to the last of changedVertexList
+  const uint32_t* changedVertexList = nullptr;  // ascending vertex indices; empty unless the stream lifts
+  uint32_t changedVertexCount = 0;
   const uint32_t* rewrittenTriangles = nullptr;  // ascending triangle slots
   uint32_t rewrittenTriangleCount = 0;
   IndexRange appendedTriangles;

@@ -169,10 +169,12 @@ typedef struct pwmesh_mesh_delta {
   uint32_t first_level;
   uint32_t levels_decoded;
   uint32_t appended_vertices_first, appended_vertices_count;
-  uint32_t changed_vertices_first, changed_vertices_count; /* always empty in version 1 */
+  uint32_t changed_vertices_first, changed_vertices_count; /* the range of changed_vertex_list */
   const uint32_t* rewritten_triangles;                     /* ascending triangle slots */
   uint32_t rewritten_triangle_count;
   uint32_t appended_triangles_first, appended_triangles_count;
+  const uint32_t* changed_vertex_list; /* ascending: old vertices whose positions a lifted level moved */
+  uint32_t changed_vertex_count;
 } pwmesh_mesh_delta;
 
 void pwmesh_mesh_get_view(const pwmesh_mesh* mesh, pwmesh_mesh_view* out);

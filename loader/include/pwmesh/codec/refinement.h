@@ -110,16 +110,16 @@ struct RefinementScratch {
   std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
   std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
   std::vector<int32_t> details;        // a lifted level's coefficients, 3 per split, until its coarse vertices are restored
-  // The old vertices a lifted level moved lie in [liftedFirst, liftedEnd);
-  // empty when the level did not lift.
-  uint32_t liftedFirst = 0, liftedEnd = 0;
+  // The old vertices a lifted level moved, in split order (a vertex that ends
+  // several split edges appears once for each); empty when it did not lift.
+  std::vector<uint32_t> liftedVertices;
 
   // Heap bytes of every buffer above: a new one goes in here too.
   size_t memoryBytes() const {
     return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
            capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(inSplit) +
            capacityBytes(newWedgeValues) +
-           capacityBytes(newShifts) + capacityBytes(details);
+           capacityBytes(newShifts) + capacityBytes(details) + capacityBytes(liftedVertices);
   }
 };
 
@@ -537,7 +537,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   // puts back the coarse vertices a lifted level restored (`restored` splits).
   mesh.positions.resize(3 * (size_t(V0) + added));
   s.details.clear();
-  s.liftedFirst = s.liftedEnd = 0;
+  s.liftedVertices.clear();
   uint32_t restored = 0;
   // Moves the ends of split i by `sign` times its lifting move.
   auto moveEnds = [&](uint32_t i, int sign) {
@@ -559,7 +559,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   auto failGeometry = [&](Status status) {
     while (restored > 0) moveEnds(--restored, +1);
     mesh.positions.resize(3 * size_t(V0));
-    s.liftedFirst = s.liftedEnd = 0;
+    s.liftedVertices.clear();
     return status;
   };
   s.newWedgeValues.clear();
@@ -656,12 +656,11 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
   if (lift > 0) {
     // Restore the coarse vertices, then predict from them as an unlifted level would.
-    uint32_t first = UINT32_MAX, end = 0;
     for (; restored < added; ++restored) {
       if (!moveEnds(restored, -1)) return failGeometry(corrupt("a lifted vertex moves out of range"));
       const SplitRecord& r = s.splits[restored];
-      first = std::min({first, mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)});
-      end = std::max({end, mesh.from(r.firstHalfEdge) + 1, mesh.to(r.firstHalfEdge) + 1});
+      s.liftedVertices.push_back(mesh.from(r.firstHalfEdge));
+      s.liftedVertices.push_back(mesh.to(r.firstHalfEdge));
     }
     for (uint32_t i = 0; i < added; ++i) {
       const SplitRecord& r = s.splits[i];
@@ -683,10 +682,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
           return failGeometry(corrupt("a vertex falls outside the quantization grid"));
         mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
       }
-    }
-    if (added > 0) {
-      s.liftedFirst = first;
-      s.liftedEnd = end;
     }
   }
   // The last level of a lifted stream lies on the grid: the vertices no later

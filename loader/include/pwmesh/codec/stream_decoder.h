@@ -45,10 +45,10 @@ class StreamDecoder {
   // slots of the triangles it replaced, reused by the first triangles of each
   // new fan). Its other triangles were appended. Empty after decodeBase.
   const std::vector<uint32_t>& rewrittenTriangles() const { return scratch_.holeFaces; }
-  // After a successful decodeNext of a lifted level: the old vertices it moved
-  // back lie in [first, end) (lifting.h). first == end when none moved.
-  uint32_t liftedFirst() const { return liftedFirst_; }
-  uint32_t liftedEnd() const { return liftedEnd_; }
+  // After a successful decodeNext: the old vertices the level moved back
+  // (lifting.h), in split order, a vertex once per split edge it ends. Empty
+  // when the level did not lift, and after decodeBase.
+  const std::vector<uint32_t>& liftedVertices() const { return scratch_.liftedVertices; }
   // Heap bytes held now: the mesh and the working buffers kept between levels.
   size_t memoryBytes() const;
 
@@ -64,7 +64,6 @@ class StreamDecoder {
   BaseMeshModels baseModels_;
   RefinementModels models_;
   RefinementScratch scratch_;
-  uint32_t liftedFirst_ = 0, liftedEnd_ = 0;
 };
 
 }  // namespace pwmesh::codec
