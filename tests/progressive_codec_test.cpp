@@ -278,7 +278,7 @@ TEST(ProgressiveCodec, LiftingStaysLossless) {
 // Lossless with lifting on real meshes too, when the shared models are here.
 TEST(ProgressiveCodec, LiftedSharedModelsStayLossless) {
   int checked = 0;
-  for (const char* name : {"fandisk.obj", "horse.off", "cow.obj", "venus_body.off"}) {
+  for (const char* name : {"fandisk.obj", "horse.off", "cow.obj", "venus_body.off", "mannequin.off"}) {
     const std::string path = test::sharedModel(name);
     if (path.empty()) continue;
     SCOPED_TRACE(name);

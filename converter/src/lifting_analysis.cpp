@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
+
+#include "pwmesh/codec/mesh_state.h"
 #include <limits>
 
 #include "pwmesh/codec/lifting.h"
@@ -11,6 +14,11 @@
 
 namespace pwmesh {
 namespace {
+
+uint64_t edgeKey(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (uint64_t(a) << 32) | b;
+}
 
 // 2 log2(1 + m) + 1, the estimate the level oracle uses for a coefficient.
 double estimatedBits(double m) { return 2.0 * std::log2(1.0 + m) + 1.0; }
@@ -62,25 +70,65 @@ bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fine
     }
     in.ring = ring.size;
   }
-  // The weight whose details look cheapest, as the level oracle estimates it.
-  double cost[codec::kPredictorWeights] = {};
+  // The curvature term's inputs (vertex_predictor.h): the one-rings of each
+  // split edge's ends in the coarse mesh, walked as the decoder walks them.
+  {
+    codec::MeshState coarse;
+    coarse.positions = positions;
+    coarse.triangles = coarseTriangles;
+    codec::buildTwins(coarse);
+    std::unordered_map<uint64_t, uint32_t> halfEdgeOf;  // split edge -> a half-edge of it
+    for (const RemovedVertex& r : removed) halfEdgeOf.emplace(edgeKey(r.p1, r.p2), UINT32_MAX);
+    for (uint32_t h = 0; h < coarse.triangles.size(); ++h) {
+      auto it = halfEdgeOf.find(edgeKey(coarse.from(h), coarse.to(h)));
+      if (it != halfEdgeOf.end() && it->second == UINT32_MAX) it->second = h;
+    }
+    for (size_t i = 0; i < removed.size(); ++i) {
+      const uint32_t h = halfEdgeOf[edgeKey(removed[i].p1, removed[i].p2)];
+      if (h == UINT32_MAX) return false;  // the pass made this edge, so it is there
+      int64_t sa[3], sb[3], na = 0, nb = 0;
+      if (!codec::oneRingSum(coarse, h, sa, na) || !codec::oneRingSum(coarse, codec::nextHalfEdge(h), sb, nb)) continue;
+      codec::PredictionInputs& in = inputs[i];
+      in.ringProduct = na * nb;
+      for (int k = 0; k < 3; ++k) in.curve[k] = in.ringProduct * in.ends[k] - nb * sa[k] - na * sb[k];
+    }
+  }
+  // The weights whose details look cheapest, as the level oracle estimates
+  // them; the curvature term only when it looks clearly cheaper, since a
+  // lifted level cannot be coded again to check (its details feed the coarser levels).
+  constexpr int T = codec::kPredictorWeights, U = codec::kMaxCurvatureWeight + 1;
+  std::vector<double> cost(size_t(T) * U, 0.0);
   for (size_t i = 0; i < removed.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const double truth = positions[3 * size_t(removed[i].vertex) + size_t(k)];
       const double mid = 0.5 * double(inputs[i].ends[k]), towards = double(inputs[i].sum[k]) / double(inputs[i].ring) - mid;
-      for (int t = 0; t < codec::kPredictorWeights; ++t)
-        cost[t] += estimatedBits(std::fabs(truth - std::floor(mid + t / 8.0 * towards + 0.5)));
+      const double laplacian = double(inputs[i].curve[k]) / (2.0 * double(inputs[i].ringProduct));
+      for (int t = 0; t < T; ++t)
+        for (int u = 0; u < U; ++u)
+          cost[size_t(t) * U + size_t(u)] += estimatedBits(std::fabs(truth - std::floor(mid + t / 8.0 * towards + u / 16.0 * laplacian + 0.5)));
     }
   out.analysed = true;
   out.weightT = 0;
+  out.weightU = 0;
   out.lambda = 0;
-  for (int t = 1; t < codec::kPredictorWeights; ++t)
-    if (cost[t] < cost[out.weightT]) out.weightT = t;
+  int curvedT = 0, curvedU = 1;
+  for (int t = 0; t < T; ++t) {
+    if (cost[size_t(t) * U] < cost[size_t(out.weightT) * U]) out.weightT = t;
+    for (int u = 1; u < U; ++u)
+      if (cost[size_t(t) * U + size_t(u)] < cost[size_t(curvedT) * U + size_t(curvedU)]) curvedT = t, curvedU = u;
+  }
+  // 5%, as the level oracle proposes it; checked on mannequin (a subdivision
+  // surface, whose levels want the term): always taking it is 0.2% smaller
+  // there but 3% larger on fandisk.
+  if (cost[size_t(curvedT) * U + size_t(curvedU)] < 0.95 * cost[size_t(out.weightT) * U]) {
+    out.weightT = curvedT;
+    out.weightU = curvedU;
+  }
   out.details.resize(3 * removed.size());
   for (size_t i = 0; i < removed.size(); ++i)
     for (int k = 0; k < 3; ++k)
       out.details[3 * i + size_t(k)] =
-          positions[3 * size_t(removed[i].vertex) + size_t(k)] - codec::predictAxis(inputs[i], k, out.weightT, 0, maxValue);
+          positions[3 * size_t(removed[i].vertex) + size_t(k)] - codec::predictAxis(inputs[i], k, out.weightT, out.weightU, maxValue);
   if (lambda <= 0) return true;
 
   // The moves, summed apart so that `positions` stays as it is unless they help.

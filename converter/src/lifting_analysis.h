@@ -14,12 +14,13 @@
 
 namespace pwmesh {
 
-// One level as the lifting analysis coded it: the predictor weight t (no
-// curvature term), the lifting weight (0: the level does not lift) and each
-// removed vertex's detail, 3 per vertex in the pass's order.
+// One level as the lifting analysis coded it: the predictor weights t and u,
+// the lifting weight (0: the level does not lift) and each removed vertex's
+// detail, 3 per vertex in the pass's order.
 struct LiftedLevel {
   bool analysed = false;  // false: coded as in a stream without lifting (no finer pass lifted)
   int weightT = 0;
+  int weightU = 0;  // the curvature term's weight (vertex_predictor.h)
   int lambda = 0;
   std::vector<int32_t> details;
 };

@@ -495,7 +495,8 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     codec::MeshState meshBefore = mesh;
     auto coder = std::make_unique<codec::RangeEncoder>();
     std::unique_ptr<LevelOracle> oracle = newOracle(*coder);
-    PWMESH_RETURN_IF_ERROR(codeLevel(*coder, *oracle, lifting && liftedLevels[p].analysed ? liftedLevels[p].weightT : -1, 0, models, scratch, mesh));
+    PWMESH_RETURN_IF_ERROR(codeLevel(*coder, *oracle, lifting && liftedLevels[p].analysed ? liftedLevels[p].weightT : -1,
+                                     lifting && liftedLevels[p].analysed ? liftedLevels[p].weightU : 0, models, scratch, mesh));
     if (oracle->curvatureProposed) {
       auto curvedCoder = std::make_unique<codec::RangeEncoder>();
       std::unique_ptr<LevelOracle> curvedOracle = newOracle(*curvedCoder);

@@ -528,7 +528,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     const int known = Coder::kIsEncoder ? oracle.lifting() : 0;
     if (coder.codeBit(models.lifting, known > 0 ? 1 : 0))
       lift = 1 + static_cast<int>(coder.codeDirect(kLiftingWeightBits, static_cast<uint32_t>(known - 1)));
-    if (lift > 0 && weightU > 0) return corrupt("a lifted level has a curvature term");
   }
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
   const PositionBounds bounds = positionBounds(grid, mesh.lifting, finalLevel);
@@ -674,10 +673,10 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       const SplitRecord& r = s.splits[i];
       PredictionInputs inputs;
       gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
-                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], false, inputs);
+                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
       const int shift = mesh.adaptive ? s.newShifts[i] : 0;
       for (int k = 0; k < 3; ++k) {
-        const int64_t v = int64_t(predictAxis(inputs, k, weightT, 0, maxValue) >> shift) + s.details[3 * size_t(i) + size_t(k)];
+        const int64_t v = int64_t(predictAxis(inputs, k, weightT, weightU, maxValue) >> shift) + s.details[3 * size_t(i) + size_t(k)];
         if (v < (bounds.low >> shift) || v > (bounds.high >> shift))
           return failGeometry(corrupt("a vertex falls outside the quantization grid"));
         mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
