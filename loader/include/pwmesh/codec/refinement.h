@@ -7,7 +7,8 @@
 // are replaced by the fan of triangles around c. A side with m = 1 is the
 // classic 1:2 face split; larger m are the edge flips that let a removed vertex
 // have any valence. Then each new vertex gets its position: a prediction from
-// its ring plus a wavelet detail coefficient.
+// its ring plus a wavelet detail coefficient (on a lifted level, predicted
+// once the coarse vertices the encoder moved are moved back: lifting.h).
 //
 // This header is a template over the coder so that the encoder (which runs the
 // same code with an oracle that knows the answers) and the decoder can never
