@@ -95,7 +95,7 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
       const int32_t d = codeInteger(coder, models.coordinate[kind][k], target - p, ok);
       const int64_t value = int64_t(p) + d;
       if (!ok || value < (bounds.low >> shift) || value > (bounds.high >> shift)) return false;
-      mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>((value << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
+      mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>(cellCentre(value, shift));
     }
     return true;
   };

@@ -37,6 +37,13 @@ void reserveEmpty(std::vector<T>& v, size_t n) {
   v.reserve(n);
 }
 
+// The grid position of a coordinate sent without its `shift` low bits: the
+// centre of its cell. A multiplication, not a shift: a lifted position may be
+// negative (lifting.h), and shifting a negative value left is undefined.
+inline int64_t cellCentre(int64_t value, int shift) {
+  return value * (int64_t(1) << shift) + (shift > 0 ? int64_t(1) << (shift - 1) : 0);
+}
+
 struct MeshState {
   std::vector<int32_t> positions;  // x, y, z grid coordinates per vertex
   std::vector<uint32_t> triangles; // 3 vertex indices per triangle

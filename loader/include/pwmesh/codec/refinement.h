@@ -623,7 +623,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       const int64_t v = int64_t(prediction[k]) + d[k];
       if (!ok || v < (bounds.low >> shift) || v > (bounds.high >> shift))
         return failGeometry(corrupt("a vertex falls outside the quantization grid"));
-      mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
+      mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>(cellCentre(v, shift));
     }
     if (lift > 0) {
       if (!ok) return failGeometry(corrupt("a coefficient is out of range"));
@@ -680,7 +680,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
         const int64_t v = int64_t(predictAxis(inputs, k, weightT, weightU, maxValue) >> shift) + s.details[3 * size_t(i) + size_t(k)];
         if (v < (bounds.low >> shift) || v > (bounds.high >> shift))
           return failGeometry(corrupt("a vertex falls outside the quantization grid"));
-        mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>((v << shift) + (shift ? int64_t(1) << (shift - 1) : 0));
+        mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>(cellCentre(v, shift));
       }
     }
   }
