@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
-#include "pwmesh/codec/mesh_state.h"
-#include <limits>
-
 #include "pwmesh/codec/lifting.h"
+#include "pwmesh/codec/mesh_state.h"
 #include "pwmesh/codec/vertex_predictor.h"
 #include "pwmesh/point_triangle_distance.h"
 #include "vertex_fans.h"
