@@ -5,6 +5,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "pwmesh/codec/integer_coder.h"
 #include "pwmesh/codec/lifting.h"
 #include "pwmesh/codec/mesh_state.h"
 #include "pwmesh/codec/vertex_predictor.h"
@@ -138,8 +139,11 @@ bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fine
       moved[v] = 1;
       for (int k = 0; k < 3; ++k) lifted[3 * size_t(v) + size_t(k)] += codec::liftingMove(lambda, out.details[3 * i + size_t(k)]);
     }
+  codec::QuantGrid grid;
+  grid.bits = codec::bitLength(uint32_t(maxValue));  // maxValue = 2^Q - 1
+  const codec::PositionBounds bounds = codec::positionBounds(grid, true, false);  // a lifted level is never the last
   for (int64_t p : lifted)
-    if (p < -(int64_t(maxValue) + 1) || p > 2 * int64_t(maxValue) + 1) return true;
+    if (p < bounds.low || p > bounds.high) return true;
   // Does the coarse surface come closer to the fine vertices it stands for:
   // each removed vertex, and each moved one at its place before the move?
   const VertexFans coarseFans(coarseTriangles, noWedges, vertexCount);
