@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 6: the constants and the level table. The
+// The pwmesh bitstream, version 7: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -21,8 +21,10 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // from a prior, and each level ends without the two or three zero bytes of its
 // flush; 5: each level's predictor weighs the ring centroid in eighths, coded
 // adaptively, and may add a curvature term (vertex_predictor.h); 6: a stream
-// may lift (kFlagLifting, lifting.h).
-constexpr uint8_t kVersionMajor = 6;
+// may lift (kFlagLifting, lifting.h); 7: a new vertex's coefficients follow
+// the axes in order of the normal estimate, and the first one's sign predicts
+// the others' (refinement.h, axesByNormal).
+constexpr uint8_t kVersionMajor = 7;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision

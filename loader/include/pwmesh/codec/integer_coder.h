@@ -14,10 +14,16 @@ namespace pwmesh::codec {
 constexpr int kExponentTreeBits = 5;  // exponents 0..31
 constexpr int kMaxExponent = 24;      // |value| < 2^24; larger is a corrupt stream
 
+// Sign models, by a context the caller picks: 0, 1 and 2 for a hint that the
+// value is negative, no hint, positive; the refinement's coefficients use the
+// others too (refinement.h, coefficientSignContext).
+constexpr int kSignContexts = 15;
+constexpr int kNoSignHint = 1;
+
 struct IntegerModel {
   BitModel exponent[1 << kExponentTreeBits];
   BitModel topMantissa[kMaxExponent + 1];
-  BitModel sign[3];  // by a hint of the sign: negative, none, positive
+  BitModel sign[kSignContexts];
 };
 
 inline int bitLength(uint32_t v) {
@@ -54,11 +60,11 @@ inline void setExponentPrior(IntegerModel& m, int mode) {
   }
 }
 
-// `signHint` (-1, 0, +1) selects the sign model.
+// `signContext` (0 .. kSignContexts - 1) selects the sign model.
 // Encoder: codes `value` and returns it. Decoder: ignores `value`, returns the
 // decoded one. `ok` is cleared when a decoder meets an impossible exponent.
 template <class Coder>
-int32_t codeInteger(Coder& coder, IntegerModel& m, int32_t value, bool& ok, int signHint = 0) {
+int32_t codeInteger(Coder& coder, IntegerModel& m, int32_t value, bool& ok, int signContext = kNoSignHint) {
   const uint32_t mag = value < 0 ? static_cast<uint32_t>(-static_cast<int64_t>(value)) : static_cast<uint32_t>(value);
   const int e = Coder::kIsEncoder ? bitLength(mag) : 0;
   unsigned node = 1;
@@ -81,7 +87,7 @@ int32_t codeInteger(Coder& coder, IntegerModel& m, int32_t value, bool& ok, int 
       result = (result << rest) | coder.codeDirect(rest, mag & ((1u << rest) - 1u));
     }
   }
-  const int negative = coder.codeBit(m.sign[signHint + 1], value < 0 ? 1 : 0);
+  const int negative = coder.codeBit(m.sign[signContext], value < 0 ? 1 : 0);
   return negative ? -static_cast<int32_t>(result) : static_cast<int32_t>(result);
 }
 
