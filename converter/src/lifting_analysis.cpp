@@ -5,6 +5,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include "coefficient_cost.h"
+#include "edge_key.h"
 #include "pwmesh/codec/integer_coder.h"
 #include "pwmesh/codec/lifting.h"
 #include "pwmesh/codec/mesh_state.h"
@@ -14,14 +16,6 @@
 
 namespace pwmesh {
 namespace {
-
-uint64_t edgeKey(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t(a) << 32) | b;
-}
-
-// 2 log2(1 + m) + 1, the estimate the level oracle uses for a coefficient.
-double estimatedBits(double m) { return 2.0 * std::log2(1.0 + m) + 1.0; }
 
 // The sum over `points` (fine positions, each with the coarse vertices whose
 // triangles lie next to it) of the squared distance to the nearest of those
@@ -105,7 +99,7 @@ bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fine
       const double laplacian = double(inputs[i].curve[k]) / (2.0 * double(inputs[i].ringProduct));
       for (int t = 0; t < T; ++t)
         for (int u = 0; u < U; ++u)
-          cost[size_t(t) * U + size_t(u)] += estimatedBits(std::fabs(truth - std::floor(mid + t / 8.0 * towards + u / 16.0 * laplacian + 0.5)));
+          cost[size_t(t) * U + size_t(u)] += estimatedBits(static_cast<int64_t>(std::fabs(truth - std::floor(mid + t / 8.0 * towards + u / 16.0 * laplacian + 0.5))));
     }
   out.analysed = true;
   out.weightT = 0;

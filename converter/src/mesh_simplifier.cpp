@@ -5,17 +5,13 @@
 #include <limits>
 #include <unordered_set>
 
+#include "edge_key.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/point_triangle_distance.h"
 #include "vertex_fans.h"
 
 namespace pwmesh {
 namespace {
-
-uint64_t edgeKey(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t(a) << 32) | b;
-}
 
 struct Vec3 {
   double x, y, z;

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "adaptive_precision.h"
+#include "coefficient_cost.h"
+#include "edge_key.h"
 #include "lifting_analysis.h"
 #include "mesh_simplifier.h"
 #include "subdivision_midpoints.h"
@@ -27,11 +29,6 @@ namespace {
 // models, stopping below 3 removals gives the smallest streams (8 was 0.3% larger
 // on average, up to 2% on meshes of a few hundred vertices).
 constexpr size_t kMinRemovedPerLevel = 3;
-
-uint64_t edgeKey(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t(a) << 32) | b;
-}
 
 struct BaseOracle {
   const std::vector<uint32_t>& triangles;      // decoder vertex numbering
@@ -56,18 +53,6 @@ struct BaseOracle {
   const std::vector<uint8_t>& shifts;  // per source vertex; empty in uniform mode
   int shift(uint32_t v) { return shifts.empty() ? 0 : shifts[decodedToSource[v]]; }
 };
-
-// 2 log2(1 + m) + 1: roughly what a coefficient of magnitude m costs (its
-// exponent, mantissa and sign). A table for the common magnitudes, since the
-// predictor choice asks 243 times per new vertex.
-double estimatedBits(int64_t m) {
-  static const std::vector<double> table = [] {
-    std::vector<double> t(4096);
-    for (size_t i = 0; i < t.size(); ++i) t[i] = 2.0 * std::log2(1.0 + double(i)) + 1.0;
-    return t;
-  }();
-  return m < int64_t(table.size()) ? table[size_t(m)] : 2.0 * std::log2(1.0 + double(m)) + 1.0;
-}
 
 struct LevelOracle {
   using Split = codec::NoOracle::Split;
