@@ -1,9 +1,12 @@
-// What the encoder's estimates take a coded coefficient to cost.
+// What the encoder's estimates take a coded coefficient to cost, and what a
+// level's details would cost under each predictor.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "pwmesh/codec/vertex_predictor.h"
 
 namespace pwmesh {
 
@@ -18,5 +21,45 @@ inline double estimatedBits(int64_t m) {
   }();
   return m < int64_t(table.size()) ? table[size_t(m)] : 2.0 * std::log2(1.0 + double(m)) + 1.0;
 }
+
+// The estimated bits of a level's details under every predictor (t, u) of
+// vertex_predictor.h. In floating point, which is as good for an estimate and
+// spares 243 integer divisions per new vertex. The level oracle chooses the
+// weights of an unlifted level with it, and the lifting analysis those of a
+// lifted one.
+class PredictorCosts {
+ public:
+  static constexpr int kT = codec::kPredictorWeights, kU = codec::kMaxCurvatureWeight + 1;
+
+  // Adds axis k of a new vertex whose true coordinate is `truth`.
+  void add(const codec::PredictionInputs& in, int k, double truth) {
+    const double mid = 0.5 * double(in.ends[k]), towardsCentroid = double(in.sum[k]) / double(in.ring) - mid;
+    const double laplacian = double(in.curve[k]) / (2.0 * double(in.ringProduct));
+    for (int t = 0; t < kT; ++t)
+      for (int u = 0; u < kU; ++u) {
+        const double d = truth - std::floor(mid + t / 8.0 * towardsCentroid + u / 16.0 * laplacian + 0.5);
+        cost_[size_t(t) * kU + size_t(u)] += estimatedBits(static_cast<int64_t>(std::abs(d)));
+      }
+  }
+  double at(int t, int u) const { return cost_[size_t(t) * kU + size_t(u)]; }
+  // The cheapest t without the curvature term, and the cheapest (t, u > 0)
+  // with it; the first of equals.
+  void best(int& plainT, int& curvedT, int& curvedU) const {
+    plainT = 0;
+    curvedT = 0;
+    curvedU = 1;
+    for (int t = 0; t < kT; ++t) {
+      if (at(t, 0) < at(plainT, 0)) plainT = t;
+      for (int u = 1; u < kU; ++u)
+        if (at(t, u) < at(curvedT, curvedU)) {
+          curvedT = t;
+          curvedU = u;
+        }
+    }
+  }
+
+ private:
+  std::vector<double> cost_ = std::vector<double>(size_t(kT) * kU, 0.0);
+};
 
 }  // namespace pwmesh

@@ -90,31 +90,18 @@ bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fine
   // The weights whose details look cheapest, as the level oracle estimates
   // them; the curvature term only when it looks clearly cheaper, since a
   // lifted level cannot be coded again to check (its details feed the coarser levels).
-  constexpr int T = codec::kPredictorWeights, U = codec::kMaxCurvatureWeight + 1;
-  std::vector<double> cost(size_t(T) * U, 0.0);
+  PredictorCosts costs;
   for (size_t i = 0; i < removed.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const double truth = positions[3 * size_t(removed[i].vertex) + size_t(k)];
-      const double mid = 0.5 * double(inputs[i].ends[k]), towards = double(inputs[i].sum[k]) / double(inputs[i].ring) - mid;
-      const double laplacian = double(inputs[i].curve[k]) / (2.0 * double(inputs[i].ringProduct));
-      for (int t = 0; t < T; ++t)
-        for (int u = 0; u < U; ++u)
-          cost[size_t(t) * U + size_t(u)] += estimatedBits(static_cast<int64_t>(std::fabs(truth - std::floor(mid + t / 8.0 * towards + u / 16.0 * laplacian + 0.5))));
-    }
+    for (int k = 0; k < 3; ++k) costs.add(inputs[i], k, positions[3 * size_t(removed[i].vertex) + size_t(k)]);
   out.analysed = true;
-  out.weightT = 0;
   out.weightU = 0;
   out.lambda = 0;
   int curvedT = 0, curvedU = 1;
-  for (int t = 0; t < T; ++t) {
-    if (cost[size_t(t) * U] < cost[size_t(out.weightT) * U]) out.weightT = t;
-    for (int u = 1; u < U; ++u)
-      if (cost[size_t(t) * U + size_t(u)] < cost[size_t(curvedT) * U + size_t(curvedU)]) curvedT = t, curvedU = u;
-  }
+  costs.best(out.weightT, curvedT, curvedU);
   // 5%, as the level oracle proposes it; checked on mannequin (a subdivision
   // surface, whose levels want the term): always taking it is 0.2% smaller
   // there but 3% larger on fandisk.
-  if (cost[size_t(curvedT) * U + size_t(curvedU)] < 0.95 * cost[size_t(out.weightT) * U]) {
+  if (costs.at(curvedT, curvedU) < 0.95 * costs.at(out.weightT, 0)) {
     out.weightT = curvedT;
     out.weightU = curvedU;
   }

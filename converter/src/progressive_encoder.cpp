@@ -98,36 +98,16 @@ struct LevelOracle {
       u = forcedU;
       return;
     }
-    constexpr int T = codec::kPredictorWeights, U = codec::kMaxCurvatureWeight + 1;
-    std::vector<double> cost(size_t(T) * U, 0.0);
+    PredictorCosts costs;
     for (uint32_t i = 0; i < s.splits.size(); ++i) {
       const codec::SplitRecord& r = s.splits[i];
       codec::PredictionInputs inputs;
       codec::gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
                                     s.polygon.data() + r.sideBegin[1], r.sideCount[1], true, inputs);
-      // In floating point, which is as good for an estimate and spares 243
-      // integer divisions per split.
-      for (int k = 0; k < 3; ++k) {
-        const double truth = grid[3 * size_t(removed[order[i]].vertex) + size_t(k)];
-        const double mid = 0.5 * double(inputs.ends[k]), towardsCentroid = double(inputs.sum[k]) / double(inputs.ring) - mid;
-        const double laplacian = double(inputs.curve[k]) / (2.0 * double(inputs.ringProduct));
-        for (int ct = 0; ct < T; ++ct)
-          for (int cu = 0; cu < U; ++cu) {
-            const double d = truth - std::floor(mid + ct / 8.0 * towardsCentroid + cu / 16.0 * laplacian + 0.5);
-            cost[size_t(ct) * U + size_t(cu)] += estimatedBits(static_cast<int64_t>(std::abs(d)));
-          }
-      }
+      for (int k = 0; k < 3; ++k) costs.add(inputs, k, grid[3 * size_t(removed[order[i]].vertex) + size_t(k)]);
     }
-    curvedU = 1;
-    for (int ct = 0; ct < T; ++ct) {
-      if (cost[size_t(ct) * U] < cost[size_t(plainT) * U]) plainT = ct;
-      for (int cu = 1; cu < U; ++cu)
-        if (cost[size_t(ct) * U + size_t(cu)] < cost[size_t(curvedT) * U + size_t(curvedU)]) {
-          curvedT = ct;
-          curvedU = cu;
-        }
-    }
-    curvatureProposed = cost[size_t(curvedT) * U + size_t(curvedU)] < 0.95 * cost[size_t(plainT) * U];
+    costs.best(plainT, curvedT, curvedU);
+    curvatureProposed = costs.at(curvedT, curvedU) < 0.95 * costs.at(plainT, 0);
     t = plainT;
     u = 0;
   }

@@ -329,10 +329,11 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
 }
 
 // The axes in decreasing order of the normal estimate's squared components
-// `sq` (which it fills), ties by axis index. The detail mostly lies along the normal, so the axis
-// nearest to it is coded first, and its sign tells the others which way the
-// detail points (coefficientSignContext). Against x, y, z in turn: 1.0% smaller
-// on the shared models (the sign hints 0.6% of it).
+// `sq` (which it fills), ties by axis index. The detail mostly lies along the
+// normal, so the axis nearest to it is coded first, and its sign tells the
+// others which way the detail points (coefficientSignContext). Against x, y, z
+// in turn, the shared models' mean size ratio to Draco falls 0.7% at Q12 and
+// 1.0% at Q10; the order alone gives about half of it.
 inline void axesByNormal(const int64_t normal[3], __int128 sq[3], int order[3]) {
   for (int k = 0; k < 3; ++k) {
     sq[k] = static_cast<__int128>(normal[k]) * normal[k];
