@@ -81,6 +81,14 @@ struct Model {
   uint32_t dracoTriangles = 0;
   bool ok() const { return error.empty(); }
   size_t finalBytes() const { return size_t(vertices) * vertexStride + size_t(triangles) * 12; }
+  // What level r uploads under the delta API: its new vertices, the positions
+  // it moved (12 bytes each), and its rewritten and new triangles.
+  size_t deltaBytes(const LevelRecord& r) const {
+    return size_t(r.appendedVertices) * vertexStride + size_t(r.changedVertices) * 12 +
+           (r.rewritten.size() + r.indices.size() / 3 - r.appendedFirst) * 12;
+  }
+  // What re-uploading every buffer after level r costs.
+  size_t fullBytes(const LevelRecord& r) const { return size_t(r.vertexCount) * vertexStride + r.indices.size() / 3 * 12; }
 };
 
 const char* const kModels[] = {"feline.off", "armadillo.obj", "horse.off", "fandisk.obj", "SheenCloth.glb"};
@@ -432,8 +440,7 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
     if (!l.ok() || !m.ok()) continue;
     auto deltaBytes = [](const Model& x) {
       size_t d = 0;
-      for (const LevelRecord& r : x.levels)
-        d += size_t(r.appendedVertices) * x.vertexStride + size_t(r.changedVertices) * 12 + (r.rewritten.size() + r.indices.size() / 3 - r.appendedFirst) * 12;
+      for (const LevelRecord& r : x.levels) d += x.deltaBytes(r);
       return d;
     };
     size_t moved = 0;
@@ -471,10 +478,9 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
     if (!m.ok()) continue;
     size_t delta = 0, appendRebuild = 0, full = 0;
     for (const LevelRecord& r : m.levels) {
-      const size_t triangles = r.indices.size() / 3, vertexBytes = size_t(r.appendedVertices) * m.vertexStride;
-      delta += vertexBytes + size_t(r.changedVertices) * 12 + (r.rewritten.size() + triangles - r.appendedFirst) * 12;
-      appendRebuild += vertexBytes + triangles * 12;
-      full += size_t(r.vertexCount) * m.vertexStride + triangles * 12;
+      delta += m.deltaBytes(r);
+      appendRebuild += size_t(r.appendedVertices) * m.vertexStride + r.indices.size() / 3 * 12;
+      full += m.fullBytes(r);
     }
     const UploadCost patch = uploadIndices(m, Upload::Patch, nullptr), span = uploadIndices(m, Upload::DirtySpan, nullptr),
                      rebuild = uploadIndices(m, Upload::Rebuild, nullptr);
@@ -495,11 +501,8 @@ void writeMarkdown(std::FILE* out, const KeepingReporter& rep, const std::string
     for (size_t k = 0; k < m.levels.size(); ++k) {
       const LevelRecord& r = m.levels[k];
       const size_t triangles = r.indices.size() / 3;
-      const size_t delta = size_t(r.appendedVertices) * m.vertexStride + size_t(r.changedVertices) * 12 +
-                           (r.rewritten.size() + triangles - r.appendedFirst) * 12;
-      const size_t full = size_t(r.vertexCount) * m.vertexStride + triangles * 12;
       std::fprintf(out, "| %zu | %u | %zu | %llu | %zu | %zu | %zu |\n", k, r.vertexCount, triangles, (unsigned long long)r.bytes,
-                   r.rewritten.size(), delta, full);
+                   r.rewritten.size(), m.deltaBytes(r), m.fullBytes(r));
     }
   }
 }
