@@ -24,13 +24,13 @@ TEST(Lifting, MoveRoundsHalvesUp) {
 TEST(Lifting, BoundsAreTheGridExceptBeforeTheLastLevel) {
   codec::QuantGrid grid;
   grid.bits = 10;
-  const codec::PositionBounds plain = codec::positionBounds(grid, false, false);
+  const codec::PositionBounds plain = codec::positionBounds(grid.maxValue(), false, false);
   EXPECT_EQ(plain.low, 0);
   EXPECT_EQ(plain.high, 1023);
-  const codec::PositionBounds last = codec::positionBounds(grid, true, true);
+  const codec::PositionBounds last = codec::positionBounds(grid.maxValue(), true, true);
   EXPECT_EQ(last.low, 0);
   EXPECT_EQ(last.high, 1023);
-  const codec::PositionBounds lifted = codec::positionBounds(grid, true, false);
+  const codec::PositionBounds lifted = codec::positionBounds(grid.maxValue(), true, false);
   EXPECT_EQ(lifted.low, -1024);
   EXPECT_EQ(lifted.high, 2047);
 }

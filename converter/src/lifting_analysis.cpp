@@ -7,7 +7,6 @@
 
 #include "coefficient_cost.h"
 #include "edge_key.h"
-#include "pwmesh/codec/integer_coder.h"
 #include "pwmesh/codec/lifting.h"
 #include "pwmesh/codec/mesh_state.h"
 #include "pwmesh/codec/vertex_predictor.h"
@@ -96,7 +95,7 @@ bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fine
   out.analysed = true;
   out.weightU = 0;
   out.lambda = 0;
-  int curvedT = 0, curvedU = 1;
+  int curvedT, curvedU;
   costs.best(out.weightT, curvedT, curvedU);
   // 5%, as the level oracle proposes it; checked on mannequin (a subdivision
   // surface, whose levels want the term): always taking it is 0.2% smaller
@@ -120,9 +119,7 @@ bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fine
       moved[v] = 1;
       for (int k = 0; k < 3; ++k) lifted[3 * size_t(v) + size_t(k)] += codec::liftingMove(lambda, out.details[3 * i + size_t(k)]);
     }
-  codec::QuantGrid grid;
-  grid.bits = codec::bitLength(uint32_t(maxValue));  // maxValue = 2^Q - 1
-  const codec::PositionBounds bounds = codec::positionBounds(grid, true, false);  // a lifted level is never the last
+  const codec::PositionBounds bounds = codec::positionBounds(uint32_t(maxValue), true, false);  // a lifted level is never the last
   for (int64_t p : lifted)
     if (p < bounds.low || p > bounds.high) return true;
   // Does the coarse surface come closer to the fine vertices it stands for:

@@ -74,7 +74,7 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
   std::vector<int64_t> olderWedge;                           // per wedge: the same vertex's previous wedge
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
   // A lifted base may lie off the grid, unless it is the last level (lifting.h).
-  const PositionBounds bounds = positionBounds(grid, lifting, finalLevel);
+  const PositionBounds bounds = positionBounds(grid.maxValue(), lifting, finalLevel);
   mesh.lifting = lifting;
   bool ok = true;
   uint32_t next = 0;

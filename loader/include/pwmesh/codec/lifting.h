@@ -31,8 +31,9 @@ inline int64_t liftingMove(int lambda, int64_t detail) { return floorDivide(lamb
 struct PositionBounds {
   int64_t low = 0, high = 0;
 };
-inline PositionBounds positionBounds(const QuantGrid& grid, bool lifting, bool finalLevel) {
-  const int64_t max = grid.maxValue();
+// `maxValue` is the grid's largest coordinate, QuantGrid::maxValue().
+inline PositionBounds positionBounds(uint32_t maxValue, bool lifting, bool finalLevel) {
+  const int64_t max = maxValue;
   if (!lifting || finalLevel) return {0, max};
   return {-(max + 1), 2 * max + 1};
 }

@@ -565,7 +565,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       lift = 1 + static_cast<int>(coder.codeDirect(kLiftingWeightBits, static_cast<uint32_t>(known - 1)));
   }
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
-  const PositionBounds bounds = positionBounds(grid, mesh.lifting, finalLevel);
+  const PositionBounds bounds = positionBounds(grid.maxValue(), mesh.lifting, finalLevel);
   // The new vertices go straight to the end of mesh.positions (their
   // predictions read old vertices only); a failure takes them off again, and
   // puts back the coarse vertices a lifted level restored (`restored` splits).
