@@ -14,6 +14,7 @@
 #include "lifting_analysis.h"
 #include "mesh_simplifier.h"
 #include "subdivision_midpoints.h"
+#include "subdivision_pass.h"
 #include "pwmesh/codec/base_mesh_coder.h"
 #include "pwmesh/codec/range_encoder.h"
 #include "pwmesh/codec/refinement.h"
@@ -29,6 +30,11 @@ namespace {
 // models, stopping below 3 removals gives the smallest streams (8 was 0.3% larger
 // on average, up to 2% on meshes of a few hundred vertices).
 constexpr size_t kMinRemovedPerLevel = 3;
+
+// General passes that take out a subdivision's misfits before the subdivision
+// level takes out the rest; past this, the subdivision is undone by general
+// passes alone.
+constexpr int kMaxMisfitPasses = 8;
 
 struct BaseOracle {
   const std::vector<uint32_t>& triangles;      // decoder vertex numbering
@@ -122,6 +128,15 @@ struct LevelOracle {
   // and lifting weight come from the analysis (liftPass).
   const LiftedLevel* lifted = nullptr;
   int lifting() const { return lifted ? lifted->lambda : 0; }
+  // A subdivision level's diagonals (subdivision_pass.h); null for a general level.
+  const std::unordered_map<uint64_t, uint8_t>* diagonals = nullptr;
+  bool subdivision() const { return diagonals != nullptr; }
+  int diagonal(const codec::MeshState& mesh, uint32_t f, int k) const {
+    const uint32_t from = decodedToSource[mesh.triangles[3 * size_t(f) + size_t((k + 2) % 3)]];
+    const uint32_t to = decodedToSource[mesh.triangles[3 * size_t(f) + size_t(k)]];
+    auto it = diagonals->find((uint64_t(from) << 32) | to);
+    return it == diagonals->end() ? 0 : it->second;
+  }
   // `prediction` has already dropped the vertex's shift bits (and means
   // nothing on a lifted level, whose details come from the analysis).
   int32_t coefficient(uint32_t i, int axis, int32_t prediction) {
@@ -312,7 +327,48 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   std::vector<int32_t> lifted = lifting ? grid : std::vector<int32_t>();
   std::vector<LiftedLevel> liftedLevels;
   uint32_t remaining = geometryCount;
+  // Per pass: a subdivision level's diagonals, when the pass is one (subdivision_pass.h).
+  std::vector<std::unique_ptr<SubdivisionPass>> subdivisionPasses;
+  bool subdivisionLevel = !withWedges && !lifting;
+  int misfitPasses = 0;
   while (passes.size() + 1 < options.maxLevels && (options.baseVertices == 0 || remaining > options.baseVertices)) {
+    // A subdivision's vertices all at once, as one subdivision level, once the
+    // misfits are out (subdivision_pass.h); with attributes or lifting, which
+    // it does not analyse, and when the misfits will not go, general passes
+    // along the coarse edges instead.
+    if (simplifier.midpoints && subdivisionLevel) {
+      std::vector<uint32_t> coarse = triangles, misfits;
+      auto pass = std::make_unique<SubdivisionPass>(undoSubdivision(coarse, geometryCount, midpoints, misfits));
+      if (pass->removed.size() >= kMinRemovedPerLevel) {
+        out.subdivisionMidpoints += static_cast<uint32_t>(pass->removed.size());
+        remaining -= static_cast<uint32_t>(pass->removed.size());
+        triangles.swap(coarse);
+        passes.push_back(pass->removed);
+        subdivisionPasses.push_back(std::move(pass));
+        simplifier.midpoints = nullptr;
+        continue;
+      }
+      subdivisionLevel = false;
+      if (!misfits.empty() && misfitPasses < kMaxMisfitPasses) {
+        std::vector<CoarseEdge> misfitEdges(midpoints.size());
+        for (uint32_t v : misfits) misfitEdges[v] = midpoints[v];
+        SimplifierOptions misfitOptions = simplifier;
+        misfitOptions.midpoints = &misfitEdges;
+        std::vector<uint32_t> coarseWedges = cornerWedges;
+        std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, misfitOptions);
+        if (!removed.empty()) {
+          ++misfitPasses;
+          subdivisionLevel = true;
+          out.subdivisionMidpoints += static_cast<uint32_t>(removed.size());
+          remaining -= static_cast<uint32_t>(removed.size());
+          triangles.swap(coarse);
+          passes.push_back(std::move(removed));
+          subdivisionPasses.push_back(nullptr);
+          continue;
+        }
+      }
+      if (misfitPasses > 0) simplifier.midpoints = nullptr;  // the subdivision is partly undone: on with the general analysis
+    }
     std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges;
     std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
     if (simplifier.midpoints) {
@@ -342,6 +398,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     triangles.swap(coarse);
     cornerWedges.swap(coarseWedges);
     passes.push_back(std::move(removed));
+    subdivisionPasses.push_back(nullptr);
   }
 
   // The level that introduces each vertex; 0: the base mesh.
@@ -448,6 +505,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       auto made = std::make_unique<LevelOracle>(
           LevelOracle{byEdge, removed, decodedToGeometry, grid, coder, wedgeValues, stride, 0, {}, {}, shifts, out.grid.maxValue()});
       if (lifting && liftedLevels[p].analysed) made->lifted = &liftedLevels[p];
+      if (subdivisionPasses[p]) made->diagonals = &subdivisionPasses[p]->diagonals;
       return made;
     };
     // The estimate does not see the coefficients' sign hints, which the

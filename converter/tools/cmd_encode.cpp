@@ -72,7 +72,11 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
     j["lifting"] = s.lifted;
     j["levels"] = nlohmann::json::array();
     for (const EncodedLevel& l : s.levels)
-      j["levels"].push_back({{"vertices", l.vertices}, {"triangles", l.triangles}, {"bytes", l.bytes}});
+      j["levels"].push_back({{"vertices", l.vertices},
+                             {"triangles", l.triangles},
+                             {"bytes", l.bytes},
+                             {"connectivityBits", l.connectivityBits},
+                             {"geometryBits", l.geometryBits}});
     j["bytes"] = s.bytes.size();
     j["bpv"] = double(s.bytes.size()) * 8 / V;
     j["connectivityBits"] = connectivity;

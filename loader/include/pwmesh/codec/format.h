@@ -24,7 +24,7 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // may lift (kFlagLifting, lifting.h); 7: a new vertex's coefficients follow
 // the axes in order of the normal estimate, and the first one's sign predicts
 // the others' (refinement.h, axesByNormal).
-constexpr uint8_t kVersionMajor = 7;
+constexpr uint8_t kVersionMajor = 8;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision

@@ -10,6 +10,9 @@
 // its ring plus a wavelet detail coefficient (on a lifted level, predicted
 // once the coarse vertices the encoder moved are moved back: lifting.h).
 //
+// A level may instead be a subdivision level (subdivision_level.h): a bit at
+// its start says which. Both share the geometry step (level_geometry.h).
+//
 // This header is a template over the coder so that the encoder (which runs the
 // same code with an oracle that knows the answers) and the decoder can never
 // disagree. Appendix A of the extension spec describes the same steps.
@@ -23,122 +26,15 @@
 #include "pwmesh/codec/entropy_models.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/codec/integer_coder.h"
+#include "pwmesh/codec/level_geometry.h"
 #include "pwmesh/codec/lifting.h"
 #include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/codec/refinement_state.h"
+#include "pwmesh/codec/subdivision_level.h"
 #include "pwmesh/codec/vertex_predictor.h"
 #include "pwmesh/status.h"
 
 namespace pwmesh::codec {
-
-constexpr int kSplitLengthBuckets = 10;
-constexpr uint32_t kPrefetchAhead = 16;  // half-edges
-constexpr int kSplitContexts = 3 * 2 * 2 * kSplitLengthBuckets;  // longest-edge class x boundary x near-a-hole x length
-constexpr int kApexClasses = 5;
-constexpr int kSideKinds = 5;         // first side (interior, boundary edge), second side after m = 1, 2, 3+
-constexpr int kSideSteps = 4;         // the walk's step: 1, 2, 3, 4+
-constexpr int kSideLengthBuckets = 5; // the crossed edge's length against the split edge's
-constexpr int kSideContexts = kSideKinds * kSideSteps * kSideLengthBuckets * 4;  // x longest in each triangle
-constexpr int kCoefficientScaleBuckets = 16;
-constexpr int kCoefficientAxisContexts = 9;  // the axis's share of the normal x the earlier axes' magnitude
-constexpr int kAttributeScaleBuckets = 8;
-
-// Adaptive models of the refinement levels. They persist from level to level,
-// so decoding level k needs levels 0..k-1 first (as it must anyway).
-struct RefinementModels {
-  BitModel split[kSplitContexts];
-  // Side sizes, one "the strip goes on" bit per step of the walk (see walkSide).
-  BitModel sideMore[kSideContexts];
-  IntegerModel coefficient[kCoefficientScaleBuckets * kCoefficientAxisContexts];
-  std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
-  // Adaptive precision: a new vertex's shift, by the smaller of its parents' shifts.
-  std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
-  // Each level's predictor (see vertex_predictor.h): the centroid's weight t,
-  // and whether a curvature term follows.
-  FrequencyModel predictorWeight = FrequencyModel(kPredictorWeights);
-  BitModel curvature;
-  // In a lifted stream: whether the level lifts (its weight follows as direct bits).
-  BitModel lifting;
-
-  // A detail is typically a sixteenth of its split edge's span: the exponent
-  // models of scale bucket s start from mode max(1, s - 4) (measured on the
-  // shared models, whose trained models peak there).
-  RefinementModels() {
-    for (int s = 0; s < kCoefficientScaleBuckets; ++s) {
-      IntegerModel prior;
-      setExponentPrior(prior, std::max(1, s - 4));
-      std::fill_n(&coefficient[s * kCoefficientAxisContexts], kCoefficientAxisContexts, prior);
-    }
-  }
-  // The attribute models, made at the first level that needs them: an
-  // attribute delta is typically a half of its parents' difference, so bucket
-  // b starts from mode max(1, b - 1).
-  void addAttributeModels(int stride) {
-    if (attribute.size() >= size_t(stride) * kAttributeScaleBuckets) return;
-    const size_t made = attribute.size();
-    attribute.resize(size_t(stride) * kAttributeScaleBuckets);
-    for (size_t j = made; j < attribute.size(); ++j) {
-      const int bucket = static_cast<int>(j % kAttributeScaleBuckets);
-      setExponentPrior(attribute[j], std::max(1, bucket - 1));
-    }
-  }
-};
-
-// One new vertex found while reading a level.
-struct SplitRecord {
-  uint32_t firstHalfEdge;   // a->b, in the triangle where the edge was visited
-  uint32_t sideBegin[2];    // offsets into RefinementScratch::polygon for each side
-  uint8_t sideCount[2];     // m of each side (0 for the missing side of a boundary edge)
-  uint32_t wedge[2];        // the new vertex's wedge on each side (the same one unless a seam runs a-c-b)
-};
-
-// Buffers reused from level to level so that refinement allocates only when the
-// mesh grows.
-struct RefinementScratch {
-  std::vector<SplitRecord> splits;
-  std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
-  std::vector<uint32_t> polygonWedges; // parallel to polygon: each vertex's wedge on that side
-  std::vector<uint32_t> holeFaces;     // per side: the m coarse triangles it replaces, in walk order
-  std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
-  std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
-  // Per coarse triangle: bit 0, replaced in this level; bit 1 + k, its half-edge
-  // k is an outer edge of its hole. All clear between levels except at the
-  // last level's holeFaces, and cleared there, not whole: a level costs what it changes.
-  std::vector<uint8_t> consumed;
-  // Per vertex: 1 while the split being read uses it (the distinctness check).
-  // All clear between splits; marksDirty says a failed level left some set.
-  std::vector<uint8_t> inSplit;
-  bool marksDirty = false;
-  std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
-  std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
-  std::vector<int32_t> details;        // a lifted level's coefficients, 3 per split, until its coarse vertices are restored
-  // The old vertices a lifted level moved, in split order (a vertex that ends
-  // several split edges appears once for each); empty when it did not lift.
-  std::vector<uint32_t> liftedVertices;
-
-  // Heap bytes of every buffer above: a new one goes in here too.
-  size_t memoryBytes() const {
-    return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
-           capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(inSplit) +
-           capacityBytes(newWedgeValues) +
-           capacityBytes(newShifts) + capacityBytes(details) + capacityBytes(liftedVertices);
-  }
-};
-
-// What the encoder knows and the decoder reads. The decoder uses NoOracle.
-struct NoOracle {
-  struct Split {
-    bool split = false;
-    int firstSide = 0, secondSide = 0;
-  };
-  Split splitAt(const MeshState&, uint32_t /*halfEdge*/) { return {}; }
-  // The level's predictor weights t and u (see vertex_predictor.h).
-  void predictor(const MeshState&, const RefinementScratch&, int& /*t*/, int& /*u*/) {}
-  int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
-  int32_t wedgeValue(uint32_t /*split*/, int /*side*/, int /*component*/, int32_t /*prediction*/) { return 0; }
-  int shift(uint32_t /*split*/) { return 0; }
-  // The level's lifting weight (lifting.h), 0 for none.
-  int lifting() { return 0; }
-};
 
 namespace detail {
 
@@ -328,45 +224,6 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   return m;
 }
 
-// The axes in decreasing order of the normal estimate's squared components
-// `sq` (which it fills), ties by axis index. The detail mostly lies along the
-// normal, so the axis nearest to it is coded first, and its sign tells the
-// others which way the detail points (coefficientSignContext). Against x, y, z
-// in turn, the shared models' mean size ratio to Draco falls 0.7% at Q12 and
-// 1.0% at Q10; the order alone gives about half of it.
-inline void axesByNormal(const int64_t normal[3], __int128 sq[3], int order[3]) {
-  for (int k = 0; k < 3; ++k) {
-    sq[k] = static_cast<__int128>(normal[k]) * normal[k];
-    order[k] = k;
-  }
-  if (sq[order[1]] > sq[order[0]]) std::swap(order[0], order[1]);
-  if (sq[order[2]] > sq[order[1]]) std::swap(order[1], order[2]);
-  if (sq[order[1]] > sq[order[0]]) std::swap(order[0], order[1]);
-}
-
-// The sign model of the coefficient coded `rank`th (axis order[rank]), whose
-// share of the normal is `share`, after the coefficients d of the earlier
-// ranks. The first axis, or any axis while the first coefficient is 0: the
-// normal's sign on the axis, when the axis has a share (contexts 0 to 2).
-// Later axes: the detail is taken to point along the normal the way the first
-// coefficient does, which predicts their signs, in contexts by their share and,
-// on the third axis, by whether the second's sign came out as predicted.
-inline int coefficientSignContext(const int64_t normal[3], const int order[3], const int32_t d[3], int rank, int share) {
-  const int k = order[rank];
-  const int32_t first = d[order[0]];
-  if (rank == 0 || first == 0 || normal[k] == 0) return share == 0 ? kNoSignHint : (normal[k] > 0 ? 2 : 0);
-  const bool along = (first > 0) == (normal[order[0]] > 0);  // the detail points the normal's way
-  auto predicted = [&](int axis) { return along == (normal[axis] > 0); };  // a positive coefficient on that axis
-  int group = share > 0 ? 1 : 0;
-  if (rank == 2 && d[order[1]] != 0) group += (d[order[1]] > 0) == predicted(order[1]) ? 2 : 4;
-  return 3 + 2 * group + (predicted(k) ? 1 : 0);
-}
-
-inline int coefficientClass(int32_t v) {
-  const uint32_t a = v < 0 ? static_cast<uint32_t>(-int64_t(v)) : static_cast<uint32_t>(v);
-  return a == 0 ? 0 : (a < 4 ? 1 : 2);
-}
-
 // Step 3's second half, for every level but the final one: links the fans'
 // twins, inside each fan, across each split edge, and to the outer twins
 // (which may lie in another fan, replaced in the first half). The fans are
@@ -462,6 +319,10 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     releaseMemory(s.outerTwins);
   }
 
+  // The level's kind: a subdivision level is read by subdivision_level.h.
+  if (coder.codeBit(models.subdivisionLevel, Coder::kIsEncoder && oracle.subdivision() ? 1 : 0))
+    return detail::refineSubdivisionLevel(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
+
   // 1. Connectivity: split bits and side sizes, walking each hole right away so
   //    that edges inside or beside it are known not to be split.
   const uint32_t halfEdges = 3 * F0;
@@ -549,184 +410,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
 
   // 2. Geometry: a prediction from the ring plus a coded detail coefficient.
-  int weightT = 0, weightU = 0;
-  if constexpr (Coder::kIsEncoder) oracle.predictor(mesh, s, weightT, weightU);
-  weightT = coder.codeSymbol(models.predictorWeight, weightT);
-  if (coder.codeBit(models.curvature, weightU > 0 ? 1 : 0))
-    weightU = 1 + static_cast<int>(coder.codeDirect(kCurvatureWeightBits, static_cast<uint32_t>(weightU - 1)));
-  else
-    weightU = 0;
-  // A lifted level codes every coefficient first (its contexts see the moved
-  // coarse vertices), then puts the coarse vertices back, then predicts.
-  int lift = 0;
-  if (mesh.lifting) {
-    const int known = Coder::kIsEncoder ? oracle.lifting() : 0;
-    if (coder.codeBit(models.lifting, known > 0 ? 1 : 0))
-      lift = 1 + static_cast<int>(coder.codeDirect(kLiftingWeightBits, static_cast<uint32_t>(known - 1)));
-  }
-  const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
-  const PositionBounds bounds = positionBounds(grid.maxValue(), mesh.lifting, finalLevel);
-  // The new vertices go straight to the end of mesh.positions (their
-  // predictions read old vertices only); a failure takes them off again, and
-  // puts back the coarse vertices a lifted level restored (`restored` splits).
-  mesh.positions.resize(3 * (size_t(V0) + added));
-  s.details.clear();
-  s.liftedVertices.clear();
-  uint32_t restored = 0;
-  // Moves the ends of split i by `sign` times its lifting move.
-  auto moveEnds = [&](uint32_t i, int sign) {
-    const SplitRecord& r = s.splits[i];
-    const int shift = mesh.adaptive ? s.newShifts[i] : 0;
-    const uint32_t ends[2] = {mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)};
-    int64_t moved[2][3];
-    for (int e = 0; e < 2; ++e)
-      for (int k = 0; k < 3; ++k) {
-        moved[e][k] = mesh.positions[3 * size_t(ends[e]) + size_t(k)] +
-                      sign * liftingMove(lift, int64_t(s.details[3 * size_t(i) + size_t(k)]) * (int64_t(1) << shift));
-        // Far outside what any valid stream holds, and within int32.
-        if (moved[e][k] < -(int64_t(1) << 30) || moved[e][k] > (int64_t(1) << 30)) return false;
-      }
-    for (int e = 0; e < 2; ++e)
-      for (int k = 0; k < 3; ++k) mesh.positions[3 * size_t(ends[e]) + size_t(k)] = static_cast<int32_t>(moved[e][k]);
-    return true;
-  };
-  auto failGeometry = [&](Status status) {
-    while (restored > 0) moveEnds(--restored, +1);
-    mesh.positions.resize(3 * size_t(V0));
-    s.liftedVertices.clear();
-    return status;
-  };
-  s.newWedgeValues.clear();
-  s.newShifts.clear();
-  const int maxShift = grid.bits - kMinAdaptiveBits;
-  const int stride = mesh.attributeStride;
-  models.addAttributeModels(stride);
-  bool ok = true;
-  for (uint32_t i = 0; i < added; ++i) {
-    const SplitRecord& r = s.splits[i];
-    const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
-    int64_t span = 0;
-    int32_t prediction[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
-      span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
-    }
-    if (lift == 0) {
-      PredictionInputs inputs;
-      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
-                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
-      for (int k = 0; k < 3; ++k) prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
-    }
-    // Adaptive precision: the vertex is sent without its `shift` low bits and
-    // rebuilt at the centre of its cell; the prediction drops the same bits.
-    int shift = 0;
-    if (mesh.adaptive) {
-      const int context = std::min<int>(std::min(mesh.precisionShift[a], mesh.precisionShift[b]), kShiftContexts - 1);
-      shift = coder.codeSymbol(models.shift[size_t(context)], Coder::kIsEncoder ? oracle.shift(i) : 0);
-      if (shift > maxShift) return failGeometry(corrupt("a vertex's precision is below the minimum"));
-      for (int k = 0; k < 3; ++k) prediction[k] >>= shift;
-      span >>= shift;
-      s.newShifts.push_back(static_cast<uint8_t>(shift));
-    }
-    const int scale = std::min(bitLength(static_cast<uint32_t>(std::min<int64_t>(span, UINT32_MAX))), kCoefficientScaleBuckets - 1);
-    // The detail mostly lies along the surface normal, estimated from the
-    // split edge and the two apexes: its axis shares select the models and its
-    // sign (the surface is oriented) hints at the detail's sign.
-    const uint32_t x = s.polygon[r.sideBegin[0] + r.sideCount[0]];
-    int64_t across[3], edge[3];
-    for (int k = 0; k < 3; ++k) {
-      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
-      edge[k] = pb - pa;
-      across[k] = r.sideCount[1] ? px - mesh.positions[3 * s.polygon[r.sideBegin[1] + r.sideCount[1]] + k] : 2 * px - pa - pb;
-    }
-    const int64_t normal[3] = {edge[1] * across[2] - edge[2] * across[1], edge[2] * across[0] - edge[0] * across[2],
-                               edge[0] * across[1] - edge[1] * across[0]};
-    IntegerModel* scaleModels = &models.coefficient[scale * kCoefficientAxisContexts];
-    int32_t d[3] = {0, 0, 0};
-    __int128 sq[3];
-    int order[3];
-    detail::axesByNormal(normal, sq, order);
-    const __int128 n2 = sq[0] + sq[1] + sq[2];
-    int earlier = 0;
-    for (int rank = 0; rank < 3; ++rank) {
-      const int k = order[rank];
-      const int share = 2 * sq[k] > n2 ? 2 : (8 * sq[k] > n2 ? 1 : 0);
-      const int sign = detail::coefficientSignContext(normal, order, d, rank, share);
-      d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], Coder::kIsEncoder ? oracle.coefficient(i, k, prediction[k]) : 0, ok, sign);
-      earlier = std::max(earlier, detail::coefficientClass(d[k]));
-    }
-    for (int k = 0; k < 3 && lift == 0; ++k) {
-      const int64_t v = int64_t(prediction[k]) + d[k];
-      if (!ok || v < (bounds.low >> shift) || v > (bounds.high >> shift))
-        return failGeometry(corrupt("a vertex falls outside the quantization grid"));
-      mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>(cellCentre(v, shift));
-    }
-    if (lift > 0) {
-      if (!ok) return failGeometry(corrupt("a coefficient is out of range"));
-      s.details.insert(s.details.end(), d, d + 3);
-    }
-    // Attributes of the new wedges, predicted from the parents' wedges on the same side.
-    for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
-      if (side == 1 && r.wedge[1] == r.wedge[0]) break;
-      const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
-      const int m = r.sideCount[side];
-      const uint32_t wa = pw[side == 0 ? m + 1 : 0], wb = pw[side == 0 ? 0 : m + 1];
-      for (int c = 0; c < stride; ++c) {
-        const int64_t va = mesh.wedgeValues[size_t(wa) * size_t(stride) + size_t(c)];
-        const int64_t vb = mesh.wedgeValues[size_t(wb) * size_t(stride) + size_t(c)];
-        const int64_t both = va + vb;
-        const int32_t pred = static_cast<int32_t>(both >= 0 ? both / 2 : -((-both + 1) / 2));  // floor((va + vb) / 2)
-        const int bucket = std::min(bitLength(static_cast<uint32_t>(va > vb ? va - vb : vb - va)), kAttributeScaleBuckets - 1);
-        const int32_t delta = codeInteger(coder, models.attribute[size_t(c) * kAttributeScaleBuckets + size_t(bucket)],
-                                          Coder::kIsEncoder ? oracle.wedgeValue(i, side, c, pred) : 0, ok);
-        const int64_t value = int64_t(pred) + delta;
-        const int32_t bound = attributeMaxima[size_t(c)];
-        if (!ok || (bound >= 0 && (value < 0 || value > bound)) || value < INT32_MIN || value > INT32_MAX)
-          return failGeometry(corrupt("an attribute value falls outside its range"));
-        s.newWedgeValues.push_back(static_cast<int32_t>(value));
-      }
-    }
-  }
-  if constexpr (!Coder::kIsEncoder) {
-    if (coder.overran()) return failGeometry(Status(StatusCode::Truncated, "level ends before its last symbol"));
-  }
-  if (lift > 0) {
-    // Restore the coarse vertices, then predict from them as an unlifted level would.
-    for (; restored < added; ++restored) {
-      if (!moveEnds(restored, -1)) return failGeometry(corrupt("a lifted vertex moves out of range"));
-      const SplitRecord& r = s.splits[restored];
-      s.liftedVertices.push_back(mesh.from(r.firstHalfEdge));
-      s.liftedVertices.push_back(mesh.to(r.firstHalfEdge));
-    }
-    for (uint32_t i = 0; i < added; ++i) {
-      const SplitRecord& r = s.splits[i];
-      for (uint32_t v : {mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)})
-        for (int k = 0; k < 3; ++k) {
-          const int64_t p = mesh.positions[3 * size_t(v) + size_t(k)];
-          if (p < bounds.low || p > bounds.high) return failGeometry(corrupt("a lifted vertex moves out of range"));
-        }
-    }
-    for (uint32_t i = 0; i < added; ++i) {
-      const SplitRecord& r = s.splits[i];
-      PredictionInputs inputs;
-      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
-                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
-      const int shift = mesh.adaptive ? s.newShifts[i] : 0;
-      for (int k = 0; k < 3; ++k) {
-        const int64_t v = int64_t(predictAxis(inputs, k, weightT, weightU, maxValue) >> shift) + s.details[3 * size_t(i) + size_t(k)];
-        if (v < (bounds.low >> shift) || v > (bounds.high >> shift))
-          return failGeometry(corrupt("a vertex falls outside the quantization grid"));
-        mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>(cellCentre(v, shift));
-      }
-    }
-  }
-  // The last level of a lifted stream lies on the grid: the vertices no later
-  // level moved back are checked here.
-  if (mesh.lifting && finalLevel) {
-    for (size_t j = 0; j < 3 * size_t(V0); ++j)
-      if (mesh.positions[j] < 0 || mesh.positions[j] > maxValue) return failGeometry(corrupt("the last level lies off the grid"));
-  }
-
+  PWMESH_RETURN_IF_ERROR(detail::codeLevelGeometry(coder, oracle, models, s, mesh, grid, attributeMaxima, finalLevel, V0));
   // 3. Topology: replace each hole by the fan around its new vertex. The first m
   //    fan triangles of a side reuse the hole's slots; the last is appended.
   const uint32_t F1 = F0 + addedTriangles;

@@ -1,0 +1,218 @@
+#include "subdivision_pass.h"
+
+#include <algorithm>
+#include <array>
+#include <map>
+
+#include "edge_key.h"
+#include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/codec/subdivision_level.h"
+
+namespace pwmesh {
+namespace {
+
+using Triangle = std::array<uint32_t, 3>;
+
+// The rotation of t that starts at its smallest vertex: equal for equal oriented triangles.
+Triangle normalized(Triangle t) {
+  const int first = t[0] < t[1] ? (t[0] < t[2] ? 0 : 2) : (t[1] < t[2] ? 1 : 2);
+  return {t[size_t(first)], t[size_t((first + 1) % 3)], t[size_t((first + 2) % 3)]};
+}
+
+uint64_t directedKey(uint32_t from, uint32_t to) { return (uint64_t(from) << 32) | to; }
+
+// A coarse triangle that reproduces a group of fine triangles.
+struct CoarseFace {
+  Triangle corners;
+  uint8_t diagonal = 0;
+  int mask = 0;
+};
+
+class Undo {
+ public:
+  Undo(const std::vector<uint32_t>& fine, uint32_t vertexCount, const std::vector<CoarseEdge>& midpoints)
+      : fine_(fine), midpoints_(midpoints), removed_(vertexCount, 0) {
+    std::vector<uint8_t> used(vertexCount, 0);
+    for (uint32_t v : fine) used[v] = 1;
+    for (uint32_t v = 0; v < vertexCount && v < midpoints.size(); ++v)
+      removed_[v] = used[v] && midpoints[v].exists() && midpoints[v].a < vertexCount && midpoints[v].b < vertexCount ? 1 : 0;
+    // A coarse edge's ends stay.
+    for (uint32_t v = 0; v < vertexCount; ++v)
+      if (removed_[v] && (removed_[midpoints[v].a] || removed_[midpoints[v].b])) removed_[v] = 0;
+  }
+
+  // Groups the fine triangles into coarse ones. The midpoints of every group
+  // that does not fit are the misfits; true when there are none.
+  bool run(std::vector<uint32_t>& misfits) {
+    misfits.clear();
+    buildEdgeMidpoints(misfits);
+    if (misfits.empty()) buildFaces(misfits);
+    if (misfits.empty()) checkCoarseEdges(misfits);
+    std::sort(misfits.begin(), misfits.end());
+    misfits.erase(std::unique(misfits.begin(), misfits.end()), misfits.end());
+    return misfits.empty();
+  }
+
+  SubdivisionPass pass(std::vector<uint32_t>& coarse) const {
+    SubdivisionPass out;
+    coarse.clear();
+    std::unordered_map<uint64_t, uint8_t> directed;
+    for (const CoarseFace& f : faces_) {
+      coarse.insert(coarse.end(), f.corners.begin(), f.corners.end());
+      for (int k = 0; k < 3; ++k) directed[directedKey(f.corners[size_t(k)], f.corners[size_t((k + 1) % 3)])] = 1;
+      if (f.mask == 3 || f.mask == 5 || f.mask == 6) {
+        const int k = codec::firstOfTwoSplits(f.mask);
+        out.diagonals[directedKey(f.corners[size_t((k + 2) % 3)], f.corners[size_t(k)])] = f.diagonal;
+      }
+    }
+    for (uint32_t v = 0; v < removed_.size(); ++v) {
+      if (!removed_[v]) continue;
+      RemovedVertex r;
+      r.vertex = v;
+      // Side X lies left of p2 -> p1: the direction some coarse triangle has.
+      uint32_t a = midpoints_[v].a, b = midpoints_[v].b;
+      if (!directed.count(directedKey(a, b))) std::swap(a, b);
+      r.p2 = a;
+      r.p1 = b;
+      r.sideX = 1;
+      r.sideY = directed.count(directedKey(b, a)) ? 1 : 0;
+      out.removed.push_back(r);
+    }
+    return out;
+  }
+
+ private:
+  // The removed midpoint of each coarse edge; two on one edge are both dropped.
+  void buildEdgeMidpoints(std::vector<uint32_t>& clash) {
+    edgeMidpoint_.clear();
+    for (uint32_t v = 0; v < removed_.size(); ++v) {
+      if (!removed_[v]) continue;
+      auto [it, fresh] = edgeMidpoint_.emplace(edgeKey(midpoints_[v].a, midpoints_[v].b), v);
+      if (!fresh) {
+        clash.push_back(v);
+        clash.push_back(it->second);
+      }
+    }
+  }
+
+  uint32_t midpointOn(uint32_t a, uint32_t b) const {
+    auto it = edgeMidpoint_.find(edgeKey(a, b));
+    return it == edgeMidpoint_.end() ? codec::kNoMidpoint : it->second;
+  }
+
+  // The coarse triangle of each fine triangle: its kept vertices and the
+  // coarse edge ends of its removed ones. Each group must be exactly what
+  // splitting that coarse triangle gives.
+  void buildFaces(std::vector<uint32_t>& bad) {
+    faces_.clear();
+    std::map<Triangle, std::vector<uint32_t>> groups;  // sorted corners -> fine triangles
+    std::vector<Triangle> order;                        // groups by first fine triangle
+    for (uint32_t t = 0; 3 * size_t(t) < fine_.size(); ++t) {
+      uint32_t corners[6];
+      int n = 0;
+      auto add = [&](uint32_t v) {
+        for (int i = 0; i < n; ++i)
+          if (corners[i] == v) return;
+        corners[n++] = v;
+      };
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = fine_[3 * size_t(t) + size_t(k)];
+        if (removed_[v]) {
+          add(midpoints_[v].a);
+          add(midpoints_[v].b);
+        } else {
+          add(v);
+        }
+      }
+      if (n != 3) {
+        dropRemovedOf(t, bad);
+        continue;
+      }
+      Triangle key{corners[0], corners[1], corners[2]};
+      std::sort(key.begin(), key.end());
+      auto [it, fresh] = groups.emplace(key, std::vector<uint32_t>());
+      if (fresh) order.push_back(key);
+      it->second.push_back(t);
+    }
+    for (const Triangle& key : order) {
+      const std::vector<uint32_t>& group = groups[key];
+      std::vector<Triangle> want;
+      for (uint32_t t : group) want.push_back(normalized({fine_[3 * size_t(t)], fine_[3 * size_t(t) + 1], fine_[3 * size_t(t) + 2]}));
+      std::sort(want.begin(), want.end());
+      CoarseFace face;
+      if (fits(key, want, face)) {
+        faces_.push_back(face);
+        continue;
+      }
+      for (uint32_t t : group) dropRemovedOf(t, bad);
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t m = midpointOn(key[size_t(k)], key[size_t((k + 1) % 3)]);
+        if (m != codec::kNoMidpoint) bad.push_back(m);
+      }
+    }
+  }
+
+  // Whether one orientation and diagonal of the coarse triangle gives exactly `want`.
+  bool fits(const Triangle& key, const std::vector<Triangle>& want, CoarseFace& face) const {
+    for (const Triangle& c : {key, Triangle{key[0], key[2], key[1]}}) {
+      uint32_t vertex[6] = {c[0], c[1], c[2], 0, 0, 0};
+      int mask = 0;
+      for (int k = 0; k < 3; ++k) {
+        vertex[3 + k] = midpointOn(c[size_t(k)], c[size_t((k + 1) % 3)]);
+        if (vertex[3 + k] != codec::kNoMidpoint) mask |= 1 << k;
+      }
+      const bool twoSplits = mask == 3 || mask == 5 || mask == 6;
+      for (int d = 0; d < (twoSplits ? 2 : 1); ++d) {
+        uint8_t child[4][3];
+        const int n = codec::subdivideTriangle(mask, d, child);
+        if (size_t(n) != want.size()) continue;
+        std::vector<Triangle> got;
+        for (int i = 0; i < n; ++i) got.push_back(normalized({vertex[child[i][0]], vertex[child[i][1]], vertex[child[i][2]]}));
+        std::sort(got.begin(), got.end());
+        if (got != want) continue;
+        face.corners = c;
+        face.mask = mask;
+        face.diagonal = static_cast<uint8_t>(d);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void dropRemovedOf(uint32_t t, std::vector<uint32_t>& bad) const {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = fine_[3 * size_t(t) + size_t(k)];
+      if (removed_[v]) bad.push_back(v);
+    }
+  }
+
+  // The decoder splits only manifold edges: a midpoint whose coarse edge is
+  // not one stays.
+  void checkCoarseEdges(std::vector<uint32_t>& bad) const {
+    codec::MeshState coarse;
+    for (const CoarseFace& f : faces_) coarse.triangles.insert(coarse.triangles.end(), f.corners.begin(), f.corners.end());
+    codec::buildTwins(coarse);
+    for (uint32_t h = 0; h < coarse.triangles.size(); ++h) {
+      if (coarse.twins[h] != codec::kNonManifold) continue;
+      const uint32_t m = midpointOn(coarse.from(h), coarse.to(h));
+      if (m != codec::kNoMidpoint) bad.push_back(m);
+    }
+  }
+
+  const std::vector<uint32_t>& fine_;
+  const std::vector<CoarseEdge>& midpoints_;
+  std::vector<uint8_t> removed_;
+  std::unordered_map<uint64_t, uint32_t> edgeMidpoint_;
+  std::vector<CoarseFace> faces_;
+};
+
+}  // namespace
+
+SubdivisionPass undoSubdivision(std::vector<uint32_t>& triangles, uint32_t vertexCount, const std::vector<CoarseEdge>& midpoints,
+                                std::vector<uint32_t>& misfits) {
+  Undo undo(triangles, vertexCount, midpoints);
+  if (!undo.run(misfits)) return {};
+  return undo.pass(triangles);
+}
+
+}  // namespace pwmesh

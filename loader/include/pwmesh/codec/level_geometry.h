@@ -1,0 +1,253 @@
+// Step 2 of every refinement level, whatever its connectivity: each new
+// vertex's position, a prediction from its ring plus a detail coefficient, and
+// the attributes of its wedges. The level's splits (SplitRecord) and their
+// sides' polygons are already read. Appendix A.7.6 to A.7.9 of the extension
+// spec describes the same steps.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pwmesh/codec/format.h"
+#include "pwmesh/codec/integer_coder.h"
+#include "pwmesh/codec/lifting.h"
+#include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/codec/refinement_state.h"
+#include "pwmesh/codec/vertex_predictor.h"
+#include "pwmesh/status.h"
+
+namespace pwmesh::codec {
+namespace detail {
+
+// The axes in decreasing order of the normal estimate's squared components
+// `sq` (which it fills), ties by axis index. The detail mostly lies along the
+// normal, so the axis nearest to it is coded first, and its sign tells the
+// others which way the detail points (coefficientSignContext). Against x, y, z
+// in turn, the shared models' mean size ratio to Draco falls 0.7% at Q12 and
+// 1.0% at Q10; the order alone gives about half of it.
+inline void axesByNormal(const int64_t normal[3], __int128 sq[3], int order[3]) {
+  for (int k = 0; k < 3; ++k) {
+    sq[k] = static_cast<__int128>(normal[k]) * normal[k];
+    order[k] = k;
+  }
+  if (sq[order[1]] > sq[order[0]]) std::swap(order[0], order[1]);
+  if (sq[order[2]] > sq[order[1]]) std::swap(order[1], order[2]);
+  if (sq[order[1]] > sq[order[0]]) std::swap(order[0], order[1]);
+}
+
+// The sign model of the coefficient coded `rank`th (axis order[rank]), whose
+// share of the normal is `share`, after the coefficients d of the earlier
+// ranks. The first axis, or any axis while the first coefficient is 0: the
+// normal's sign on the axis, when the axis has a share (contexts 0 to 2).
+// Later axes: the detail is taken to point along the normal the way the first
+// coefficient does, which predicts their signs, in contexts by their share and,
+// on the third axis, by whether the second's sign came out as predicted.
+inline int coefficientSignContext(const int64_t normal[3], const int order[3], const int32_t d[3], int rank, int share) {
+  const int k = order[rank];
+  const int32_t first = d[order[0]];
+  if (rank == 0 || first == 0 || normal[k] == 0) return share == 0 ? kNoSignHint : (normal[k] > 0 ? 2 : 0);
+  const bool along = (first > 0) == (normal[order[0]] > 0);  // the detail points the normal's way
+  auto predicted = [&](int axis) { return along == (normal[axis] > 0); };  // a positive coefficient on that axis
+  int group = share > 0 ? 1 : 0;
+  if (rank == 2 && d[order[1]] != 0) group += (d[order[1]] > 0) == predicted(order[1]) ? 2 : 4;
+  return 3 + 2 * group + (predicted(k) ? 1 : 0);
+}
+
+inline int coefficientClass(int32_t v) {
+  const uint32_t a = v < 0 ? static_cast<uint32_t>(-int64_t(v)) : static_cast<uint32_t>(v);
+  return a == 0 ? 0 : (a < 4 ? 1 : 2);
+}
+
+// Reads (or writes) the geometry of the level whose splits `s` holds, and
+// appends the new vertices to mesh.positions (and their shifts and wedge
+// values to `s`). On failure the mesh's positions are as they were. V0 is the
+// vertex count before the level.
+template <class Coder, class Oracle>
+Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
+                         const QuantGrid& grid, const std::vector<int32_t>& attributeMaxima, bool finalLevel, uint32_t V0) {
+  auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
+  const uint32_t added = static_cast<uint32_t>(s.splits.size());
+  int weightT = 0, weightU = 0;
+  if constexpr (Coder::kIsEncoder) oracle.predictor(mesh, s, weightT, weightU);
+  weightT = coder.codeSymbol(models.predictorWeight, weightT);
+  if (coder.codeBit(models.curvature, weightU > 0 ? 1 : 0))
+    weightU = 1 + static_cast<int>(coder.codeDirect(kCurvatureWeightBits, static_cast<uint32_t>(weightU - 1)));
+  else
+    weightU = 0;
+  // A lifted level codes every coefficient first (its contexts see the moved
+  // coarse vertices), then puts the coarse vertices back, then predicts.
+  int lift = 0;
+  if (mesh.lifting) {
+    const int known = Coder::kIsEncoder ? oracle.lifting() : 0;
+    if (coder.codeBit(models.lifting, known > 0 ? 1 : 0))
+      lift = 1 + static_cast<int>(coder.codeDirect(kLiftingWeightBits, static_cast<uint32_t>(known - 1)));
+  }
+  const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
+  const PositionBounds bounds = positionBounds(grid.maxValue(), mesh.lifting, finalLevel);
+  // The new vertices go straight to the end of mesh.positions (their
+  // predictions read old vertices only); a failure takes them off again, and
+  // puts back the coarse vertices a lifted level restored (`restored` splits).
+  mesh.positions.resize(3 * (size_t(V0) + added));
+  s.details.clear();
+  s.liftedVertices.clear();
+  uint32_t restored = 0;
+  // Moves the ends of split i by `sign` times its lifting move.
+  auto moveEnds = [&](uint32_t i, int sign) {
+    const SplitRecord& r = s.splits[i];
+    const int shift = mesh.adaptive ? s.newShifts[i] : 0;
+    const uint32_t ends[2] = {mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)};
+    int64_t moved[2][3];
+    for (int e = 0; e < 2; ++e)
+      for (int k = 0; k < 3; ++k) {
+        moved[e][k] = mesh.positions[3 * size_t(ends[e]) + size_t(k)] +
+                      sign * liftingMove(lift, int64_t(s.details[3 * size_t(i) + size_t(k)]) * (int64_t(1) << shift));
+        // Far outside what any valid stream holds, and within int32.
+        if (moved[e][k] < -(int64_t(1) << 30) || moved[e][k] > (int64_t(1) << 30)) return false;
+      }
+    for (int e = 0; e < 2; ++e)
+      for (int k = 0; k < 3; ++k) mesh.positions[3 * size_t(ends[e]) + size_t(k)] = static_cast<int32_t>(moved[e][k]);
+    return true;
+  };
+  auto failGeometry = [&](Status status) {
+    while (restored > 0) moveEnds(--restored, +1);
+    mesh.positions.resize(3 * size_t(V0));
+    s.liftedVertices.clear();
+    return status;
+  };
+  s.newWedgeValues.clear();
+  s.newShifts.clear();
+  const int maxShift = grid.bits - kMinAdaptiveBits;
+  const int stride = mesh.attributeStride;
+  models.addAttributeModels(stride);
+  bool ok = true;
+  for (uint32_t i = 0; i < added; ++i) {
+    const SplitRecord& r = s.splits[i];
+    const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
+    int64_t span = 0;
+    int32_t prediction[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
+      span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
+    }
+    if (lift == 0) {
+      PredictionInputs inputs;
+      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
+                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
+      for (int k = 0; k < 3; ++k) prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
+    }
+    // Adaptive precision: the vertex is sent without its `shift` low bits and
+    // rebuilt at the centre of its cell; the prediction drops the same bits.
+    int shift = 0;
+    if (mesh.adaptive) {
+      const int context = std::min<int>(std::min(mesh.precisionShift[a], mesh.precisionShift[b]), kShiftContexts - 1);
+      shift = coder.codeSymbol(models.shift[size_t(context)], Coder::kIsEncoder ? oracle.shift(i) : 0);
+      if (shift > maxShift) return failGeometry(corrupt("a vertex's precision is below the minimum"));
+      for (int k = 0; k < 3; ++k) prediction[k] >>= shift;
+      span >>= shift;
+      s.newShifts.push_back(static_cast<uint8_t>(shift));
+    }
+    const int scale = std::min(bitLength(static_cast<uint32_t>(std::min<int64_t>(span, UINT32_MAX))), kCoefficientScaleBuckets - 1);
+    // The detail mostly lies along the surface normal, estimated from the
+    // split edge and the two apexes: its axis shares select the models and its
+    // sign (the surface is oriented) hints at the detail's sign.
+    const uint32_t x = s.polygon[r.sideBegin[0] + r.sideCount[0]];
+    int64_t across[3], edge[3];
+    for (int k = 0; k < 3; ++k) {
+      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
+      edge[k] = pb - pa;
+      across[k] = r.sideCount[1] ? px - mesh.positions[3 * s.polygon[r.sideBegin[1] + r.sideCount[1]] + k] : 2 * px - pa - pb;
+    }
+    const int64_t normal[3] = {edge[1] * across[2] - edge[2] * across[1], edge[2] * across[0] - edge[0] * across[2],
+                               edge[0] * across[1] - edge[1] * across[0]};
+    IntegerModel* scaleModels = &models.coefficient[scale * kCoefficientAxisContexts];
+    int32_t d[3] = {0, 0, 0};
+    __int128 sq[3];
+    int order[3];
+    detail::axesByNormal(normal, sq, order);
+    const __int128 n2 = sq[0] + sq[1] + sq[2];
+    int earlier = 0;
+    for (int rank = 0; rank < 3; ++rank) {
+      const int k = order[rank];
+      const int share = 2 * sq[k] > n2 ? 2 : (8 * sq[k] > n2 ? 1 : 0);
+      const int sign = detail::coefficientSignContext(normal, order, d, rank, share);
+      d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], Coder::kIsEncoder ? oracle.coefficient(i, k, prediction[k]) : 0, ok, sign);
+      earlier = std::max(earlier, detail::coefficientClass(d[k]));
+    }
+    for (int k = 0; k < 3 && lift == 0; ++k) {
+      const int64_t v = int64_t(prediction[k]) + d[k];
+      if (!ok || v < (bounds.low >> shift) || v > (bounds.high >> shift))
+        return failGeometry(corrupt("a vertex falls outside the quantization grid"));
+      mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>(cellCentre(v, shift));
+    }
+    if (lift > 0) {
+      if (!ok) return failGeometry(corrupt("a coefficient is out of range"));
+      s.details.insert(s.details.end(), d, d + 3);
+    }
+    // Attributes of the new wedges, predicted from the parents' wedges on the same side.
+    for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
+      if (side == 1 && r.wedge[1] == r.wedge[0]) break;
+      const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
+      const int m = r.sideCount[side];
+      const uint32_t wa = pw[side == 0 ? m + 1 : 0], wb = pw[side == 0 ? 0 : m + 1];
+      for (int c = 0; c < stride; ++c) {
+        const int64_t va = mesh.wedgeValues[size_t(wa) * size_t(stride) + size_t(c)];
+        const int64_t vb = mesh.wedgeValues[size_t(wb) * size_t(stride) + size_t(c)];
+        const int64_t both = va + vb;
+        const int32_t pred = static_cast<int32_t>(both >= 0 ? both / 2 : -((-both + 1) / 2));  // floor((va + vb) / 2)
+        const int bucket = std::min(bitLength(static_cast<uint32_t>(va > vb ? va - vb : vb - va)), kAttributeScaleBuckets - 1);
+        const int32_t delta = codeInteger(coder, models.attribute[size_t(c) * kAttributeScaleBuckets + size_t(bucket)],
+                                          Coder::kIsEncoder ? oracle.wedgeValue(i, side, c, pred) : 0, ok);
+        const int64_t value = int64_t(pred) + delta;
+        const int32_t bound = attributeMaxima[size_t(c)];
+        if (!ok || (bound >= 0 && (value < 0 || value > bound)) || value < INT32_MIN || value > INT32_MAX)
+          return failGeometry(corrupt("an attribute value falls outside its range"));
+        s.newWedgeValues.push_back(static_cast<int32_t>(value));
+      }
+    }
+  }
+  if constexpr (!Coder::kIsEncoder) {
+    if (coder.overran()) return failGeometry(Status(StatusCode::Truncated, "level ends before its last symbol"));
+  }
+  if (lift > 0) {
+    // Restore the coarse vertices, then predict from them as an unlifted level would.
+    for (; restored < added; ++restored) {
+      if (!moveEnds(restored, -1)) return failGeometry(corrupt("a lifted vertex moves out of range"));
+      const SplitRecord& r = s.splits[restored];
+      s.liftedVertices.push_back(mesh.from(r.firstHalfEdge));
+      s.liftedVertices.push_back(mesh.to(r.firstHalfEdge));
+    }
+    for (uint32_t i = 0; i < added; ++i) {
+      const SplitRecord& r = s.splits[i];
+      for (uint32_t v : {mesh.from(r.firstHalfEdge), mesh.to(r.firstHalfEdge)})
+        for (int k = 0; k < 3; ++k) {
+          const int64_t p = mesh.positions[3 * size_t(v) + size_t(k)];
+          if (p < bounds.low || p > bounds.high) return failGeometry(corrupt("a lifted vertex moves out of range"));
+        }
+    }
+    for (uint32_t i = 0; i < added; ++i) {
+      const SplitRecord& r = s.splits[i];
+      PredictionInputs inputs;
+      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
+                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
+      const int shift = mesh.adaptive ? s.newShifts[i] : 0;
+      for (int k = 0; k < 3; ++k) {
+        const int64_t v = int64_t(predictAxis(inputs, k, weightT, weightU, maxValue) >> shift) + s.details[3 * size_t(i) + size_t(k)];
+        if (v < (bounds.low >> shift) || v > (bounds.high >> shift))
+          return failGeometry(corrupt("a vertex falls outside the quantization grid"));
+        mesh.positions[3 * (size_t(V0) + i) + k] = static_cast<int32_t>(cellCentre(v, shift));
+      }
+    }
+  }
+  // The last level of a lifted stream lies on the grid: the vertices no later
+  // level moved back are checked here.
+  if (mesh.lifting && finalLevel) {
+    for (size_t j = 0; j < 3 * size_t(V0); ++j)
+      if (mesh.positions[j] < 0 || mesh.positions[j] > maxValue) return failGeometry(corrupt("the last level lies off the grid"));
+  }
+  return Status::ok();
+}
+
+}  // namespace detail
+}  // namespace pwmesh::codec

@@ -1,0 +1,147 @@
+// What the refinement levels share: the adaptive models, which persist from
+// level to level, the records of a level's new vertices, the scratch buffers,
+// and what the encoder's oracle answers (the decoder's knows nothing).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "pwmesh/codec/entropy_models.h"
+#include "pwmesh/codec/format.h"
+#include "pwmesh/codec/integer_coder.h"
+#include "pwmesh/codec/mesh_state.h"
+
+namespace pwmesh::codec {
+
+constexpr int kSplitLengthBuckets = 10;
+constexpr uint32_t kPrefetchAhead = 16;  // half-edges
+constexpr int kSplitContexts = 3 * 2 * 2 * kSplitLengthBuckets;  // longest-edge class x boundary x near-a-hole x length
+constexpr int kApexClasses = 5;
+constexpr int kSideKinds = 5;         // first side (interior, boundary edge), second side after m = 1, 2, 3+
+constexpr int kSideSteps = 4;         // the walk's step: 1, 2, 3, 4+
+constexpr int kSideLengthBuckets = 5; // the crossed edge's length against the split edge's
+constexpr int kSideContexts = kSideKinds * kSideSteps * kSideLengthBuckets * 4;  // x longest in each triangle
+constexpr int kCoefficientScaleBuckets = 16;
+constexpr int kCoefficientAxisContexts = 9;  // the axis's share of the normal x the earlier axes' magnitude
+constexpr int kAttributeScaleBuckets = 8;
+// A subdivision level's split bits: boundary x how many of the four wing edges
+// are decided (0..4) and how many of those split.
+constexpr int kSubdivisionSplitContexts = 2 * 15;
+constexpr int kDiagonalContexts = 3;
+constexpr uint32_t kNoMidpoint = UINT32_MAX;  // which of a 1:3 quad's diagonals looks shorter, or neither
+
+// Adaptive models of the refinement levels. They persist from level to level,
+// so decoding level k needs levels 0..k-1 first (as it must anyway).
+struct RefinementModels {
+  BitModel split[kSplitContexts];
+  // Side sizes, one "the strip goes on" bit per step of the walk (see walkSide).
+  BitModel sideMore[kSideContexts];
+  IntegerModel coefficient[kCoefficientScaleBuckets * kCoefficientAxisContexts];
+  std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
+  // Adaptive precision: a new vertex's shift, by the smaller of its parents' shifts.
+  std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
+  // Each level's predictor (see vertex_predictor.h): the centroid's weight t,
+  // and whether a curvature term follows.
+  FrequencyModel predictorWeight = FrequencyModel(kPredictorWeights);
+  BitModel curvature;
+  // In a lifted stream: whether the level lifts (its weight follows as direct bits).
+  BitModel lifting;
+  // Each level's kind: general (splits with walked sides) or subdivision
+  // (every coarse edge may split, and the triangles split 1:2, 1:3 or 1:4).
+  BitModel subdivisionLevel;
+  BitModel subdivisionSplit[kSubdivisionSplitContexts];
+  BitModel diagonal[kDiagonalContexts];
+
+  // A detail is typically a sixteenth of its split edge's span: the exponent
+  // models of scale bucket s start from mode max(1, s - 4) (measured on the
+  // shared models, whose trained models peak there).
+  RefinementModels() {
+    for (int s = 0; s < kCoefficientScaleBuckets; ++s) {
+      IntegerModel prior;
+      setExponentPrior(prior, std::max(1, s - 4));
+      std::fill_n(&coefficient[s * kCoefficientAxisContexts], kCoefficientAxisContexts, prior);
+    }
+  }
+  // The attribute models, made at the first level that needs them: an
+  // attribute delta is typically a half of its parents' difference, so bucket
+  // b starts from mode max(1, b - 1).
+  void addAttributeModels(int stride) {
+    if (attribute.size() >= size_t(stride) * kAttributeScaleBuckets) return;
+    const size_t made = attribute.size();
+    attribute.resize(size_t(stride) * kAttributeScaleBuckets);
+    for (size_t j = made; j < attribute.size(); ++j) {
+      const int bucket = static_cast<int>(j % kAttributeScaleBuckets);
+      setExponentPrior(attribute[j], std::max(1, bucket - 1));
+    }
+  }
+};
+
+// One new vertex found while reading a level.
+struct SplitRecord {
+  uint32_t firstHalfEdge;   // a->b, in the triangle where the edge was visited
+  uint32_t sideBegin[2];    // offsets into RefinementScratch::polygon for each side
+  uint8_t sideCount[2];     // m of each side (0 for the missing side of a boundary edge)
+  uint32_t wedge[2];        // the new vertex's wedge on each side (the same one unless a seam runs a-c-b)
+};
+
+// Buffers reused from level to level so that refinement allocates only when the
+// mesh grows.
+struct RefinementScratch {
+  std::vector<SplitRecord> splits;
+  std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
+  std::vector<uint32_t> polygonWedges; // parallel to polygon: each vertex's wedge on that side
+  std::vector<uint32_t> holeFaces;     // per side: the m coarse triangles it replaces, in walk order
+  std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
+  std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
+  // Per coarse triangle: bit 0, replaced in this level; bit 1 + k, its half-edge
+  // k is an outer edge of its hole. All clear between levels except at the
+  // last level's holeFaces, and cleared there, not whole: a level costs what it changes.
+  std::vector<uint8_t> consumed;
+  // Per vertex: 1 while the split being read uses it (the distinctness check).
+  // All clear between splits; marksDirty says a failed level left some set.
+  std::vector<uint8_t> inSplit;
+  bool marksDirty = false;
+  std::vector<int32_t> newWedgeValues; // attributeStride per new wedge
+  std::vector<uint8_t> newShifts;      // adaptive precision of each new vertex
+  std::vector<int32_t> details;        // a lifted level's coefficients, 3 per split, until its coarse vertices are restored
+  // The old vertices a lifted level moved, in split order (a vertex that ends
+  // several split edges appears once for each); empty when it did not lift.
+  std::vector<uint32_t> liftedVertices;
+  // A subdivision level's new vertex on each coarse half-edge (kNoMidpoint
+  // where the edge does not split), and the diagonal of each triangle that
+  // splits 1:3.
+  std::vector<uint32_t> midpointOf;
+  std::vector<uint8_t> diagonals;
+
+  // Heap bytes of every buffer above: a new one goes in here too.
+  size_t memoryBytes() const {
+    return capacityBytes(splits) + capacityBytes(polygon) + capacityBytes(polygonWedges) + capacityBytes(holeFaces) +
+           capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(inSplit) +
+           capacityBytes(newWedgeValues) +
+           capacityBytes(newShifts) + capacityBytes(details) + capacityBytes(liftedVertices) + capacityBytes(midpointOf) +
+           capacityBytes(diagonals);
+  }
+};
+
+// What the encoder knows and the decoder reads. The decoder uses NoOracle.
+struct NoOracle {
+  struct Split {
+    bool split = false;
+    int firstSide = 0, secondSide = 0;
+  };
+  Split splitAt(const MeshState&, uint32_t /*halfEdge*/) { return {}; }
+  // The level's predictor weights t and u (see vertex_predictor.h).
+  void predictor(const MeshState&, const RefinementScratch&, int& /*t*/, int& /*u*/) {}
+  int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
+  int32_t wedgeValue(uint32_t /*split*/, int /*side*/, int /*component*/, int32_t /*prediction*/) { return 0; }
+  int shift(uint32_t /*split*/) { return 0; }
+  // The level's lifting weight (lifting.h), 0 for none.
+  int lifting() { return 0; }
+  // Whether the level is a subdivision level (subdivision_level.h), and the
+  // diagonal of coarse triangle f, which splits 1:3 with half-edges k and k+1 split.
+  bool subdivision() { return false; }
+  int diagonal(const MeshState&, uint32_t /*f*/, int /*k*/) { return 0; }
+};
+
+}  // namespace pwmesh::codec

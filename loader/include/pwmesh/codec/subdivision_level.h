@@ -1,0 +1,247 @@
+// A subdivision level: the inverse of a pass that took out, all at once, the
+// vertices a 1:4 subdivision added. Each coarse edge carries one bit: split or
+// not. Then every coarse triangle splits by how many of its edges split: 1:2,
+// 1:3 (one more bit picks the diagonal of the quad it leaves), 1:4, or not at
+// all. There are no walks; in a regular region every bit is a 1 and costs
+// almost nothing, where general levels (refinement.h) would take three or four
+// passes, each with a bit per coarse edge that is far from certain.
+//
+// The geometry is a general level's (level_geometry.h): each split is recorded
+// as a general split whose sides are the single triangles beside its edge.
+// Appendix A.7.11 of the extension spec describes the same steps.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pwmesh/codec/format.h"
+#include "pwmesh/codec/level_geometry.h"
+#include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/codec/refinement_state.h"
+#include "pwmesh/status.h"
+
+namespace pwmesh::codec {
+
+// The children of a coarse triangle as corner codes: 0..2 is coarse corner k,
+// 3..5 the new vertex on half-edge k (corner k -> corner k+1). `mask` has bit
+// k set when half-edge k splits. With two split half-edges k and k+1, the quad
+// c_k, m_k, m_(k+1), c_(k+2) is cut along c_k - m_(k+1) (diagonal 0) or
+// m_k - c_(k+2) (diagonal 1). Returns the number of children, 1 + the number
+// of split edges; the first takes the coarse triangle's place.
+inline int subdivideTriangle(int mask, int diagonal, uint8_t out[4][3]) {
+  auto put = [&](int i, int x, int y, int z) {
+    out[i][0] = static_cast<uint8_t>(x);
+    out[i][1] = static_cast<uint8_t>(y);
+    out[i][2] = static_cast<uint8_t>(z);
+  };
+  auto corner = [](int k) { return k % 3; };
+  auto mid = [](int k) { return 3 + k % 3; };
+  switch (mask) {
+    case 0:
+      put(0, 0, 1, 2);
+      return 1;
+    case 1: case 2: case 4: {
+      const int k = mask == 1 ? 0 : (mask == 2 ? 1 : 2);
+      put(0, corner(k), mid(k), corner(k + 2));
+      put(1, mid(k), corner(k + 1), corner(k + 2));
+      return 2;
+    }
+    case 3: case 6: case 5: {
+      const int k = mask == 3 ? 0 : (mask == 6 ? 1 : 2);  // half-edges k and k+1 split
+      put(0, mid(k), corner(k + 1), mid(k + 1));
+      if (diagonal == 0) {
+        put(1, corner(k), mid(k), mid(k + 1));
+        put(2, corner(k), mid(k + 1), corner(k + 2));
+      } else {
+        put(1, corner(k), mid(k), corner(k + 2));
+        put(2, mid(k), mid(k + 1), corner(k + 2));
+      }
+      return 3;
+    }
+    default:
+      put(0, mid(0), mid(1), mid(2));
+      put(1, corner(0), mid(0), mid(2));
+      put(2, mid(0), corner(1), mid(1));
+      put(3, mid(2), mid(1), corner(2));
+      return 4;
+  }
+}
+
+// The first of the two split half-edges of a triangle with exactly two.
+inline int firstOfTwoSplits(int mask) { return mask == 3 ? 0 : (mask == 6 ? 1 : 2); }
+
+namespace detail {
+
+// The split bit's context: how many of the four other edges of the triangles
+// beside the edge are already decided (visited, or never split because they
+// are non-manifold), and how many of those split; and whether the edge is on
+// the boundary.
+inline int subdivisionSplitContext(const MeshState& mesh, const std::vector<uint32_t>& midpointOf, uint32_t h, int32_t twin) {
+  int decided = 0, split = 0;
+  auto wing = [&](uint32_t x) {
+    const int32_t t = mesh.twins[x];
+    if (t == kNonManifold) {
+      ++decided;
+      return;
+    }
+    const uint32_t canonical = t >= 0 && static_cast<uint32_t>(t) < x ? static_cast<uint32_t>(t) : x;
+    if (canonical >= h) return;
+    ++decided;
+    if (midpointOf[x] != kNoMidpoint) ++split;
+  };
+  wing(nextHalfEdge(h));
+  wing(prevHalfEdge(h));
+  if (twin >= 0) {
+    wing(nextHalfEdge(static_cast<uint32_t>(twin)));
+    wing(prevHalfEdge(static_cast<uint32_t>(twin)));
+  }
+  return (twin < 0 ? 15 : 0) + decided * (decided + 1) / 2 + split;
+}
+
+// The diagonal bit's context, from the coarse corners alone (the new vertices
+// are not decoded yet): which diagonal would be shorter if m_k and m_(k+1)
+// were the midpoints of their edges.
+inline int diagonalContext(const MeshState& mesh, uint32_t f, int k) {
+  const int32_t* A = &mesh.positions[3 * size_t(mesh.triangles[3 * size_t(f) + size_t(k)])];
+  const int32_t* B = &mesh.positions[3 * size_t(mesh.triangles[3 * size_t(f) + size_t((k + 1) % 3)])];
+  const int32_t* C = &mesh.positions[3 * size_t(mesh.triangles[3 * size_t(f) + size_t((k + 2) % 3)])];
+  int64_t d0 = 0, d1 = 0;  // twice each diagonal, squared: 2A - B - C and A + B - 2C
+  for (int a = 0; a < 3; ++a) {
+    const int64_t x = 2 * int64_t(A[a]) - B[a] - C[a], y = int64_t(A[a]) + B[a] - 2 * int64_t(C[a]);
+    d0 += x * x;
+    d1 += y * y;
+  }
+  return d0 < d1 ? 0 : (d0 > d1 ? 1 : 2);
+}
+
+// The side of a split that lies in triangle f, with its polygon P = to, apex,
+// from of the half-edge of f on the split edge.
+inline void addSubdivisionSide(const MeshState& mesh, RefinementScratch& s, uint32_t e) {
+  const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
+  s.polygon.push_back(mesh.triangles[n]);
+  s.polygon.push_back(mesh.triangles[p]);
+  s.polygon.push_back(mesh.triangles[e]);
+  if (mesh.hasWedges()) {
+    s.polygonWedges.push_back(mesh.cornerWedges[n]);
+    s.polygonWedges.push_back(mesh.cornerWedges[p]);
+    s.polygonWedges.push_back(mesh.cornerWedges[e]);
+  }
+}
+
+// Reads (or writes) a subdivision level and applies it to `mesh`; as
+// refineLevel, which has read the level's kind and cleared the scratch. On
+// failure `mesh` is unchanged.
+template <class Coder, class Oracle>
+Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& models, RefinementScratch& s, MeshState& mesh,
+                              const QuantGrid& grid, const LevelEntry& expected, const std::vector<int32_t>& attributeMaxima,
+                              bool finalLevel) {
+  const uint32_t V0 = mesh.vertexCount(), F0 = mesh.triangleCount(), W0 = mesh.wedgeCount();
+  auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
+  const bool wedges = mesh.hasWedges();
+
+  // 1. Connectivity: a bit per codable edge, then a diagonal per 1:3 triangle.
+  s.midpointOf.assign(3 * size_t(F0), kNoMidpoint);
+  uint32_t addedTriangles = 0, addedWedges = 0;
+  for (uint32_t h = 0; h < 3 * F0; ++h) {
+    const int32_t twin = mesh.twins[h];
+    if (twin == kNonManifold) continue;
+    if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
+    const int context = subdivisionSplitContext(mesh, s.midpointOf, h, twin);
+    const bool known = Coder::kIsEncoder && oracle.splitAt(mesh, h).split;
+    if (!coder.codeBit(models.subdivisionSplit[context], known ? 1 : 0)) continue;
+    const uint32_t c = V0 + static_cast<uint32_t>(s.splits.size());
+    if (c >= expected.vertexCount) return corrupt("a subdivision level splits more edges than its table entry says");
+    s.midpointOf[h] = c;
+    SplitRecord r{};
+    r.firstHalfEdge = h;
+    r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
+    addSubdivisionSide(mesh, s, h);
+    r.sideCount[0] = 1;
+    r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
+    if (twin >= 0) {
+      s.midpointOf[static_cast<uint32_t>(twin)] = c;
+      addSubdivisionSide(mesh, s, static_cast<uint32_t>(twin));
+      r.sideCount[1] = 1;
+    }
+    addedTriangles += twin >= 0 ? 2 : 1;
+    if (wedges) {
+      // As in a general level: a seam along a-b runs on along a-c-b.
+      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin[0];
+      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin[1];
+      const bool seam = twin >= 0 && (wf[2] != wg[0] || wf[0] != wg[2]);
+      r.wedge[0] = W0 + addedWedges++;
+      r.wedge[1] = seam ? W0 + addedWedges++ : r.wedge[0];
+    }
+    s.splits.push_back(r);
+  }
+  const uint32_t added = static_cast<uint32_t>(s.splits.size());
+  if (!wedges) addedWedges = added;
+  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount ||
+      uint64_t(W0) + addedWedges != expected.wedgeCount)
+    return corrupt("level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
+                   " triangles, but its table entry says otherwise");
+  auto maskOf = [&](uint32_t f) {
+    int mask = 0;
+    for (int k = 0; k < 3; ++k)
+      if (s.midpointOf[3 * size_t(f) + size_t(k)] != kNoMidpoint) mask |= 1 << k;
+    return mask;
+  };
+  s.diagonals.assign(F0, 0);
+  for (uint32_t f = 0; f < F0; ++f) {
+    const int mask = maskOf(f);
+    if (mask != 3 && mask != 5 && mask != 6) continue;
+    const int k = firstOfTwoSplits(mask);
+    const int known = Coder::kIsEncoder ? oracle.diagonal(mesh, f, k) : 0;
+    s.diagonals[f] = static_cast<uint8_t>(coder.codeBit(models.diagonal[diagonalContext(mesh, f, k)], known));
+  }
+
+  // 2. Geometry, as in a general level.
+  PWMESH_RETURN_IF_ERROR(codeLevelGeometry(coder, oracle, models, s, mesh, grid, attributeMaxima, finalLevel, V0));
+
+  // 3. Topology: each coarse triangle's first child takes its place; the
+  //    others are appended in triangle order.
+  const uint32_t F1 = F0 + addedTriangles;
+  mesh.triangles.resize(3 * size_t(F1));
+  if (wedges) mesh.cornerWedges.resize(3 * size_t(F1));
+  uint32_t appended = F0;
+  for (uint32_t f = 0; f < F0; ++f) {
+    const int mask = maskOf(f);
+    if (mask == 0) continue;
+    uint32_t vertex[6], wedge[6] = {0, 0, 0, 0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t h = 3 * f + uint32_t(k);
+      vertex[k] = mesh.triangles[h];
+      vertex[3 + k] = s.midpointOf[h];
+      if (!wedges) continue;
+      wedge[k] = mesh.cornerWedges[h];
+      if (vertex[3 + k] != kNoMidpoint) {
+        const SplitRecord& r = s.splits[vertex[3 + k] - V0];
+        wedge[3 + k] = r.wedge[r.firstHalfEdge == h ? 0 : 1];  // side 0 lies in the triangle of firstHalfEdge
+      }
+    }
+    uint8_t child[4][3];
+    const int n = subdivideTriangle(mask, s.diagonals[f], child);
+    for (int i = 0; i < n; ++i) {
+      const uint32_t slot = i == 0 ? f : appended++;
+      for (int j = 0; j < 3; ++j) {
+        mesh.triangles[3 * size_t(slot) + size_t(j)] = vertex[child[i][j]];
+        if (wedges) mesh.cornerWedges[3 * size_t(slot) + size_t(j)] = wedge[child[i][j]];
+      }
+    }
+  }
+  if (!finalLevel) buildTwins(mesh);
+  else releaseMemory(mesh.twins);
+  if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
+  if (wedges) {
+    for (uint32_t i = 0; i < added; ++i) {
+      mesh.wedgeVertex.push_back(V0 + i);
+      if (s.splits[i].wedge[1] != s.splits[i].wedge[0]) mesh.wedgeVertex.push_back(V0 + i);
+    }
+    mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
+  }
+  return Status::ok();
+}
+
+}  // namespace detail
+}  // namespace pwmesh::codec
