@@ -49,13 +49,13 @@ void checkGolden(const std::string& name, const test::TestMesh& mesh, const Enco
 
 TEST(GoldenStream, UniformTorus) { checkGolden("torus_q12.pwm", test::makeTorus(24, 12), {}); }
 
-// A 1:4 subdivision, which the encoder undoes first along its coarse edges:
-// the same format, from the other path through the analysis.
+// A 1:4 subdivision, which the encoder undoes at once with a subdivision
+// level (subdivision_level.h): the other kind of level.
 TEST(GoldenStream, SubdividedIcosahedron) {
   const test::TestMesh mesh = test::makeSubdividedIcosahedron(3);
   auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount());
   ASSERT_TRUE(encoded.isOk());
-  EXPECT_GT(encoded->subdivisionMidpoints, 0u) << "the stream no longer comes from the subdivision passes";
+  EXPECT_GT(encoded->subdivisionMidpoints, 0u) << "the stream no longer comes from the subdivision level";
   checkGolden("icosahedron_subdivided_q12.pwm", mesh, {});
 }
 

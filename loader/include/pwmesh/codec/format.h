@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 7: the constants and the level table. The
+// The pwmesh bitstream, version 8: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -23,7 +23,8 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // adaptively, and may add a curvature term (vertex_predictor.h); 6: a stream
 // may lift (kFlagLifting, lifting.h); 7: a new vertex's coefficients follow
 // the axes in order of the normal estimate, and the first one's sign predicts
-// the others' (refinement.h, axesByNormal).
+// the others' (level_geometry.h, axesByNormal); 8: a level may be a
+// subdivision level, which undoes a 1:4 subdivision at once (subdivision_level.h).
 constexpr uint8_t kVersionMajor = 8;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 

@@ -28,8 +28,8 @@ constexpr int kAttributeScaleBuckets = 8;
 // A subdivision level's split bits: boundary x how many of the four wing edges
 // are decided (0..4) and how many of those split.
 constexpr int kSubdivisionSplitContexts = 2 * 15;
-constexpr int kDiagonalContexts = 3;
-constexpr uint32_t kNoMidpoint = UINT32_MAX;  // which of a 1:3 quad's diagonals looks shorter, or neither
+constexpr int kDiagonalContexts = 3;  // which of a 1:3 quad's diagonals looks shorter, or neither
+constexpr uint32_t kNoMidpoint = UINT32_MAX;
 
 // Adaptive models of the refinement levels. They persist from level to level,
 // so decoding level k needs levels 0..k-1 first (as it must anyway).
