@@ -115,9 +115,9 @@ TEST(ProgressiveCodec, WgcStaysLossless) {
   roundTrip(test::makeGrid(20), options, true, "grid wgc");
 }
 
-// A 1:4 subdivision is undone first, each of the last split's vertices along
-// the coarse edge it splits: the stream is smaller than the general
-// analysis's, and still lossless and deterministic.
+// A 1:4 subdivision is undone first, all of the last split's vertices in one
+// subdivision level: the stream is smaller than the general analysis's, and
+// still lossless and deterministic.
 TEST(ProgressiveCodec, UndoesASubdivisionFirst) {
   uint32_t firstAdded = 0;
   const TestMesh m = test::makeSubdividedIcosahedron(4, &firstAdded);
@@ -129,11 +129,34 @@ TEST(ProgressiveCodec, UndoesASubdivisionFirst) {
   auto general = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
   ASSERT_TRUE(aware.isOk() && again.isOk() && general.isOk());
   const uint32_t added = m.vertexCount() - firstAdded;
-  EXPECT_GE(aware->subdivisionMidpoints, added * 9 / 10);
-  EXPECT_LE(aware->subdivisionMidpoints, added);
+  EXPECT_EQ(aware->subdivisionMidpoints, added);
   EXPECT_EQ(general->subdivisionMidpoints, 0u);
   EXPECT_LT(aware->bytes.size(), general->bytes.size());
   EXPECT_EQ(aware->bytes, again->bytes);
+  // The finest level is the subdivision level, and the only one.
+  ASSERT_GE(aware->levels.size(), 2u);
+  EXPECT_TRUE(aware->levels.back().subdivision);
+  EXPECT_EQ(aware->levels.back().vertices - aware->levels[aware->levels.size() - 2].vertices, added);
+  for (size_t i = 0; i + 1 < aware->levels.size(); ++i) EXPECT_FALSE(aware->levels[i].subdivision) << "level " << i;
+  for (const EncodedLevel& l : general->levels) EXPECT_FALSE(l.subdivision);
+}
+
+// Where flipped edges break the pattern, general passes take the misfits out
+// first; the subdivision level takes the rest, and every level stays valid.
+TEST(ProgressiveCodec, SubdivisionWithMisfitsStaysLossless) {
+  const TestMesh m = test::makeFlippedSubdivision(4, 12);
+  EncodeOptions options;
+  roundTrip(m, options, true, "flipped subdivision");
+  auto aware = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  options.subdivisionAware = false;
+  auto general = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  ASSERT_TRUE(aware.isOk() && general.isOk());
+  const auto subdivisionLevels =
+      std::count_if(aware->levels.begin(), aware->levels.end(), [](const EncodedLevel& l) { return l.subdivision; });
+  EXPECT_EQ(subdivisionLevels, 1);
+  ASSERT_GE(aware->levels.size(), 3u);
+  EXPECT_FALSE(aware->levels.back().subdivision) << "the misfits' passes are the finest levels";
+  EXPECT_LT(aware->bytes.size(), general->bytes.size());
 }
 
 // The subdivision's passes are kept only when they give the smaller stream;
@@ -241,17 +264,19 @@ TEST(ProgressiveCodec, Deterministic) {
   EXPECT_EQ(a->bytes, b->bytes);
 }
 
+// A general stream, and one with a subdivision level.
 TEST(ProgressiveCodec, TruncatedStreamsFailCleanly) {
-  TestMesh m = test::makeTorus(24, 16);
-  auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
-  ASSERT_TRUE(s.isOk());
-  const std::vector<uint8_t>& bytes = s->bytes;
-  for (size_t n = 0; n < bytes.size(); ++n) {
-    codec::StreamDecoder d;
-    Status st = d.decodeStream(bytes.data(), n);
-    ASSERT_FALSE(st.isOk()) << "prefix of " << n << " bytes decoded completely";
-    // Whatever was decoded is a valid mesh.
-    for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
+  for (const TestMesh& m : {test::makeTorus(24, 16), test::makeFlippedSubdivision(3, 4)}) {
+    auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+    ASSERT_TRUE(s.isOk());
+    const std::vector<uint8_t>& bytes = s->bytes;
+    for (size_t n = 0; n < bytes.size(); ++n) {
+      codec::StreamDecoder d;
+      Status st = d.decodeStream(bytes.data(), n);
+      ASSERT_FALSE(st.isOk()) << "prefix of " << n << " bytes decoded completely";
+      // Whatever was decoded is a valid mesh.
+      for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
+    }
   }
 }
 
@@ -358,19 +383,49 @@ TEST(ProgressiveCodec, TruncatedLiftedStreamsFailCleanly) {
 }
 
 TEST(ProgressiveCodec, CorruptBytesNeverCrash) {
-  TestMesh m = test::makeTorus(24, 16);
+  for (const TestMesh& m : {test::makeTorus(24, 16), test::makeSubdividedIcosahedron(3)}) {
+    auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+    ASSERT_TRUE(s.isOk());
+    uint32_t seed = 12345;
+    int failures = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+      std::vector<uint8_t> bytes = s->bytes;
+      seed = seed * 1664525u + 1013904223u;
+      const size_t at = codec::kHeaderFixedBytes + seed % (bytes.size() - codec::kHeaderFixedBytes);
+      bytes[at] ^= static_cast<uint8_t>(1u << (seed >> 29));
+      codec::StreamDecoder d;
+      if (!d.decodeStream(bytes.data(), bytes.size()).isOk()) ++failures;
+      for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
+    }
+    EXPECT_GT(failures, 0);
+  }
+}
+
+// A subdivision level that fails (bad bytes) leaves the mesh of the last good
+// level as it was.
+TEST(ProgressiveCodec, FailedSubdivisionLevelLeavesTheMeshAlone) {
+  const TestMesh m = test::makeSubdividedIcosahedron(3);
   auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
   ASSERT_TRUE(s.isOk());
-  uint32_t seed = 12345;
+  ASSERT_TRUE(s->levels.back().subdivision);
+  const uint32_t level = static_cast<uint32_t>(s->levels.size() - 1);
+  uint32_t seed = 99;
   int failures = 0;
-  for (int trial = 0; trial < 300; ++trial) {
-    std::vector<uint8_t> bytes = s->bytes;
-    seed = seed * 1664525u + 1013904223u;
-    const size_t at = codec::kHeaderFixedBytes + seed % (bytes.size() - codec::kHeaderFixedBytes);
-    bytes[at] ^= static_cast<uint8_t>(1u << (seed >> 29));
+  for (int trial = 0; trial < 200; ++trial) {
     codec::StreamDecoder d;
-    if (!d.decodeStream(bytes.data(), bytes.size()).isOk()) ++failures;
-    for (uint32_t v : d.mesh().triangles) ASSERT_LT(v, d.mesh().vertexCount());
+    ASSERT_TRUE(d.decodeStream(s->bytes.data(), s->bytes.size(), level - 1).isOk());
+    const codec::MeshState before = d.mesh();
+    const uint64_t offset = d.levelOffset(level);
+    std::vector<uint8_t> bad(s->bytes.begin() + std::ptrdiff_t(offset), s->bytes.end());
+    seed = seed * 1664525u + 1013904223u;
+    bad[seed % bad.size()] ^= static_cast<uint8_t>(1u << (seed >> 29));
+    if (d.decodeNext(bad.data(), bad.size()).isOk()) continue;
+    ++failures;
+    EXPECT_EQ(d.mesh().positions, before.positions);
+    EXPECT_EQ(d.mesh().triangles, before.triangles);
+    EXPECT_EQ(d.mesh().twins, before.twins);
+    // The good bytes still decode the level.
+    EXPECT_TRUE(d.decodeNext(s->bytes.data() + offset, s->bytes.size() - offset).isOk());
   }
   EXPECT_GT(failures, 0);
 }

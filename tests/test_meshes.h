@@ -148,4 +148,35 @@ inline TestMesh makeSubdividedIcosahedron(int levels, uint32_t* firstAdded = nul
   return m;
 }
 
+// The subdivided icosahedron with `flips` of its edges flipped, spread over
+// the mesh: where a flip breaks the 1:4 pattern, the midpoints around it no
+// longer make up the split of a coarse triangle (the encoder's misfits).
+inline TestMesh makeFlippedSubdivision(int levels, int flips) {
+  TestMesh m = makeSubdividedIcosahedron(levels);
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> triangleOf;  // directed edge -> triangle
+  for (uint32_t t = 0; t < m.triangleCount(); ++t)
+    for (int k = 0; k < 3; ++k) triangleOf[{m.indices[3 * t + k], m.indices[3 * t + (k + 1) % 3]}] = t;
+  std::vector<uint8_t> touched(m.triangleCount(), 0);
+  for (int i = 0, done = 0; done < flips && i < 4 * flips; ++i) {
+    const uint32_t t = uint32_t(i) * 97u % m.triangleCount();
+    const uint32_t u = m.indices[3 * t], v = m.indices[3 * t + 1], x = m.indices[3 * t + 2];
+    auto other = triangleOf.find({v, u});
+    if (other == triangleOf.end() || touched[t] || touched[other->second]) continue;
+    const uint32_t o = other->second;
+    uint32_t y = 0;
+    for (int k = 0; k < 3; ++k)
+      if (m.indices[3 * o + k] != u && m.indices[3 * o + k] != v) y = m.indices[3 * o + k];
+    if (triangleOf.count({x, y}) || triangleOf.count({y, x})) continue;  // the flipped edge exists already
+    // (u v x), (v u y) -> (x u y), (y v x)
+    const uint32_t first[3] = {x, u, y}, second[3] = {y, v, x};
+    for (int k = 0; k < 3; ++k) {
+      m.indices[3 * t + k] = first[k];
+      m.indices[3 * o + k] = second[k];
+    }
+    touched[t] = touched[o] = 1;
+    ++done;
+  }
+  return m;
+}
+
 }  // namespace pwmesh::test

@@ -547,6 +547,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     level.triangles = mesh.triangleCount();
     level.connectivityBits = oracle->connectivityBits;
     level.geometryBits = coder->cost() - oracle->connectivityBits;
+    level.subdivision = subdivisionPasses[p] != nullptr;
     payloads.push_back(coder->finish());
     out.levels.push_back(level);
   }

@@ -161,7 +161,7 @@ void runConvert(ConvertArgs& args, Context& ctx) {
     std::printf("mesh %d primitive %d: %u vertices, %u triangles, %zu attributes\n", p.mesh, p.primitive, p.sourceVertices,
                 p.sourceTriangles, p.attributes.size());
     if (p.subdivisionMidpoints)
-      std::printf("a 1:4 subdivision: %u of its vertices taken out first, along their coarse edges\n", p.subdivisionMidpoints);
+      std::printf("a 1:4 subdivision: %u of its vertices taken out first\n", p.subdivisionMidpoints);
     std::printf("%6s %10s %10s %10s %12s\n", "level", "vertices", "triangles", "kB", "error");
     uint64_t cumulative = 0;
     for (size_t k = 0; k < p.levels.size(); ++k) {

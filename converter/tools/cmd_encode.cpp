@@ -76,7 +76,8 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
                              {"triangles", l.triangles},
                              {"bytes", l.bytes},
                              {"connectivityBits", l.connectivityBits},
-                             {"geometryBits", l.geometryBits}});
+                             {"geometryBits", l.geometryBits},
+                             {"subdivision", l.subdivision}});
     j["bytes"] = s.bytes.size();
     j["bpv"] = double(s.bytes.size()) * 8 / V;
     j["connectivityBits"] = connectivity;
@@ -89,13 +90,14 @@ void runEncode(const EncodeArgs& args, Context& ctx) {
   if (s.droppedDegenerateTriangles) std::printf("dropped %u degenerate triangles (a repeated vertex)\n", s.droppedDegenerateTriangles);
   if (args.lifting && !s.lifted) std::printf("lifting left out: a lifted position would have left the grid's bounds\n");
   if (s.subdivisionMidpoints)
-    std::printf("a 1:4 subdivision: %u of its vertices taken out first, along their coarse edges\n", s.subdivisionMidpoints);
+    std::printf("a 1:4 subdivision: %u of its vertices taken out first\n", s.subdivisionMidpoints);
   std::printf("%6s %10s %10s %10s %8s\n", "level", "vertices", "triangles", "bytes", "bpv");
   uint64_t cumulative = 0;
   for (size_t i = 0; i < s.levels.size(); ++i) {
     cumulative += s.levels[i].bytes;
-    std::printf("%6zu %10u %10u %10llu %8.2f\n", i, s.levels[i].vertices, s.levels[i].triangles,
-                static_cast<unsigned long long>(cumulative), double(cumulative) * 8 / V);
+    std::printf("%6zu %10u %10u %10llu %8.2f%s\n", i, s.levels[i].vertices, s.levels[i].triangles,
+                static_cast<unsigned long long>(cumulative), double(cumulative) * 8 / V,
+                s.levels[i].subdivision ? "  subdivision level" : "");
   }
   if (args.adaptive) std::printf("adaptive precision: error bound %.6g per axis (mesh units)\n", s.maxError);
   std::printf("total %zu bytes, %.2f bpv (connectivity %.2f, geometry %.2f)\n", s.bytes.size(), double(s.bytes.size()) * 8 / V,

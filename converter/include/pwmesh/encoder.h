@@ -40,6 +40,7 @@ struct EncodedLevel {
   uint32_t bytes = 0;
   double connectivityBits = 0;  // ideal code length of the connectivity symbols
   double geometryBits = 0;      // ideal code length of the positions or coefficients
+  bool subdivision = false;     // a subdivision level (pwmesh/codec/subdivision_level.h), not a general one
 };
 
 struct EncodedStream {
