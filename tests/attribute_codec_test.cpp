@@ -10,6 +10,7 @@
 #include "pwmesh/encoder.h"
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/position_quantizer.h"
+#include "test_meshes.h"
 
 namespace pwmesh {
 namespace {
@@ -60,6 +61,36 @@ GltfLikeMesh makeHardCube(int n) {
         const uint32_t a = first + uint32_t(j * (n + 1) + i), b = a + 1, c = a + uint32_t(n + 1), d = c + 1;
         m.indices.insert(m.indices.end(), {a, b, d, a, d, c});
       }
+  }
+  return m;
+}
+
+// The subdivided icosahedron (test_meshes.h), textured in two halves by
+// the coarse triangle each fine one comes from: the seam runs along coarse
+// edges, so the subdivision level carries it (two wedges for a new vertex on
+// it) and every other new vertex has one.
+GltfLikeMesh makeSeamedSubdivision(int levels) {
+  const test::TestMesh mesh = test::makeSubdividedIcosahedron(levels);
+  GltfLikeMesh m;
+  std::map<std::pair<uint32_t, int>, uint32_t> vertexOf;  // (position, half) -> glTF vertex
+  for (uint32_t t = 0; t < mesh.triangleCount(); ++t) {
+    // The last split writes coarse triangle i's children at 4i..4i+3, with its corners at 4i[0], (4i+1)[1], (4i+2)[2].
+    const uint32_t i = t / 4, corners[3] = {mesh.indices[12 * i], mesh.indices[12 * i + 4], mesh.indices[12 * i + 8]};
+    float z = 0;
+    for (uint32_t c : corners) z += mesh.positions[3 * size_t(c) + 2];
+    const int half = z >= 0 ? 0 : 1;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.indices[3 * t + k];
+      auto [it, fresh] = vertexOf.emplace(std::make_pair(v, half), m.vertexCount());
+      if (fresh) {
+        const float* p = &mesh.positions[3 * size_t(v)];
+        const float len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        m.positions.insert(m.positions.end(), p, p + 3);
+        m.normals.insert(m.normals.end(), {p[0] / len, p[1] / len, p[2] / len});
+        m.uvs.insert(m.uvs.end(), {(p[0] + 1.1f) / 2.2f * 0.5f + 0.5f * float(half), (p[1] + 1.1f) / 2.2f});
+      }
+      m.indices.push_back(it->second);
+    }
   }
   return m;
 }
@@ -147,6 +178,24 @@ void roundTrip(const GltfLikeMesh& m, bool closed, const char* name) {
 TEST(AttributeCodec, SeamedTorusIsLosslessAndCrackFree) { roundTrip(makeSeamedTorus(48, 24), true, "torus"); }
 
 TEST(AttributeCodec, HardEdgedCubeIsLosslessAndCrackFree) { roundTrip(makeHardCube(12), true, "cube"); }
+
+// A subdivision level with attributes, and a seam along its coarse edges.
+TEST(AttributeCodec, SeamedSubdivisionIsLosslessAndCrackFree) {
+  const GltfLikeMesh m = makeSeamedSubdivision(3);
+  roundTrip(m, true, "seamed subdivision");
+  auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), uint32_t(m.indices.size() / 3), {}, inputsOf(m));
+  ASSERT_TRUE(s.isOk());
+  ASSERT_FALSE(s->levels.empty());
+  EXPECT_TRUE(s->levels.back().subdivision) << "the encoder no longer undoes the textured subdivision in one level";
+  // The seam's new vertices have a wedge per side: more wedges than vertices are added.
+  const uint32_t before = uint32_t(s->levels.size() - 2);
+  codec::StreamDecoder d;
+  ASSERT_TRUE(d.decodeStream(s->bytes.data(), s->bytes.size(), before).isOk());
+  const uint32_t vertices = d.mesh().vertexCount(), wedges = d.mesh().wedgeCount();
+  const uint64_t offset = d.levelOffset(before + 1);
+  ASSERT_TRUE(d.decodeNext(s->bytes.data() + offset, s->bytes.size() - offset).isOk());
+  EXPECT_GT(d.mesh().wedgeCount() - wedges, d.mesh().vertexCount() - vertices);
+}
 
 TEST(AttributeCodec, SimplifiesAcrossSeams) {
   // A seam must not stop simplification: the torus gets well below its full size.

@@ -84,6 +84,16 @@ TEST(GoldenStream, TorusWithTexcoords) {
   checkGolden("torus_texcoord_q12.pwm", torus, {}, {texcoordInput(uvs)});
 }
 
+// A subdivision level through the wedge path.
+TEST(GoldenStream, SubdividedIcosahedronWithTexcoords) {
+  const test::TestMesh mesh = test::makeSubdividedIcosahedron(3);
+  const std::vector<float> uvs = planarTexcoords(mesh);
+  checkGolden("icosahedron_subdivided_texcoord_q12.pwm", mesh, {}, {texcoordInput(uvs)});
+  auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), {}, {texcoordInput(uvs)});
+  ASSERT_TRUE(encoded.isOk());
+  EXPECT_TRUE(encoded->levels.back().subdivision) << "the stream no longer ends with a subdivision level";
+}
+
 // The lifting update step (kFlagLifting): a smooth sphere, whose coarse levels
 // lift, and the textured torus, through the wedge path.
 TEST(GoldenStream, LiftedSphere) {

@@ -329,20 +329,21 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   uint32_t remaining = geometryCount;
   // Per pass: a subdivision level's diagonals, when the pass is one (subdivision_pass.h).
   std::vector<std::unique_ptr<SubdivisionPass>> subdivisionPasses;
-  bool subdivisionLevel = !withWedges && !lifting;
+  bool subdivisionLevel = !lifting;
   int misfitPasses = 0;
   while (passes.size() + 1 < options.maxLevels && (options.baseVertices == 0 || remaining > options.baseVertices)) {
     // A subdivision's vertices all at once, as one subdivision level, once the
-    // misfits are out (subdivision_pass.h); with attributes or lifting, which
-    // it does not analyse, and when the misfits will not go, general passes
-    // along the coarse edges instead.
+    // misfits are out (subdivision_pass.h); with lifting, which it does not
+    // analyse, and when the misfits will not go, general passes along the
+    // coarse edges instead.
     if (simplifier.midpoints && subdivisionLevel) {
-      std::vector<uint32_t> coarse = triangles, misfits;
-      auto pass = std::make_unique<SubdivisionPass>(undoSubdivision(coarse, geometryCount, midpoints, misfits));
+      std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges, misfits;
+      auto pass = std::make_unique<SubdivisionPass>(undoSubdivision(coarse, coarseWedges, geometryCount, midpoints, misfits));
       if (pass->removed.size() >= kMinRemovedPerLevel) {
         out.subdivisionMidpoints += static_cast<uint32_t>(pass->removed.size());
         remaining -= static_cast<uint32_t>(pass->removed.size());
         triangles.swap(coarse);
+        cornerWedges.swap(coarseWedges);
         passes.push_back(pass->removed);
         subdivisionPasses.push_back(std::move(pass));
         simplifier.midpoints = nullptr;
@@ -354,7 +355,6 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
         for (uint32_t v : misfits) misfitEdges[v] = midpoints[v];
         SimplifierOptions misfitOptions = simplifier;
         misfitOptions.midpoints = &misfitEdges;
-        std::vector<uint32_t> coarseWedges = cornerWedges;
         std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, misfitOptions);
         if (!removed.empty()) {
           ++misfitPasses;
@@ -362,6 +362,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
           out.subdivisionMidpoints += static_cast<uint32_t>(removed.size());
           remaining -= static_cast<uint32_t>(removed.size());
           triangles.swap(coarse);
+          cornerWedges.swap(coarseWedges);
           passes.push_back(std::move(removed));
           subdivisionPasses.push_back(nullptr);
           continue;

@@ -26,12 +26,17 @@ struct CoarseFace {
   Triangle corners;
   uint8_t diagonal = 0;
   int mask = 0;
+  // With attributes: the wedge of each corner, and of the new vertex on each
+  // split half-edge, as the fine triangles have them.
+  uint32_t wedge[3] = {0, 0, 0};
+  uint32_t midpointWedge[3] = {0, 0, 0};
 };
 
 class Undo {
  public:
-  Undo(const std::vector<uint32_t>& fine, uint32_t vertexCount, const std::vector<CoarseEdge>& midpoints)
-      : fine_(fine), midpoints_(midpoints), removed_(vertexCount, 0) {
+  Undo(const std::vector<uint32_t>& fine, const std::vector<uint32_t>& fineWedges, uint32_t vertexCount,
+       const std::vector<CoarseEdge>& midpoints)
+      : fine_(fine), fineWedges_(fineWedges), midpoints_(midpoints), removed_(vertexCount, 0) {
     std::vector<uint8_t> used(vertexCount, 0);
     for (uint32_t v : fine) used[v] = 1;
     for (uint32_t v = 0; v < vertexCount && v < midpoints.size(); ++v)
@@ -48,18 +53,20 @@ class Undo {
     buildEdgeMidpoints(misfits);
     if (misfits.empty()) buildFaces(misfits);
     if (misfits.empty()) checkCoarseEdges(misfits);
+    if (misfits.empty() && !fineWedges_.empty()) checkSeams(misfits);
     std::sort(misfits.begin(), misfits.end());
     misfits.erase(std::unique(misfits.begin(), misfits.end()), misfits.end());
     return misfits.empty();
   }
 
-  SubdivisionPass pass(std::vector<uint32_t>& coarse) const {
+  SubdivisionPass pass(std::vector<uint32_t>& coarse, std::vector<uint32_t>& coarseWedges) const {
     SubdivisionPass out;
     coarse.clear();
-    std::unordered_map<uint64_t, uint8_t> directed;
+    coarseWedges.clear();
+    const std::unordered_map<uint64_t, uint32_t> directed = facesByDirectedEdge();
     for (const CoarseFace& f : faces_) {
       coarse.insert(coarse.end(), f.corners.begin(), f.corners.end());
-      for (int k = 0; k < 3; ++k) directed[directedKey(f.corners[size_t(k)], f.corners[size_t((k + 1) % 3)])] = 1;
+      if (!fineWedges_.empty()) coarseWedges.insert(coarseWedges.end(), f.wedge, f.wedge + 3);
       if (f.mask == 3 || f.mask == 5 || f.mask == 6) {
         const int k = codec::firstOfTwoSplits(f.mask);
         out.diagonals[directedKey(f.corners[size_t((k + 2) % 3)], f.corners[size_t(k)])] = f.diagonal;
@@ -76,12 +83,52 @@ class Undo {
       r.p1 = b;
       r.sideX = 1;
       r.sideY = directed.count(directedKey(b, a)) ? 1 : 0;
+      if (!fineWedges_.empty()) {
+        r.wedgeX = midpointWedgeIn(directed.at(directedKey(a, b)), a, b);
+        r.wedgeY = r.sideY ? midpointWedgeIn(directed.at(directedKey(b, a)), b, a) : r.wedgeX;
+      }
       out.removed.push_back(r);
     }
     return out;
   }
 
  private:
+  // Each coarse triangle by its directed edges.
+  std::unordered_map<uint64_t, uint32_t> facesByDirectedEdge() const {
+    std::unordered_map<uint64_t, uint32_t> out;
+    for (uint32_t i = 0; i < faces_.size(); ++i)
+      for (int k = 0; k < 3; ++k) out[directedKey(faces_[i].corners[size_t(k)], faces_[i].corners[size_t((k + 1) % 3)])] = i;
+    return out;
+  }
+
+  // The wedge of the new vertex on edge from -> to of coarse triangle f.
+  uint32_t midpointWedgeIn(uint32_t f, uint32_t from, uint32_t to) const {
+    for (int k = 0; k < 3; ++k)
+      if (faces_[f].corners[size_t(k)] == from && faces_[f].corners[size_t((k + 1) % 3)] == to) return faces_[f].midpointWedge[k];
+    return 0;
+  }
+
+  uint32_t cornerWedgeIn(uint32_t f, uint32_t v) const {
+    for (int k = 0; k < 3; ++k)
+      if (faces_[f].corners[size_t(k)] == v) return faces_[f].wedge[k];
+    return 0;
+  }
+
+  // A decoder gives the new vertex a wedge per side exactly where a seam runs
+  // along its coarse edge (the ends' wedges differ between the sides): the
+  // fine mesh must agree.
+  void checkSeams(std::vector<uint32_t>& bad) const {
+    const std::unordered_map<uint64_t, uint32_t> directed = facesByDirectedEdge();
+    for (uint32_t v = 0; v < removed_.size(); ++v) {
+      if (!removed_[v]) continue;
+      const uint32_t a = midpoints_[v].a, b = midpoints_[v].b;
+      auto x = directed.find(directedKey(a, b)), y = directed.find(directedKey(b, a));
+      if (x == directed.end() || y == directed.end()) continue;  // a boundary edge: one side
+      const bool seam = cornerWedgeIn(x->second, a) != cornerWedgeIn(y->second, a) || cornerWedgeIn(x->second, b) != cornerWedgeIn(y->second, b);
+      if (seam != (midpointWedgeIn(x->second, a, b) != midpointWedgeIn(y->second, b, a))) bad.push_back(v);
+    }
+  }
+
   // The removed midpoint of each coarse edge; two on one edge are both dropped.
   void buildEdgeMidpoints(std::vector<uint32_t>& clash) {
     edgeMidpoint_.clear();
@@ -140,7 +187,7 @@ class Undo {
       for (uint32_t t : group) want.push_back(normalized({fine_[3 * size_t(t)], fine_[3 * size_t(t) + 1], fine_[3 * size_t(t) + 2]}));
       std::sort(want.begin(), want.end());
       CoarseFace face;
-      if (fits(key, want, face)) {
+      if (fits(key, group, want, face)) {
         faces_.push_back(face);
         continue;
       }
@@ -152,8 +199,33 @@ class Undo {
     }
   }
 
-  // Whether one orientation and diagonal of the coarse triangle gives exactly `want`.
-  bool fits(const Triangle& key, const std::vector<Triangle>& want, CoarseFace& face) const {
+  // The one wedge each of the coarse triangle's six vertices (vertex[], as in
+  // subdivideTriangle's corner codes) has in the group's fine triangles;
+  // false when a vertex has two there.
+  bool wedgesOf(const std::vector<uint32_t>& group, const uint32_t vertex[6], CoarseFace& face) const {
+    uint32_t found[6] = {0, 0, 0, 0, 0, 0};
+    bool seen[6] = {false, false, false, false, false, false};
+    for (uint32_t t : group)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = fine_[3 * size_t(t) + size_t(k)], w = fineWedges_[3 * size_t(t) + size_t(k)];
+        for (int j = 0; j < 6; ++j) {
+          if (vertex[j] != v) continue;
+          if (seen[j] && found[j] != w) return false;
+          seen[j] = true;
+          found[j] = w;
+        }
+      }
+    for (int j = 0; j < 3; ++j) {
+      face.wedge[j] = found[j];
+      face.midpointWedge[j] = seen[3 + j] ? found[3 + j] : 0;
+    }
+    return true;
+  }
+
+  // Whether one orientation and diagonal of the coarse triangle gives exactly
+  // the group's fine triangles (`want`, normalized and sorted), with one wedge
+  // per vertex when there are attributes.
+  bool fits(const Triangle& key, const std::vector<uint32_t>& group, const std::vector<Triangle>& want, CoarseFace& face) const {
     for (const Triangle& c : {key, Triangle{key[0], key[2], key[1]}}) {
       uint32_t vertex[6] = {c[0], c[1], c[2], 0, 0, 0};
       int mask = 0;
@@ -173,7 +245,7 @@ class Undo {
         face.corners = c;
         face.mask = mask;
         face.diagonal = static_cast<uint8_t>(d);
-        return true;
+        return fineWedges_.empty() || wedgesOf(group, vertex, face);
       }
     }
     return false;
@@ -200,6 +272,7 @@ class Undo {
   }
 
   const std::vector<uint32_t>& fine_;
+  const std::vector<uint32_t>& fineWedges_;  // parallel to fine_, or empty
   const std::vector<CoarseEdge>& midpoints_;
   std::vector<uint8_t> removed_;
   std::unordered_map<uint64_t, uint32_t> edgeMidpoint_;
@@ -208,11 +281,12 @@ class Undo {
 
 }  // namespace
 
-SubdivisionPass undoSubdivision(std::vector<uint32_t>& triangles, uint32_t vertexCount, const std::vector<CoarseEdge>& midpoints,
-                                std::vector<uint32_t>& misfits) {
-  Undo undo(triangles, vertexCount, midpoints);
+SubdivisionPass undoSubdivision(std::vector<uint32_t>& triangles, std::vector<uint32_t>& cornerWedges, uint32_t vertexCount,
+                                const std::vector<CoarseEdge>& midpoints, std::vector<uint32_t>& misfits) {
+  const std::vector<uint32_t> fine = triangles, fineWedges = cornerWedges;
+  Undo undo(fine, fineWedges, vertexCount, midpoints);
   if (!undo.run(misfits)) return {};
-  return undo.pass(triangles);
+  return undo.pass(triangles, cornerWedges);
 }
 
 }  // namespace pwmesh

@@ -24,12 +24,13 @@ struct SubdivisionPass {
 
 // Undoes the subdivision that `midpoints` describes (per vertex, its coarse
 // edge, from findSubdivisionMidpoints) on `triangles`, over vertexCount
-// vertices. On success `triangles` becomes the coarse mesh and the pass is
+// vertices, with `cornerWedges` (the wedge of every corner, or empty without
+// attributes). On success both become the coarse mesh's and the pass is
 // returned. Otherwise `triangles` is unchanged, the pass is empty, and
 // `misfits` lists the midpoints whose triangles do not fit: taking those out
 // first (general passes along their coarse edges) leaves the 1:3 and 1:2
 // splits that let the others go at once. Deterministic.
-SubdivisionPass undoSubdivision(std::vector<uint32_t>& triangles, uint32_t vertexCount, const std::vector<CoarseEdge>& midpoints,
-                                std::vector<uint32_t>& misfits);
+SubdivisionPass undoSubdivision(std::vector<uint32_t>& triangles, std::vector<uint32_t>& cornerWedges, uint32_t vertexCount,
+                                const std::vector<CoarseEdge>& midpoints, std::vector<uint32_t>& misfits);
 
 }  // namespace pwmesh
