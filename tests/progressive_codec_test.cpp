@@ -157,6 +157,17 @@ TEST(ProgressiveCodec, SubdivisionWithMisfitsStaysLossless) {
   ASSERT_GE(aware->levels.size(), 3u);
   EXPECT_FALSE(aware->levels.back().subdivision) << "the misfits' passes are the finest levels";
   EXPECT_LT(aware->bytes.size(), general->bytes.size());
+
+  // Lifted: the subdivision level, coarser than the misfits', lifts too.
+  options.subdivisionAware = true;
+  options.lifting = true;
+  roundTrip(m, options, true, "lifted flipped subdivision");
+  auto lifted = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount(), options);
+  ASSERT_TRUE(lifted.isOk());
+  EXPECT_TRUE(lifted->lifted);
+  const auto liftedSubdivision = std::find_if(lifted->levels.begin(), lifted->levels.end(), [](const EncodedLevel& l) { return l.subdivision; });
+  ASSERT_NE(liftedSubdivision, lifted->levels.end());
+  EXPECT_GT(liftedSubdivision->liftingWeight, 0) << "the subdivision level no longer lifts";
 }
 
 // The subdivision's passes are kept only when they give the smaller stream;

@@ -44,17 +44,33 @@ double squaredDistanceSum(const std::vector<int64_t>& coarse, const VertexFans& 
 }  // namespace
 
 bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fineTriangles, const std::vector<uint32_t>& coarseTriangles,
-              const std::vector<RemovedVertex>& removed, int maxValue, int lambda, LiftedLevel& out) {
+              const std::vector<RemovedVertex>& removed, int maxValue, int lambda, LiftedLevel& out, bool subdivision) {
   const uint32_t vertexCount = static_cast<uint32_t>(positions.size() / 3);
   const std::vector<uint32_t> noWedges;
   const VertexFans fans(fineTriangles, noWedges, vertexCount);
   // What the decoder's gatherPredictionInputs sums: the split edge's ends and
-  // c's whole ring (the two sides' polygons are that ring).
+  // c's whole ring (the two sides' polygons are that ring); in a subdivision
+  // level, the ends and the apexes of the coarse triangles beside the edge.
+  std::unordered_map<uint64_t, uint32_t> apexOf;  // directed coarse edge -> the apex of its triangle
+  if (subdivision)
+    for (size_t t = 0; t + 2 < coarseTriangles.size(); t += 3)
+      for (int k = 0; k < 3; ++k)
+        apexOf[(uint64_t(coarseTriangles[t + size_t(k)]) << 32) | coarseTriangles[t + size_t((k + 1) % 3)]] = coarseTriangles[t + size_t((k + 2) % 3)];
   std::vector<codec::PredictionInputs> inputs(removed.size());
   Ring ring;
   for (size_t i = 0; i < removed.size(); ++i) {
     const RemovedVertex& r = removed[i];
-    if (!fans.ringOf(r.vertex, ring)) return false;  // the pass removed it, so it has one
+    if (subdivision) {
+      ring.size = 0;
+      ring.v[ring.size++] = r.p1;
+      ring.v[ring.size++] = r.p2;
+      for (uint64_t side : {(uint64_t(r.p2) << 32) | r.p1, (uint64_t(r.p1) << 32) | r.p2}) {
+        auto it = apexOf.find(side);
+        if (it != apexOf.end()) ring.v[ring.size++] = it->second;
+      }
+    } else if (!fans.ringOf(r.vertex, ring)) {
+      return false;  // the pass removed it, so it has one
+    }
     codec::PredictionInputs& in = inputs[i];
     for (int k = 0; k < 3; ++k) {
       in.ends[k] = int64_t(positions[3 * size_t(r.p1) + size_t(k)]) + positions[3 * size_t(r.p2) + size_t(k)];

@@ -31,8 +31,10 @@ struct LiftedLevel {
 // `coarseTriangles`. The pass lifts with weight `lambda` only if that takes the
 // removed and the moved vertices closer to the coarse surface (squared
 // distances summed), and if no lifted position leaves the bounds a decoder
-// accepts (codec::positionBounds). False only when the pass cannot be analysed.
+// accepts (codec::positionBounds). A `subdivision` pass (subdivision_pass.h)
+// predicts each vertex from its coarse edge's two triangles, as a subdivision
+// level does. False only when the pass cannot be analysed.
 bool liftPass(std::vector<int32_t>& positions, const std::vector<uint32_t>& fineTriangles, const std::vector<uint32_t>& coarseTriangles,
-              const std::vector<RemovedVertex>& removed, int maxValue, int lambda, LiftedLevel& out);
+              const std::vector<RemovedVertex>& removed, int maxValue, int lambda, LiftedLevel& out, bool subdivision = false);
 
 }  // namespace pwmesh

@@ -327,19 +327,36 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   std::vector<int32_t> lifted = lifting ? grid : std::vector<int32_t>();
   std::vector<LiftedLevel> liftedLevels;
   uint32_t remaining = geometryCount;
+  // Lifting's half of a pass that takes `removed` out of `triangles`, leaving `coarse`.
+  auto analyseLifting = [&](const std::vector<uint32_t>& coarse, const std::vector<RemovedVertex>& removed, bool subdivision) -> Status {
+    if (!lifting) return Status::ok();
+    // The finest pass never lifts: moving the last coarse level's vertices
+    // off the surface costs it more than it gains (horse: +11% RMS). A pass
+    // finer than every lifted one is coded as without lifting.
+    const bool anyLifted = std::any_of(liftedLevels.begin(), liftedLevels.end(), [](const LiftedLevel& l) { return l.lambda > 0; });
+    LiftedLevel level;
+    if (!passes.empty() || anyLifted) {
+      const int lambda = passes.empty() ? 0 : codec::kDefaultLiftingWeight;
+      if (!liftPass(lifted, triangles, coarse, removed, static_cast<int>(out.grid.maxValue()), lambda, level, subdivision))
+        return Status(StatusCode::Internal, "lifting could not analyse a pass");
+      if (level.lambda == 0 && !anyLifted) level = LiftedLevel();  // still exact: code it as without lifting
+    }
+    liftedLevels.push_back(std::move(level));
+    return Status::ok();
+  };
   // Per pass: a subdivision level's diagonals, when the pass is one (subdivision_pass.h).
   std::vector<std::unique_ptr<SubdivisionPass>> subdivisionPasses;
-  bool subdivisionLevel = !lifting;
+  bool subdivisionLevel = true;
   int misfitPasses = 0;
   while (passes.size() + 1 < options.maxLevels && (options.baseVertices == 0 || remaining > options.baseVertices)) {
     // A subdivision's vertices all at once, as one subdivision level, once the
-    // misfits are out (subdivision_pass.h); with lifting, which it does not
-    // analyse, and when the misfits will not go, general passes along the
-    // coarse edges instead.
+    // misfits are out (subdivision_pass.h); when the misfits will not go,
+    // general passes along the coarse edges instead.
     if (simplifier.midpoints && subdivisionLevel) {
       std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges, misfits;
       auto pass = std::make_unique<SubdivisionPass>(undoSubdivision(coarse, coarseWedges, geometryCount, midpoints, misfits));
       if (pass->removed.size() >= kMinRemovedPerLevel) {
+        PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, pass->removed, true));
         out.subdivisionMidpoints += static_cast<uint32_t>(pass->removed.size());
         remaining -= static_cast<uint32_t>(pass->removed.size());
         triangles.swap(coarse);
@@ -357,6 +374,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
         misfitOptions.midpoints = &misfitEdges;
         std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, misfitOptions);
         if (!removed.empty()) {
+          PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, removed, false));
           ++misfitPasses;
           subdivisionLevel = true;
           out.subdivisionMidpoints += static_cast<uint32_t>(removed.size());
@@ -381,20 +399,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       out.subdivisionMidpoints += static_cast<uint32_t>(removed.size());
     }
     if (removed.size() < kMinRemovedPerLevel) break;
-    if (lifting) {
-      // The finest pass never lifts: moving the last coarse level's vertices
-      // off the surface costs it more than it gains (horse: +11% RMS). A pass
-      // finer than every lifted one is coded as without lifting.
-      const bool anyLifted = std::any_of(liftedLevels.begin(), liftedLevels.end(), [](const LiftedLevel& l) { return l.lambda > 0; });
-      LiftedLevel level;
-      if (!passes.empty() || anyLifted) {
-        const int lambda = passes.empty() ? 0 : codec::kDefaultLiftingWeight;
-        if (!liftPass(lifted, triangles, coarse, removed, static_cast<int>(out.grid.maxValue()), lambda, level))
-          return Status(StatusCode::Internal, "lifting could not analyse a pass");
-        if (level.lambda == 0 && !anyLifted) level = LiftedLevel();  // still exact: code it as without lifting
-      }
-      liftedLevels.push_back(std::move(level));
-    }
+    PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, removed, false));
     remaining -= static_cast<uint32_t>(removed.size());
     triangles.swap(coarse);
     cornerWedges.swap(coarseWedges);
@@ -549,6 +554,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     level.connectivityBits = oracle->connectivityBits;
     level.geometryBits = coder->cost() - oracle->connectivityBits;
     level.subdivision = subdivisionPasses[p] != nullptr;
+    level.liftingWeight = oracle->lifting();
     payloads.push_back(coder->finish());
     out.levels.push_back(level);
   }

@@ -41,6 +41,7 @@ struct EncodedLevel {
   double connectivityBits = 0;  // ideal code length of the connectivity symbols
   double geometryBits = 0;      // ideal code length of the positions or coefficients
   bool subdivision = false;     // a subdivision level (pwmesh/codec/subdivision_level.h), not a general one
+  int liftingWeight = 0;        // lambda of a lifted level (pwmesh/codec/lifting.h), 0 for none
 };
 
 struct EncodedStream {
