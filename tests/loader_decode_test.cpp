@@ -2,6 +2,8 @@
 // level choice, the allocator, and clean failures on missing or bad bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -174,6 +176,17 @@ TEST(LoaderDecode, LevelByLevelLiftedWithAttributes) {
   const LiftedStreams s;
   ASSERT_TRUE(s.attributed.lifted);
   checkLevelByLevel(s.attributed);
+}
+
+// A subdivision level rewrites every coarse triangle it splits, and general
+// levels follow it (the misfits'); lifted, it moves old vertices too.
+TEST(LoaderDecode, LevelByLevelThroughASubdivisionLevel) {
+  for (bool lifting : {false, true}) {
+    SCOPED_TRACE(lifting ? "lifted" : "plain");
+    const EncodedStream s = test::encodeTestMesh(test::makeFlippedSubdivision(3, 6), 12, lifting);
+    ASSERT_TRUE(std::any_of(s.levels.begin(), s.levels.end(), [](const EncodedLevel& l) { return l.subdivision; }));
+    checkLevelByLevel(s);
+  }
 }
 
 TEST(LoaderDecode, DecodeToMatchesLevelByLevelAndItsDeltaCoversEveryLevel) {

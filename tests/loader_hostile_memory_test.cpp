@@ -182,8 +182,8 @@ TEST(LoaderHostileMemory, HonestStreamStaysWithinTheSameFactor) {
 // times the final mesh as floats and uint32 indices, whether decodeTo sizes
 // everything once or decodeNext grows it level by level. No slack here: this
 // mesh is large enough that the models and small buffers do not matter.
-TEST(LoaderHostileMemory, HonestPeakIsAtMostThreeTimesTheFinalMesh) {
-  Honest h = openHonest(test::encodeTestMesh(test::makeTorus(200, 100)));
+void expectPeakWithinThreeTimesTheFinalMesh(const EncodedStream& stream) {
+  Honest h = openHonest(stream);
   ASSERT_TRUE(h.asset.isOk());
   const size_t final = h.finalBytes;
   for (int streaming = 0; streaming < 2; ++streaming) {
@@ -199,6 +199,18 @@ TEST(LoaderHostileMemory, HonestPeakIsAtMostThreeTimesTheFinalMesh) {
     EXPECT_LE(window.peak(), 3 * final) << "heap peak " << window.peak() << " for a final mesh of " << final << " bytes";
     std::printf("[ memory   ] %s: heap peak %.2f x the final mesh\n", streaming ? "decodeNext" : "decodeTo", double(window.peak()) / double(final));
   }
+}
+
+TEST(LoaderHostileMemory, HonestPeakIsAtMostThreeTimesTheFinalMesh) {
+  expectPeakWithinThreeTimesTheFinalMesh(test::encodeTestMesh(test::makeTorus(200, 100)));
+}
+
+// The same with a subdivision level followed by general ones, whose twins it links.
+TEST(LoaderHostileMemory, HonestPeakWithASubdivisionLevelIsAtMostThreeTimesTheFinalMesh) {
+  const EncodedStream s = test::encodeTestMesh(test::makeFlippedSubdivision(5, 40));
+  ASSERT_TRUE(std::any_of(s.levels.begin(), s.levels.end(), [](const EncodedLevel& l) { return l.subdivision; }));
+  ASSERT_FALSE(s.levels.back().subdivision);
+  expectPeakWithinThreeTimesTheFinalMesh(s);
 }
 
 // decodeNext level by level: the output buffers grow by half at a time, not

@@ -38,9 +38,14 @@ void expectValidLevel(const codec::MeshState& m, bool sourceIsManifold) {
 }
 
 // The twins a refinement keeps up to date (released after the final level):
-// each pairs two half-edges that run between the same vertices in opposite directions.
+// each pairs two half-edges that run between the same vertices in opposite
+// directions, and they are what the base mesh's rule gives (spec A.7.2).
 void expectConsistentTwins(const codec::MeshState& m) {
   if (m.twins.empty()) return;
+  codec::MeshState rebuilt;
+  rebuilt.triangles = m.triangles;
+  codec::buildTwins(rebuilt);
+  EXPECT_EQ(rebuilt.twins, m.twins) << "the twins differ from what the rule gives for these triangles";
   ASSERT_EQ(m.twins.size(), m.triangles.size());
   for (uint32_t h = 0; h < m.twins.size(); ++h) {
     const int32_t t = m.twins[h];

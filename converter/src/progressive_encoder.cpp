@@ -107,9 +107,10 @@ struct LevelOracle {
     PredictorCosts costs;
     for (uint32_t i = 0; i < s.splits.size(); ++i) {
       const codec::SplitRecord& r = s.splits[i];
+      codec::SplitSides sides;
+      codec::sidesOf(mesh, s, r, sides);
       codec::PredictionInputs inputs;
-      codec::gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
-                                    s.polygon.data() + r.sideBegin[1], r.sideCount[1], true, inputs);
+      codec::gatherPredictionInputs(mesh, r.firstHalfEdge, sides.P[0], r.sideCount[0], sides.P[1], r.sideCount[1], true, inputs);
       for (int k = 0; k < 3; ++k) costs.add(inputs, k, grid[3 * size_t(removed[order[i]].vertex) + size_t(k)]);
     }
     costs.best(plainT, curvedT, curvedU);

@@ -131,10 +131,11 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
       const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
       span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
     }
+    SplitSides sides;
+    sidesOf(mesh, s, r, sides);
     if (lift == 0) {
       PredictionInputs inputs;
-      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
-                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
+      gatherPredictionInputs(mesh, r.firstHalfEdge, sides.P[0], r.sideCount[0], sides.P[1], r.sideCount[1], weightU > 0, inputs);
       for (int k = 0; k < 3; ++k) prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
     }
     // Adaptive precision: the vertex is sent without its `shift` low bits and
@@ -152,12 +153,12 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
     // The detail mostly lies along the surface normal, estimated from the
     // split edge and the two apexes: its axis shares select the models and its
     // sign (the surface is oriented) hints at the detail's sign.
-    const uint32_t x = s.polygon[r.sideBegin[0] + r.sideCount[0]];
+    const uint32_t x = sides.P[0][r.sideCount[0]];
     int64_t across[3], edge[3];
     for (int k = 0; k < 3; ++k) {
       const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
       edge[k] = pb - pa;
-      across[k] = r.sideCount[1] ? px - mesh.positions[3 * s.polygon[r.sideBegin[1] + r.sideCount[1]] + k] : 2 * px - pa - pb;
+      across[k] = r.sideCount[1] ? px - mesh.positions[3 * sides.P[1][r.sideCount[1]] + k] : 2 * px - pa - pb;
     }
     const int64_t normal[3] = {edge[1] * across[2] - edge[2] * across[1], edge[2] * across[0] - edge[0] * across[2],
                                edge[0] * across[1] - edge[1] * across[0]};
@@ -187,8 +188,8 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
     }
     // Attributes of the new wedges, predicted from the parents' wedges on the same side.
     for (int side = 0; side < (mesh.hasWedges() ? 2 : 0); ++side) {
-      if (side == 1 && r.wedge[1] == r.wedge[0]) break;
-      const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
+      if (side == 1 && !r.seam) break;
+      const uint32_t* pw = sides.W[side];
       const int m = r.sideCount[side];
       const uint32_t wa = pw[side == 0 ? m + 1 : 0], wb = pw[side == 0 ? 0 : m + 1];
       for (int c = 0; c < stride; ++c) {
@@ -228,9 +229,10 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
     }
     for (uint32_t i = 0; i < added; ++i) {
       const SplitRecord& r = s.splits[i];
+      SplitSides sides;
+      sidesOf(mesh, s, r, sides);
       PredictionInputs inputs;
-      gatherPredictionInputs(mesh, r.firstHalfEdge, s.polygon.data() + r.sideBegin[0], r.sideCount[0],
-                             s.polygon.data() + r.sideBegin[1], r.sideCount[1], weightU > 0, inputs);
+      gatherPredictionInputs(mesh, r.firstHalfEdge, sides.P[0], r.sideCount[0], sides.P[1], r.sideCount[1], weightU > 0, inputs);
       const int shift = mesh.adaptive ? s.newShifts[i] : 0;
       for (int k = 0; k < 3; ++k) {
         const int64_t v = int64_t(predictAxis(inputs, k, weightT, weightU, maxValue) >> shift) + s.details[3 * size_t(i) + size_t(k)];

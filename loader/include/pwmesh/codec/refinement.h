@@ -303,6 +303,11 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   s.consumed.resize(F0, 0);
   if (s.marksDirty) std::fill(s.inSplit.begin(), s.inSplit.end(), uint8_t(0));
   if (s.inSplit.size() < V0) s.inSplit.resize(V0, 0);
+  // The level's kind: a subdivision level is read by subdivision_level.h.
+  if (coder.codeBit(models.subdivisionLevel, Coder::kIsEncoder && oracle.subdivision() ? 1 : 0))
+    return detail::refineSubdivisionLevel(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
+
+  s.sidesInMesh = false;
   // Room for this level's records, from its declared counts (already checked
   // against the limits), so that they are not grown by doubling: the final
   // level's are the decoder's largest. A side of a split replaces about two
@@ -318,10 +323,6 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   if (finalLevel) {  // the twins are not linked after the final level
     releaseMemory(s.outerTwins);
   }
-
-  // The level's kind: a subdivision level is read by subdivision_level.h.
-  if (coder.codeBit(models.subdivisionLevel, Coder::kIsEncoder && oracle.subdivision() ? 1 : 0))
-    return detail::refineSubdivisionLevel(coder, oracle, models, s, mesh, grid, expected, attributeMaxima, finalLevel);
 
   // 1. Connectivity: split bits and side sizes, walking each hole right away so
   //    that edges inside or beside it are known not to be split.
@@ -366,11 +367,10 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     r.firstHalfEdge = h;
     s.inSplit[mesh.from(h)] = 1;
     s.inSplit[mesh.to(h)] = 1;
-    r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
+    r.polygonBegin = static_cast<uint32_t>(s.polygon.size());
     const int first = detail::walkSide(coder, models, mesh, s, h, lengths, twin < 0 ? 1 : 0, answer.firstSide);
     if (first == 0) return corrupt("a split edge's strip does not match the mesh");
     r.sideCount[0] = static_cast<uint8_t>(first);
-    r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
     int second = 0;
     if (twin >= 0) {
       second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), nullptr, 1 + std::min(first, 3),
@@ -379,16 +379,17 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     }
     r.sideCount[1] = static_cast<uint8_t>(second);
     // Unmark the split's vertices: both polygons, a and b included.
-    for (uint32_t e = r.sideBegin[0]; e < s.polygon.size(); ++e) s.inSplit[s.polygon[e]] = 0;
+    for (uint32_t e = r.polygonBegin; e < s.polygon.size(); ++e) s.inSplit[s.polygon[e]] = 0;
     addedTriangles += twin >= 0 ? 2 : 1;
     if (mesh.hasWedges()) {
       // A seam runs a-c-b when the coarse edge a-b already is one: the corners
       // at a or b differ between its two sides. c then has a wedge per side.
-      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin[0];
-      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin[1];
+      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin(0);
+      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin(1);
       const bool seam = twin >= 0 && (wf[first + 1] != wg[0] || wf[0] != wg[second + 1]);
-      r.wedge[0] = W0 + addedWedges++;
-      r.wedge[1] = seam ? W0 + addedWedges++ : r.wedge[0];
+      r.firstWedge = W0 + addedWedges;
+      r.seam = seam ? 1 : 0;
+      addedWedges += seam ? 2 : 1;
     }
     s.splits.push_back(r);
   }
@@ -434,7 +435,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
     for (int side = 0; side < 2; ++side) {
       const int m = r.sideCount[side];
       if (m == 0) continue;
-      const uint32_t* P = s.polygon.data() + r.sideBegin[side];
+      const uint32_t* P = s.polygon.data() + r.sideBegin(side);
       const uint32_t last = appended++;
       for (int t = 0; t <= m; ++t) {
         const uint32_t slot = t < m ? fanSlots[holeCursor + size_t(t)] : last;
@@ -443,9 +444,9 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
         tri[1] = P[t];
         tri[2] = P[t + 1];
         if (mesh.hasWedges()) {
-          const uint32_t* pw = s.polygonWedges.data() + r.sideBegin[side];
+          const uint32_t* pw = s.polygonWedges.data() + r.sideBegin(side);
           uint32_t* cw = &mesh.cornerWedges[3 * size_t(slot)];
-          cw[0] = r.wedge[side];
+          cw[0] = r.wedge(side);
           cw[1] = pw[t];
           cw[2] = pw[t + 1];
         }
@@ -461,7 +462,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   if (mesh.hasWedges()) {
     for (uint32_t i = 0; i < added; ++i) {
       mesh.wedgeVertex.push_back(V0 + i);
-      if (s.splits[i].wedge[1] != s.splits[i].wedge[0]) mesh.wedgeVertex.push_back(V0 + i);
+      if (s.splits[i].seam) mesh.wedgeVertex.push_back(V0 + i);
     }
     mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
   }

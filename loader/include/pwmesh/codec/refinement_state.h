@@ -77,12 +77,16 @@ struct RefinementModels {
   }
 };
 
-// One new vertex found while reading a level.
+// One new vertex found while reading a level. 16 bytes: the largest level
+// holds one per new vertex.
 struct SplitRecord {
-  uint32_t firstHalfEdge;   // a->b, in the triangle where the edge was visited
-  uint32_t sideBegin[2];    // offsets into RefinementScratch::polygon for each side
-  uint8_t sideCount[2];     // m of each side (0 for the missing side of a boundary edge)
-  uint32_t wedge[2];        // the new vertex's wedge on each side (the same one unless a seam runs a-c-b)
+  uint32_t firstHalfEdge;  // a->b, in the triangle where the edge was visited
+  uint32_t polygonBegin;   // offset into RefinementScratch::polygon of side 0's polygon; side 1's follows it
+  uint32_t firstWedge;     // the new vertex's wedge on side 0
+  uint8_t sideCount[2];    // m of each side (0 for the missing side of a boundary edge)
+  uint8_t seam;            // 1 when a seam runs a-c-b: side 1 then has the next wedge
+  uint32_t sideBegin(int side) const { return side == 0 ? polygonBegin : polygonBegin + sideCount[0] + 2u; }
+  uint32_t wedge(int side) const { return side == 0 ? firstWedge : firstWedge + seam; }
 };
 
 // Buffers reused from level to level so that refinement allocates only when the
@@ -108,11 +112,17 @@ struct RefinementScratch {
   // The old vertices a lifted level moved, in split order (a vertex that ends
   // several split edges appears once for each); empty when it did not lift.
   std::vector<uint32_t> liftedVertices;
+  // A subdivision level stores no polygons: each side is the triangle beside
+  // the split edge, read off the mesh (sidesOf), which saves a sixth of the
+  // decoder's memory on the largest level.
+  bool sidesInMesh = false;
   // A subdivision level's new vertex on each coarse half-edge (kNoMidpoint
   // where the edge does not split), and the diagonal of each triangle that
   // splits 1:3.
   std::vector<uint32_t> midpointOf;
   std::vector<uint8_t> diagonals;
+  // Where a subdivision level appends each coarse triangle's children after the first.
+  std::vector<uint32_t> childBase;
 
   // Heap bytes of every buffer above: a new one goes in here too.
   size_t memoryBytes() const {
@@ -120,9 +130,39 @@ struct RefinementScratch {
            capacityBytes(outerEdges) + capacityBytes(outerTwins) + capacityBytes(consumed) + capacityBytes(inSplit) +
            capacityBytes(newWedgeValues) +
            capacityBytes(newShifts) + capacityBytes(details) + capacityBytes(liftedVertices) + capacityBytes(midpointOf) +
-           capacityBytes(diagonals);
+           capacityBytes(diagonals) + capacityBytes(childBase);
   }
 };
+
+// The two side polygons of a split, P[side][0..m+1], and their wedges when the
+// mesh has any: the stored ones, or the single triangles beside the edge.
+struct SplitSides {
+  const uint32_t* P[2] = {nullptr, nullptr};
+  const uint32_t* W[2] = {nullptr, nullptr};
+  uint32_t local[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  uint32_t localWedges[2][3] = {{0, 0, 0}, {0, 0, 0}};
+};
+
+inline void sidesOf(const MeshState& mesh, const RefinementScratch& s, const SplitRecord& r, SplitSides& out) {
+  if (!s.sidesInMesh) {
+    for (int side = 0; side < 2; ++side) {
+      out.P[side] = s.polygon.data() + r.sideBegin(side);
+      out.W[side] = mesh.hasWedges() ? s.polygonWedges.data() + r.sideBegin(side) : nullptr;
+    }
+    return;
+  }
+  for (int side = 0; side < 2; ++side) {
+    out.P[side] = out.local[side];
+    out.W[side] = mesh.hasWedges() ? out.localWedges[side] : nullptr;
+    if (r.sideCount[side] == 0) continue;
+    const uint32_t e = side == 0 ? r.firstHalfEdge : static_cast<uint32_t>(mesh.twins[r.firstHalfEdge]);
+    const uint32_t corner[3] = {nextHalfEdge(e), prevHalfEdge(e), e};  // P = to(e), apex(e), from(e)
+    for (int j = 0; j < 3; ++j) {
+      out.local[side][j] = mesh.triangles[corner[j]];
+      if (mesh.hasWedges()) out.localWedges[side][j] = mesh.cornerWedges[corner[j]];
+    }
+  }
+}
 
 // What the encoder knows and the decoder reads. The decoder uses NoOracle.
 struct NoOracle {

@@ -115,20 +115,6 @@ inline int diagonalContext(const MeshState& mesh, uint32_t f, int k) {
   return d0 < d1 ? 0 : (d0 > d1 ? 1 : 2);
 }
 
-// The side of a split that lies in triangle f, with its polygon P = to, apex,
-// from of the half-edge of f on the split edge.
-inline void addSubdivisionSide(const MeshState& mesh, RefinementScratch& s, uint32_t e) {
-  const uint32_t n = nextHalfEdge(e), p = prevHalfEdge(e);
-  s.polygon.push_back(mesh.triangles[n]);
-  s.polygon.push_back(mesh.triangles[p]);
-  s.polygon.push_back(mesh.triangles[e]);
-  if (mesh.hasWedges()) {
-    s.polygonWedges.push_back(mesh.cornerWedges[n]);
-    s.polygonWedges.push_back(mesh.cornerWedges[p]);
-    s.polygonWedges.push_back(mesh.cornerWedges[e]);
-  }
-}
-
 // Reads (or writes) a subdivision level and applies it to `mesh`; as
 // refineLevel, which has read the level's kind and cleared the scratch. On
 // failure `mesh` is unchanged.
@@ -141,6 +127,10 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
   const bool wedges = mesh.hasWedges();
 
   // 1. Connectivity: a bit per codable edge, then a diagonal per 1:3 triangle.
+  //    The records are sized once from the level's declared counts (already
+  //    checked against the limits), not grown by doubling.
+  if (expected.vertexCount > V0) reserveEmpty(s.splits, expected.vertexCount - V0);
+  s.sidesInMesh = true;  // the sides are the triangles beside each edge (sidesOf)
   s.midpointOf.assign(3 * size_t(F0), kNoMidpoint);
   uint32_t addedTriangles = 0, addedWedges = 0;
   for (uint32_t h = 0; h < 3 * F0; ++h) {
@@ -155,23 +145,21 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
     s.midpointOf[h] = c;
     SplitRecord r{};
     r.firstHalfEdge = h;
-    r.sideBegin[0] = static_cast<uint32_t>(s.polygon.size());
-    addSubdivisionSide(mesh, s, h);
     r.sideCount[0] = 1;
-    r.sideBegin[1] = static_cast<uint32_t>(s.polygon.size());
     if (twin >= 0) {
       s.midpointOf[static_cast<uint32_t>(twin)] = c;
-      addSubdivisionSide(mesh, s, static_cast<uint32_t>(twin));
       r.sideCount[1] = 1;
     }
     addedTriangles += twin >= 0 ? 2 : 1;
     if (wedges) {
-      // As in a general level: a seam along a-b runs on along a-c-b.
-      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin[0];
-      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin[1];
-      const bool seam = twin >= 0 && (wf[2] != wg[0] || wf[0] != wg[2]);
-      r.wedge[0] = W0 + addedWedges++;
-      r.wedge[1] = seam ? W0 + addedWedges++ : r.wedge[0];
+      // As in a general level: a seam along a-b runs on along a-c-b (the
+      // corners of a and of b differ between the two sides).
+      const uint32_t t = static_cast<uint32_t>(twin);
+      const bool seam = twin >= 0 && (mesh.cornerWedges[h] != mesh.cornerWedges[nextHalfEdge(t)] ||
+                                      mesh.cornerWedges[nextHalfEdge(h)] != mesh.cornerWedges[t]);
+      r.firstWedge = W0 + addedWedges;
+      r.seam = seam ? 1 : 0;
+      addedWedges += seam ? 2 : 1;
     }
     s.splits.push_back(r);
   }
@@ -200,46 +188,122 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
   PWMESH_RETURN_IF_ERROR(codeLevelGeometry(coder, oracle, models, s, mesh, grid, attributeMaxima, finalLevel, V0));
 
   // 3. Topology: each coarse triangle's first child takes its place; the
-  //    others are appended in triangle order.
+  //    others are appended in triangle order, from childBase[f]. For the next
+  //    level's walks, a child edge along a coarse half-edge takes its twin
+  //    among the children of the coarse twin's triangle; inside a coarse
+  //    triangle, its children pair up among themselves.
   const uint32_t F1 = F0 + addedTriangles;
   mesh.triangles.resize(3 * size_t(F1));
   if (wedges) mesh.cornerWedges.resize(3 * size_t(F1));
-  uint32_t appended = F0;
+  // Linked locally, the twins are what A.7.2's rule gives for the new
+  // triangles, except where two coarse triangles share all three corners
+  // across a split edge (a closed two-triangle pillow): their children meet
+  // along the same new edges. Then the rule itself is run.
+  bool pillow = false;
+  for (uint32_t h = 0; h < 3 * F0 && !finalLevel && !pillow; ++h) {
+    const int32_t t = mesh.twins[h];
+    pillow = t >= 0 && s.midpointOf[h] != kNoMidpoint &&
+             mesh.triangles[prevHalfEdge(static_cast<uint32_t>(t))] == mesh.triangles[prevHalfEdge(h)];
+  }
+  const bool linkTwins = !finalLevel && !pillow;
+  s.childBase.resize(F0);
+  for (uint32_t f = 0, next = F0; f < F0; ++f) {
+    s.childBase[f] = next;
+    const int mask = maskOf(f);
+    next += uint32_t((mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1));
+  }
+  // The child half-edge of coarse triangle g along its half-edge k: from
+  // corner k (part 0) or from the new vertex on it (part 1).
+  auto alongEdge = [&](uint32_t g, int k, int part) {
+    uint8_t child[4][3];
+    const int n = subdivideTriangle(maskOf(g), s.diagonals[g], child);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const int x = child[i][j], y = child[i][(j + 1) % 3];
+        const bool match = part == 0 ? x == k && (y == 3 + k || y == (k + 1) % 3) : x == 3 + k && y == (k + 1) % 3;
+        if (match) return 3 * (i == 0 ? g : s.childBase[g] + uint32_t(i) - 1) + uint32_t(j);
+      }
+    return 3 * g + uint32_t(k);  // not reached: every coarse half-edge has its children
+  };
+  if (linkTwins) mesh.twins.resize(3 * size_t(F1));
   for (uint32_t f = 0; f < F0; ++f) {
     const int mask = maskOf(f);
-    if (mask == 0) continue;
-    uint32_t vertex[6], wedge[6] = {0, 0, 0, 0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t h = 3 * f + uint32_t(k);
-      vertex[k] = mesh.triangles[h];
-      vertex[3 + k] = s.midpointOf[h];
-      if (!wedges) continue;
-      wedge[k] = mesh.cornerWedges[h];
-      if (vertex[3 + k] != kNoMidpoint) {
-        const SplitRecord& r = s.splits[vertex[3 + k] - V0];
-        wedge[3 + k] = r.wedge[r.firstHalfEdge == h ? 0 : 1];  // side 0 lies in the triangle of firstHalfEdge
-      }
-    }
+    // f's coarse twins, before its children's twins take their slots (no
+    // earlier triangle writes to f's slot).
+    int32_t coarseTwin[3] = {0, 0, 0};
+    if (linkTwins)
+      for (int k = 0; k < 3; ++k) coarseTwin[k] = mesh.twins[3 * size_t(f) + size_t(k)];
     uint8_t child[4][3];
     const int n = subdivideTriangle(mask, s.diagonals[f], child);
-    for (int i = 0; i < n; ++i) {
-      const uint32_t slot = i == 0 ? f : appended++;
-      for (int j = 0; j < 3; ++j) {
-        mesh.triangles[3 * size_t(slot) + size_t(j)] = vertex[child[i][j]];
-        if (wedges) mesh.cornerWedges[3 * size_t(slot) + size_t(j)] = wedge[child[i][j]];
+    if (mask != 0) {
+      s.holeFaces.push_back(f);  // the slots a caller's index buffer must rewrite (StreamDecoder::rewrittenTriangles)
+      uint32_t vertex[6], wedge[6] = {0, 0, 0, 0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t h = 3 * f + uint32_t(k);
+        vertex[k] = mesh.triangles[h];
+        vertex[3 + k] = s.midpointOf[h];
+        if (!wedges) continue;
+        wedge[k] = mesh.cornerWedges[h];
+        if (vertex[3 + k] != kNoMidpoint) {
+          const SplitRecord& r = s.splits[vertex[3 + k] - V0];
+          wedge[3 + k] = r.wedge(r.firstHalfEdge == h ? 0 : 1);  // side 0 lies in the triangle of firstHalfEdge
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        const uint32_t slot = i == 0 ? f : s.childBase[f] + uint32_t(i) - 1;
+        for (int j = 0; j < 3; ++j) {
+          mesh.triangles[3 * size_t(slot) + size_t(j)] = vertex[child[i][j]];
+          if (wedges) mesh.cornerWedges[3 * size_t(slot) + size_t(j)] = wedge[child[i][j]];
+        }
       }
     }
+    if (!linkTwins) continue;
+    uint32_t inner[12];  // child half-edges inside the coarse triangle
+    int innerCount = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const int x = child[i][j], y = child[i][(j + 1) % 3];
+        const uint32_t e = 3 * (i == 0 ? f : s.childBase[f] + uint32_t(i) - 1) + uint32_t(j);
+        int k = -1, part = 0;
+        if (x < 3 && (y == 3 + x || y == (x + 1) % 3)) k = x;
+        else if (x >= 3 && y == (x - 2) % 3) k = x - 3, part = 1;
+        if (k < 0) {
+          inner[innerCount++] = e;
+          continue;
+        }
+        const int32_t t = coarseTwin[k];
+        if (t < 0) {  // a boundary or a non-manifold edge stays one
+          mesh.twins[e] = t;
+          continue;
+        }
+        // The twin runs the other way: on a split edge, its part 1 meets this part 0.
+        const bool split = s.midpointOf[3 * size_t(f) + size_t(k)] != kNoMidpoint;
+        mesh.twins[e] = static_cast<int32_t>(alongEdge(static_cast<uint32_t>(t) / 3, static_cast<int>(t % 3), split ? 1 - part : 0));
+      }
+    for (int i = 0; i < innerCount; ++i)
+      for (int j = i + 1; j < innerCount; ++j)
+        if (mesh.from(inner[i]) == mesh.to(inner[j]) && mesh.to(inner[i]) == mesh.from(inner[j])) {
+          mesh.twins[inner[i]] = static_cast<int32_t>(inner[j]);
+          mesh.twins[inner[j]] = static_cast<int32_t>(inner[i]);
+        }
   }
-  if (!finalLevel) buildTwins(mesh);
-  else releaseMemory(mesh.twins);
+  if (pillow) buildTwins(mesh);
+  else if (finalLevel) releaseMemory(mesh.twins);
+  // What only this kind of level needs goes, before the next level's buffers grow.
+  releaseMemory(s.midpointOf);
+  releaseMemory(s.diagonals);
+  releaseMemory(s.childBase);
   if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
   if (wedges) {
     for (uint32_t i = 0; i < added; ++i) {
       mesh.wedgeVertex.push_back(V0 + i);
-      if (s.splits[i].wedge[1] != s.splits[i].wedge[0]) mesh.wedgeVertex.push_back(V0 + i);
+      if (s.splits[i].seam) mesh.wedgeVertex.push_back(V0 + i);
     }
     mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
   }
+  // A subdivision level is usually the largest but one: its records would
+  // otherwise stay while the caller builds this level's output.
+  releaseMemory(s.splits);
   return Status::ok();
 }
 
