@@ -136,11 +136,11 @@ struct RefinementScratch {
 
 // The two side polygons of a split, P[side][0..m+1], and their wedges when the
 // mesh has any: the stored ones, or the single triangles beside the edge.
-struct SplitSides {
-  const uint32_t* P[2] = {nullptr, nullptr};
-  const uint32_t* W[2] = {nullptr, nullptr};
-  uint32_t local[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  uint32_t localWedges[2][3] = {{0, 0, 0}, {0, 0, 0}};
+struct SplitSides {  // filled by sidesOf; left uninitialized, since it is made once per new vertex
+  const uint32_t* P[2];
+  const uint32_t* W[2];
+  uint32_t local[2][3];
+  uint32_t localWedges[2][3];
 };
 
 inline void sidesOf(const MeshState& mesh, const RefinementScratch& s, const SplitRecord& r, SplitSides& out) {

@@ -51,6 +51,11 @@ inline bool oneRingSum(const MeshState& m, uint32_t h, int64_t sum[3], int64_t& 
 // The inputs for the split of half-edge h (a -> b), whose sides' polygons are
 // P0[0..m0+1] and P1[0..m1+1] (m1 = 0 on a boundary edge). The one-rings are
 // walked only when the level uses a curvature term.
+// Inlined into its callers on GCC and Clang: out of line, it cost the decoder
+// 1.4% more instructions on feline (callgrind).
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
 inline void gatherPredictionInputs(const MeshState& m, uint32_t h, const uint32_t* P0, int m0, const uint32_t* P1, int m1,
                                    bool curvature, PredictionInputs& in) {
   const int32_t* pa = &m.positions[3 * size_t(m.from(h))];
