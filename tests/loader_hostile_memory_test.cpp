@@ -213,6 +213,13 @@ TEST(LoaderHostileMemory, HonestPeakWithASubdivisionLevelIsAtMostThreeTimesTheFi
   expectPeakWithinThreeTimesTheFinalMesh(s);
 }
 
+// And with a subdivision level last, after general levels' buffers.
+TEST(LoaderHostileMemory, HonestPeakWithASubdivisionLevelLastIsAtMostThreeTimesTheFinalMesh) {
+  const EncodedStream s = test::encodeTestMesh(test::makeSubdividedIcosahedron(5));
+  ASSERT_TRUE(s.levels.back().subdivision);
+  expectPeakWithinThreeTimesTheFinalMesh(s);
+}
+
 // decodeNext level by level: the output buffers grow by half at a time, not
 // once per level, and never past the last level's declared size.
 TEST(LoaderHostileMemory, DecodeNextGrowsGeometricallyUpToTheDeclaredSize) {

@@ -146,6 +146,22 @@ TEST(ProgressiveCodec, UndoesASubdivisionFirst) {
   for (const EncodedLevel& l : general->levels) EXPECT_FALSE(l.subdivision);
 }
 
+// Two triangles on the same three corners (a two-sided face, here a closed
+// pillow of its own) beside a subdivision: they stay coarse triangles of their
+// own through the subdivision level, and none is lost.
+TEST(ProgressiveCodec, SubdivisionKeepsATwoSidedFace) {
+  TestMesh m = test::makeSubdividedIcosahedron(3);
+  TestMesh pillow;
+  pillow.positions = {2.0f, 0.0f, 0.0f, 2.5f, 0.0f, 0.0f, 2.2f, 0.4f, 0.0f};
+  pillow.indices = {0, 1, 2, 1, 0, 2};
+  m.append(pillow);
+  roundTrip(m, {}, true, "subdivision and a pillow");
+  auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
+  ASSERT_TRUE(s.isOk());
+  EXPECT_TRUE(std::any_of(s->levels.begin(), s->levels.end(), [](const EncodedLevel& l) { return l.subdivision; }));
+  EXPECT_EQ(s->levels.back().triangles, m.triangleCount());
+}
+
 // Where flipped edges break the pattern, general passes take the misfits out
 // first; the subdivision level takes the rest, and every level stays valid.
 TEST(ProgressiveCodec, SubdivisionWithMisfitsStaysLossless) {
@@ -399,7 +415,8 @@ TEST(ProgressiveCodec, TruncatedLiftedStreamsFailCleanly) {
 }
 
 TEST(ProgressiveCodec, CorruptBytesNeverCrash) {
-  for (const TestMesh& m : {test::makeTorus(24, 16), test::makeSubdividedIcosahedron(3)}) {
+  // A general stream, one that ends with a subdivision level, and one with general levels after it.
+  for (const TestMesh& m : {test::makeTorus(24, 16), test::makeSubdividedIcosahedron(3), test::makeFlippedSubdivision(3, 4)}) {
     auto s = encodeMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
     ASSERT_TRUE(s.isOk());
     uint32_t seed = 12345;

@@ -2,6 +2,7 @@
 // mesh and every level from coarse to fine by running the decoder's own code
 // (refinement.h, base_mesh_coder.h) with an oracle that knows the answers.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -165,6 +166,27 @@ double surfaceErrorWeight(const std::vector<int32_t>& grid, const std::vector<ui
   return count > 0 && sum > 0 ? 0.3 * double(count) / sum : 0.0;
 }
 
+// Whether the decoded triangles (decoder numbering) are the input's (source
+// numbering), as oriented triangles: the analysis's passes must never lose
+// or change one.
+bool sameTriangles(const std::vector<uint32_t>& input, const std::vector<uint32_t>& decoded, const std::vector<uint32_t>& decodedToSource) {
+  if (input.size() != decoded.size()) return false;
+  auto normalizedList = [](const std::vector<uint32_t>& t, const std::vector<uint32_t>* map) {
+    std::vector<std::array<uint32_t, 3>> out(t.size() / 3);
+    for (size_t f = 0; f < out.size(); ++f) {
+      uint32_t v[3];
+      for (int k = 0; k < 3; ++k) v[k] = map ? (*map)[t[3 * f + size_t(k)]] : t[3 * f + size_t(k)];
+      const int first = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
+      out[f] = {v[first], v[(first + 1) % 3], v[(first + 2) % 3]};
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  for (uint32_t v : decoded)
+    if (v >= decodedToSource.size()) return false;
+  return normalizedList(input, nullptr) == normalizedList(decoded, &decodedToSource);
+}
+
 // Orders the base triangles breadth-first over shared edges, so that the
 // vertices a triangle refers to were introduced recently.
 std::vector<uint32_t> breadthFirstOrder(const std::vector<uint32_t>& triangles) {  // returns triangle indices
@@ -314,6 +336,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
 
   // Analysis, fine to coarse: first the passes that undo a 1:4 subdivision,
   // while they remove at least an eighth of what the first of them did.
+  const std::vector<uint32_t> inputTriangles = triangles;  // for the check at the end
   SimplifierOptions simplifier;
   simplifier.wgc = options.wgc;
   simplifier.surfaceErrorWeight = surfaceErrorWeight(grid, triangles);
@@ -560,6 +583,8 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     out.levels.push_back(level);
   }
 
+  if (!sameTriangles(inputTriangles, mesh.triangles, decodedToGeometry))
+    return Status(StatusCode::Internal, "the stream does not decode to the input's triangles");
   // Lifting is exact only if the analysis predicted as the decoder does: the
   // last level must be the grid itself.
   if (lifting)
@@ -592,6 +617,9 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
 Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, const uint32_t* indices, uint32_t triangleCount,
                                  const EncodeOptions& options, const std::vector<AttributeInput>& attributes) {
   Result<EncodedStream> first = encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, options.subdivisionAware);
+  // A subdivision-aware analysis that could not code the mesh: the general one alone.
+  if (!first && options.subdivisionAware && first.status().code() == StatusCode::Internal)
+    return encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, false);
   if (!first || first->subdivisionMidpoints == 0) return first;
   Result<EncodedStream> general = encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, false);
   if (general && general->bytes.size() <= first->bytes.size()) return general;

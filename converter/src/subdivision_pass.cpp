@@ -53,6 +53,7 @@ class Undo {
     buildEdgeMidpoints(misfits);
     if (misfits.empty()) buildFaces(misfits);
     if (misfits.empty()) checkCoarseEdges(misfits);
+    if (misfits.empty()) checkDiagonalKeys(misfits);
     if (misfits.empty() && !fineWedges_.empty()) checkSeams(misfits);
     std::sort(misfits.begin(), misfits.end());
     misfits.erase(std::unique(misfits.begin(), misfits.end()), misfits.end());
@@ -191,11 +192,42 @@ class Undo {
         faces_.push_back(face);
         continue;
       }
-      for (uint32_t t : group) dropRemovedOf(t, bad);
       for (int k = 0; k < 3; ++k) {
         const uint32_t m = midpointOn(key[size_t(k)], key[size_t((k + 1) % 3)]);
         if (m != codec::kNoMidpoint) bad.push_back(m);
       }
+      const size_t before = bad.size();
+      for (uint32_t t : group) dropRemovedOf(t, bad);
+      if (bad.size() > before) continue;
+      // Triangles on the same three kept corners (a duplicated or two-sided
+      // face): each stays a coarse triangle of its own, which no split touches.
+      for (uint32_t t : group) {
+        CoarseFace own;
+        for (int k = 0; k < 3; ++k) {
+          own.corners[size_t(k)] = fine_[3 * size_t(t) + size_t(k)];
+          if (!fineWedges_.empty()) own.wedge[k] = fineWedges_[3 * size_t(t) + size_t(k)];
+        }
+        faces_.push_back(own);
+      }
+    }
+  }
+
+  // A 1:3 triangle's diagonal is found again by its unsplit directed edge:
+  // two such triangles on one directed edge (a non-manifold edge) would
+  // share a key, so their midpoints are misfits.
+  void checkDiagonalKeys(std::vector<uint32_t>& bad) const {
+    std::unordered_map<uint64_t, uint32_t> owner;
+    for (uint32_t i = 0; i < faces_.size(); ++i) {
+      const CoarseFace& f = faces_[i];
+      if (f.mask != 3 && f.mask != 5 && f.mask != 6) continue;
+      const int k = codec::firstOfTwoSplits(f.mask);
+      auto [it, fresh] = owner.emplace(directedKey(f.corners[size_t((k + 2) % 3)], f.corners[size_t(k)]), i);
+      if (fresh) continue;
+      for (const CoarseFace* g : {&f, &faces_[it->second]})
+        for (int j = 0; j < 3; ++j) {
+          const uint32_t m = midpointOn(g->corners[size_t(j)], g->corners[size_t((j + 1) % 3)]);
+          if (m != codec::kNoMidpoint) bad.push_back(m);
+        }
     }
   }
 

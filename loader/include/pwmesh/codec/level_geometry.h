@@ -1,7 +1,7 @@
 // Step 2 of every refinement level, whatever its connectivity: each new
 // vertex's position, a prediction from its ring plus a detail coefficient, and
-// the attributes of its wedges. The level's splits (SplitRecord) and their
-// sides' polygons are already read. Appendix A.7.6 to A.7.9 of the extension
+// the attributes of its wedges. The level's splits (SplitRecord) are already
+// read, and their sides are known (sidesOf). Appendix A.7.6 to A.7.9 of the extension
 // spec describes the same steps.
 #pragma once
 

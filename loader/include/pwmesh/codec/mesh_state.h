@@ -78,8 +78,8 @@ struct MeshState {
   uint32_t to(uint32_t h) const { return triangles[nextHalfEdge(h)]; }
 };
 
-// Computes `twins` from `triangles`: for the base mesh, and after a
-// subdivision level (general levels keep the twins up to date locally).
+// Computes `twins` from `triangles`: for the base mesh (refinements keep the
+// twins up to date locally, but for a subdivision level's rare pillow).
 void buildTwins(MeshState& mesh);
 
 }  // namespace pwmesh::codec

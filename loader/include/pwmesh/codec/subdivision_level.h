@@ -129,6 +129,11 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
   // 1. Connectivity: a bit per codable edge, then a diagonal per 1:3 triangle.
   //    The records are sized once from the level's declared counts (already
   //    checked against the limits), not grown by doubling.
+  // A general level's buffers are not needed here; this level is usually the largest.
+  releaseMemory(s.polygon);
+  releaseMemory(s.polygonWedges);
+  releaseMemory(s.outerEdges);
+  releaseMemory(s.outerTwins);
   if (expected.vertexCount > V0) reserveEmpty(s.splits, expected.vertexCount - V0);
   s.sidesInMesh = true;  // the sides are the triangles beside each edge (sidesOf)
   s.midpointOf.assign(3 * size_t(F0), kNoMidpoint);
