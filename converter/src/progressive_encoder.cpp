@@ -2,7 +2,6 @@
 // mesh and every level from coarse to fine by running the decoder's own code
 // (refinement.h, base_mesh_coder.h) with an oracle that knows the answers.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -14,6 +13,7 @@
 #include "edge_key.h"
 #include "lifting_analysis.h"
 #include "mesh_simplifier.h"
+#include "oriented_triangle.h"
 #include "subdivision_midpoints.h"
 #include "subdivision_pass.h"
 #include "pwmesh/codec/base_mesh_coder.h"
@@ -172,12 +172,11 @@ double surfaceErrorWeight(const std::vector<int32_t>& grid, const std::vector<ui
 bool sameTriangles(const std::vector<uint32_t>& input, const std::vector<uint32_t>& decoded, const std::vector<uint32_t>& decodedToSource) {
   if (input.size() != decoded.size()) return false;
   auto normalizedList = [](const std::vector<uint32_t>& t, const std::vector<uint32_t>* map) {
-    std::vector<std::array<uint32_t, 3>> out(t.size() / 3);
+    std::vector<OrientedTriangle> out(t.size() / 3);
     for (size_t f = 0; f < out.size(); ++f) {
-      uint32_t v[3];
-      for (int k = 0; k < 3; ++k) v[k] = map ? (*map)[t[3 * f + size_t(k)]] : t[3 * f + size_t(k)];
-      const int first = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
-      out[f] = {v[first], v[(first + 1) % 3], v[(first + 2) % 3]};
+      OrientedTriangle v;
+      for (int k = 0; k < 3; ++k) v[size_t(k)] = map ? (*map)[t[3 * f + size_t(k)]] : t[3 * f + size_t(k)];
+      out[f] = rotatedToSmallest(v);
     }
     std::sort(out.begin(), out.end());
     return out;
@@ -370,27 +369,34 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   };
   // Per pass: a subdivision level's diagonals, when the pass is one (subdivision_pass.h).
   std::vector<std::unique_ptr<SubdivisionPass>> subdivisionPasses;
-  bool subdivisionLevel = true;
+  // Keeps a pass: its coarse mesh is the one the next pass simplifies.
+  auto keepPass = [&](std::vector<uint32_t>& coarse, std::vector<uint32_t>& coarseWedges, std::vector<RemovedVertex> removed,
+                      std::unique_ptr<SubdivisionPass> subdivision) -> Status {
+    PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, removed, subdivision != nullptr));
+    remaining -= static_cast<uint32_t>(removed.size());
+    triangles.swap(coarse);
+    cornerWedges.swap(coarseWedges);
+    passes.push_back(std::move(removed));
+    subdivisionPasses.push_back(std::move(subdivision));
+    return Status::ok();
+  };
+  bool trySubdivisionLevel = true;
   int misfitPasses = 0;
   while (passes.size() + 1 < options.maxLevels && (options.baseVertices == 0 || remaining > options.baseVertices)) {
     // A subdivision's vertices all at once, as one subdivision level, once the
     // misfits are out (subdivision_pass.h); when the misfits will not go,
     // general passes along the coarse edges instead.
-    if (simplifier.midpoints && subdivisionLevel) {
+    if (simplifier.midpoints && trySubdivisionLevel) {
       std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges, misfits;
       auto pass = std::make_unique<SubdivisionPass>(undoSubdivision(coarse, coarseWedges, geometryCount, midpoints, misfits));
       if (pass->removed.size() >= kMinRemovedPerLevel) {
-        PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, pass->removed, true));
         out.subdivisionMidpoints += static_cast<uint32_t>(pass->removed.size());
-        remaining -= static_cast<uint32_t>(pass->removed.size());
-        triangles.swap(coarse);
-        cornerWedges.swap(coarseWedges);
-        passes.push_back(pass->removed);
-        subdivisionPasses.push_back(std::move(pass));
+        std::vector<RemovedVertex> removed = pass->removed;
+        PWMESH_RETURN_IF_ERROR(keepPass(coarse, coarseWedges, std::move(removed), std::move(pass)));
         simplifier.midpoints = nullptr;
         continue;
       }
-      subdivisionLevel = false;
+      trySubdivisionLevel = false;
       if (!misfits.empty() && misfitPasses < kMaxMisfitPasses) {
         std::vector<CoarseEdge> misfitEdges(midpoints.size());
         for (uint32_t v : misfits) misfitEdges[v] = midpoints[v];
@@ -398,15 +404,10 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
         misfitOptions.midpoints = &misfitEdges;
         std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, misfitOptions);
         if (!removed.empty()) {
-          PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, removed, false));
           ++misfitPasses;
-          subdivisionLevel = true;
+          trySubdivisionLevel = true;
           out.subdivisionMidpoints += static_cast<uint32_t>(removed.size());
-          remaining -= static_cast<uint32_t>(removed.size());
-          triangles.swap(coarse);
-          cornerWedges.swap(coarseWedges);
-          passes.push_back(std::move(removed));
-          subdivisionPasses.push_back(nullptr);
+          PWMESH_RETURN_IF_ERROR(keepPass(coarse, coarseWedges, std::move(removed), nullptr));
           continue;
         }
       }
@@ -423,12 +424,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       out.subdivisionMidpoints += static_cast<uint32_t>(removed.size());
     }
     if (removed.size() < kMinRemovedPerLevel) break;
-    PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, removed, false));
-    remaining -= static_cast<uint32_t>(removed.size());
-    triangles.swap(coarse);
-    cornerWedges.swap(coarseWedges);
-    passes.push_back(std::move(removed));
-    subdivisionPasses.push_back(nullptr);
+    PWMESH_RETURN_IF_ERROR(keepPass(coarse, coarseWedges, std::move(removed), nullptr));
   }
 
   // The level that introduces each vertex; 0: the base mesh.

@@ -5,19 +5,14 @@
 #include <map>
 
 #include "edge_key.h"
+#include "oriented_triangle.h"
 #include "pwmesh/codec/mesh_state.h"
 #include "pwmesh/codec/subdivision_level.h"
 
 namespace pwmesh {
 namespace {
 
-using Triangle = std::array<uint32_t, 3>;
-
-// The rotation of t that starts at its smallest vertex: equal for equal oriented triangles.
-Triangle normalized(Triangle t) {
-  const int first = t[0] < t[1] ? (t[0] < t[2] ? 0 : 2) : (t[1] < t[2] ? 1 : 2);
-  return {t[size_t(first)], t[size_t((first + 1) % 3)], t[size_t((first + 2) % 3)]};
-}
+using Triangle = OrientedTriangle;
 
 uint64_t directedKey(uint32_t from, uint32_t to) { return (uint64_t(from) << 32) | to; }
 
@@ -185,7 +180,7 @@ class Undo {
     for (const Triangle& key : order) {
       const std::vector<uint32_t>& group = groups[key];
       std::vector<Triangle> want;
-      for (uint32_t t : group) want.push_back(normalized({fine_[3 * size_t(t)], fine_[3 * size_t(t) + 1], fine_[3 * size_t(t) + 2]}));
+      for (uint32_t t : group) want.push_back(rotatedToSmallest({fine_[3 * size_t(t)], fine_[3 * size_t(t) + 1], fine_[3 * size_t(t) + 2]}));
       std::sort(want.begin(), want.end());
       CoarseFace face;
       if (fits(key, group, want, face)) {
@@ -271,7 +266,7 @@ class Undo {
         const int n = codec::subdivideTriangle(mask, d, child);
         if (size_t(n) != want.size()) continue;
         std::vector<Triangle> got;
-        for (int i = 0; i < n; ++i) got.push_back(normalized({vertex[child[i][0]], vertex[child[i][1]], vertex[child[i][2]]}));
+        for (int i = 0; i < n; ++i) got.push_back(rotatedToSmallest({vertex[child[i][0]], vertex[child[i][1]], vertex[child[i][2]]}));
         std::sort(got.begin(), got.end());
         if (got != want) continue;
         face.corners = c;

@@ -387,19 +387,13 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       const uint32_t* wf = s.polygonWedges.data() + r.sideBegin(0);
       const uint32_t* wg = s.polygonWedges.data() + r.sideBegin(1);
       const bool seam = twin >= 0 && (wf[first + 1] != wg[0] || wf[0] != wg[second + 1]);
-      r.firstWedge = W0 + addedWedges;
-      r.seam = seam ? 1 : 0;
-      addedWedges += seam ? 2 : 1;
+      r.assignWedges(seam, W0, addedWedges);
     }
     s.splits.push_back(r);
   }
   s.marksDirty = false;
+  PWMESH_RETURN_IF_ERROR(detail::checkLevelCounts(mesh, s, expected, F0, W0, addedTriangles, addedWedges));
   const uint32_t added = static_cast<uint32_t>(s.splits.size());
-  if (!mesh.hasWedges()) addedWedges = added;
-  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount ||
-      uint64_t(W0) + addedWedges != expected.wedgeCount)
-    return corrupt("level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
-                   " triangles, but its table entry says otherwise");
 
   // Every polygon edge whose twin lies in another hole must be on that hole's polygon too.
   auto outerBit = [](uint32_t h) { return static_cast<uint8_t>(2u << (h % 3)); };
@@ -458,14 +452,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   }
   if (linkTwins) detail::linkFanTwins(s, mesh, F0);
   else releaseMemory(mesh.twins);
-  if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
-  if (mesh.hasWedges()) {
-    for (uint32_t i = 0; i < added; ++i) {
-      mesh.wedgeVertex.push_back(V0 + i);
-      if (s.splits[i].seam) mesh.wedgeVertex.push_back(V0 + i);
-    }
-    mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
-  }
+  detail::appendNewVertexData(s, mesh, V0);
   return Status::ok();
 }
 

@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "pwmesh/codec/entropy_models.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/codec/integer_coder.h"
 #include "pwmesh/codec/mesh_state.h"
+#include "pwmesh/status.h"
 
 namespace pwmesh::codec {
 
@@ -87,6 +89,13 @@ struct SplitRecord {
   uint8_t seam;            // 1 when a seam runs a-c-b: side 1 then has the next wedge
   uint32_t sideBegin(int side) const { return side == 0 ? polygonBegin : polygonBegin + sideCount[0] + 2u; }
   uint32_t wedge(int side) const { return side == 0 ? firstWedge : firstWedge + seam; }
+  // Numbers the new vertex's wedges from W0 + added (which it advances): one,
+  // or one per side on a seam.
+  void assignWedges(bool onSeam, uint32_t W0, uint32_t& added) {
+    firstWedge = W0 + added;
+    seam = onSeam ? 1 : 0;
+    added += onSeam ? 2 : 1;
+  }
 };
 
 // Buffers reused from level to level so that refinement allocates only when the
@@ -133,6 +142,35 @@ struct RefinementScratch {
            capacityBytes(diagonals) + capacityBytes(childBase);
   }
 };
+
+namespace detail {
+
+// Both kinds of level, once their splits are read: what they add must be what
+// the level table declares.
+inline Status checkLevelCounts(const MeshState& mesh, const RefinementScratch& s, const LevelEntry& expected, uint32_t F0,
+                               uint32_t W0, uint32_t addedTriangles, uint32_t addedWedges) {
+  const uint32_t added = static_cast<uint32_t>(s.splits.size());
+  if (!mesh.hasWedges()) addedWedges = added;
+  if (uint64_t(mesh.vertexCount()) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount ||
+      uint64_t(W0) + addedWedges != expected.wedgeCount)
+    return Status(StatusCode::Corrupt, "level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
+                                           " triangles, but its table entry says otherwise");
+  return Status::ok();
+}
+
+// Both kinds of level, at their end: the new vertices' shifts and wedges
+// (their positions are already appended).
+inline void appendNewVertexData(const RefinementScratch& s, MeshState& mesh, uint32_t V0) {
+  if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
+  if (!mesh.hasWedges()) return;
+  for (uint32_t i = 0; i < s.splits.size(); ++i) {
+    mesh.wedgeVertex.push_back(V0 + i);
+    if (s.splits[i].seam) mesh.wedgeVertex.push_back(V0 + i);
+  }
+  mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
+}
+
+}  // namespace detail
 
 // The two side polygons of a split, P[side][0..m+1], and their wedges when the
 // mesh has any: the stored ones, or the single triangles beside the edge.

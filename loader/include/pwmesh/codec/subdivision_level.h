@@ -23,6 +23,9 @@
 
 namespace pwmesh::codec {
 
+// The first of the two split half-edges of a triangle with exactly two.
+inline int firstOfTwoSplits(int mask) { return mask == 3 ? 0 : (mask == 6 ? 1 : 2); }
+
 // The children of a coarse triangle as corner codes: 0..2 is coarse corner k,
 // 3..5 the new vertex on half-edge k (corner k -> corner k+1). `mask` has bit
 // k set when half-edge k splits. With two split half-edges k and k+1, the quad
@@ -48,7 +51,7 @@ inline int subdivideTriangle(int mask, int diagonal, uint8_t out[4][3]) {
       return 2;
     }
     case 3: case 6: case 5: {
-      const int k = mask == 3 ? 0 : (mask == 6 ? 1 : 2);  // half-edges k and k+1 split
+      const int k = firstOfTwoSplits(mask);  // half-edges k and k+1 split
       put(0, mid(k), corner(k + 1), mid(k + 1));
       if (diagonal == 0) {
         put(1, corner(k), mid(k), mid(k + 1));
@@ -68,10 +71,17 @@ inline int subdivideTriangle(int mask, int diagonal, uint8_t out[4][3]) {
   }
 }
 
-// The first of the two split half-edges of a triangle with exactly two.
-inline int firstOfTwoSplits(int mask) { return mask == 3 ? 0 : (mask == 6 ? 1 : 2); }
-
 namespace detail {
+
+// Where the child edge from corner code x to y lies: along coarse half-edge
+// k (c_k -> m_k, or c_k -> c_(k+1) unsplit, is part 0; m_k -> c_(k+1) part 1),
+// or inside the coarse triangle (k = -1).
+inline void childEdgeAlong(int x, int y, int& k, int& part) {
+  k = -1;
+  part = 0;
+  if (x < 3 && (y == 3 + x || y == (x + 1) % 3)) k = x;
+  else if (x >= 3 && y == (x - 2) % 3) k = x - 3, part = 1;
+}
 
 // The split bit's context: how many of the four other edges of the triangles
 // beside the edge are already decided (visited, or never split because they
@@ -162,18 +172,11 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
       const uint32_t t = static_cast<uint32_t>(twin);
       const bool seam = twin >= 0 && (mesh.cornerWedges[h] != mesh.cornerWedges[nextHalfEdge(t)] ||
                                       mesh.cornerWedges[nextHalfEdge(h)] != mesh.cornerWedges[t]);
-      r.firstWedge = W0 + addedWedges;
-      r.seam = seam ? 1 : 0;
-      addedWedges += seam ? 2 : 1;
+      r.assignWedges(seam, W0, addedWedges);
     }
     s.splits.push_back(r);
   }
-  const uint32_t added = static_cast<uint32_t>(s.splits.size());
-  if (!wedges) addedWedges = added;
-  if (uint64_t(V0) + added != expected.vertexCount || uint64_t(F0) + addedTriangles != expected.triangleCount ||
-      uint64_t(W0) + addedWedges != expected.wedgeCount)
-    return corrupt("level adds " + std::to_string(added) + " vertices and " + std::to_string(addedTriangles) +
-                   " triangles, but its table entry says otherwise");
+  PWMESH_RETURN_IF_ERROR(checkLevelCounts(mesh, s, expected, F0, W0, addedTriangles, addedWedges));
   auto maskOf = [&](uint32_t f) {
     int mask = 0;
     for (int k = 0; k < 3; ++k)
@@ -224,9 +227,9 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
     const int n = subdivideTriangle(maskOf(g), s.diagonals[g], child);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < 3; ++j) {
-        const int x = child[i][j], y = child[i][(j + 1) % 3];
-        const bool match = part == 0 ? x == k && (y == 3 + k || y == (k + 1) % 3) : x == 3 + k && y == (k + 1) % 3;
-        if (match) return 3 * (i == 0 ? g : s.childBase[g] + uint32_t(i) - 1) + uint32_t(j);
+        int along, alongPart;
+        childEdgeAlong(child[i][j], child[i][(j + 1) % 3], along, alongPart);
+        if (along == k && alongPart == part) return 3 * (i == 0 ? g : s.childBase[g] + uint32_t(i) - 1) + uint32_t(j);
       }
     return 3 * g + uint32_t(k);  // not reached: every coarse half-edge has its children
   };
@@ -267,11 +270,9 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
     int innerCount = 0;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < 3; ++j) {
-        const int x = child[i][j], y = child[i][(j + 1) % 3];
         const uint32_t e = 3 * (i == 0 ? f : s.childBase[f] + uint32_t(i) - 1) + uint32_t(j);
-        int k = -1, part = 0;
-        if (x < 3 && (y == 3 + x || y == (x + 1) % 3)) k = x;
-        else if (x >= 3 && y == (x - 2) % 3) k = x - 3, part = 1;
+        int k, part;
+        childEdgeAlong(child[i][j], child[i][(j + 1) % 3], k, part);
         if (k < 0) {
           inner[innerCount++] = e;
           continue;
@@ -298,14 +299,7 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
   releaseMemory(s.midpointOf);
   releaseMemory(s.diagonals);
   releaseMemory(s.childBase);
-  if (mesh.adaptive) mesh.precisionShift.insert(mesh.precisionShift.end(), s.newShifts.begin(), s.newShifts.end());
-  if (wedges) {
-    for (uint32_t i = 0; i < added; ++i) {
-      mesh.wedgeVertex.push_back(V0 + i);
-      if (s.splits[i].seam) mesh.wedgeVertex.push_back(V0 + i);
-    }
-    mesh.wedgeValues.insert(mesh.wedgeValues.end(), s.newWedgeValues.begin(), s.newWedgeValues.end());
-  }
+  appendNewVertexData(s, mesh, V0);
   // A subdivision level is usually the largest but one: its records would
   // otherwise stay while the caller builds this level's output.
   releaseMemory(s.splits);
