@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "pwmesh/draco_baseline.h"
-#include "pwmesh/scene_reader.h"
+#include "bench_models.h"
 
 namespace {
 
@@ -27,17 +27,10 @@ struct BenchMesh {
 };
 
 bool readModel(const std::string& path, BenchMesh& mesh) {
-  pwmesh::Result<pwmesh::Scene> scene = pwmesh::readScene(path);
-  if (!scene || scene->primitives.size() != 1) return false;
-  mesh.positions = std::move(scene->primitives[0].positions);
-  mesh.indices = std::move(scene->primitives[0].indices);
-  return mesh.triangleCount() > 0;
+  return pwmesh_bench::readSingleMesh(path, mesh.positions, mesh.indices);
 }
 
-std::string modelsDir() {
-  if (const char* env = std::getenv("PWMESH_SHARED_MODELS")) return env;
-  return std::string(PWMESH_SOURCE_DIR) + "/../shared/models";
-}
+using pwmesh_bench::modelsDir;
 
 DracoOptions options(int level) {
   DracoOptions o;

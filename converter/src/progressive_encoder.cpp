@@ -605,18 +605,31 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   return out;
 }
 
+// Whether one subdivision level of `s` adds at least half of its vertices.
+// Such a level codes them with about a bit per coarse edge, where the general
+// analysis needs three or more passes with split and side bits: on every
+// subdivided mesh measured the stream was 17 to 32% smaller, so the general
+// encoding, which would double the encode time, is not tried.
+bool subdivisionDominates(const EncodedStream& s) {
+  for (size_t i = 1; i < s.levels.size(); ++i)
+    if (s.levels[i].subdivision && 2 * uint64_t(s.levels[i].vertices - s.levels[i - 1].vertices) >= s.levels.back().vertices)
+      return true;
+  return false;
+}
+
 }  // namespace
 
 // A subdivided mesh is encoded both ways and the smaller stream kept (the
-// general one on a tie): taking the subdivision's vertices out first saved 3
-// to 19% on the subdivided meshes measured, but nothing promises it will.
+// general one on a tie), unless its subdivision level dominates: taking the
+// subdivision's vertices out first saved 3 to 32% on the subdivided meshes
+// measured, but nothing promises it will.
 Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, const uint32_t* indices, uint32_t triangleCount,
                                  const EncodeOptions& options, const std::vector<AttributeInput>& attributes) {
   Result<EncodedStream> first = encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, options.subdivisionAware);
   // A subdivision-aware analysis that could not code the mesh: the general one alone.
   if (!first && options.subdivisionAware && first.status().code() == StatusCode::Internal)
     return encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, false);
-  if (!first || first->subdivisionMidpoints == 0) return first;
+  if (!first || first->subdivisionMidpoints == 0 || subdivisionDominates(*first)) return first;
   Result<EncodedStream> general = encodeOnce(positions, vertexCount, indices, triangleCount, options, attributes, false);
   if (general && general->bytes.size() <= first->bytes.size()) return general;
   return first;
