@@ -32,8 +32,16 @@ class Simplifier {
  private:
   Vec3 point(uint32_t v) const { return {double(pos_[3 * v]), double(pos_[3 * v + 1]), double(pos_[3 * v + 2])}; }
   bool ringOf(uint32_t v, Ring& ring) const { return fans_.ringOf(v, ring); }
+  // In the fine mesh (some triangle round one end holds the other: the fans
+  // answer that without a sorted list of every edge per pass) or made by this pass.
   bool edgeExists(uint64_t key) const {
-    return std::binary_search(edges_.begin(), edges_.end(), key) || newEdges_.count(key) != 0;
+    const uint32_t a = static_cast<uint32_t>(key >> 32), b = static_cast<uint32_t>(key);
+    const std::vector<uint32_t>& faces = fans_.faces();
+    for (uint32_t j = fans_.first(a); j < fans_.first(a + 1); ++j) {
+      const uint32_t* t = &tris_[3 * size_t(faces[j])];
+      if (t[0] == b || t[1] == b || t[2] == b) return true;
+    }
+    return newEdges_.count(key) != 0;
   }
   void markSharpVertices();
   bool passesWgc(uint32_t v, uint32_t p1, uint32_t p2) const;
@@ -73,7 +81,6 @@ class Simplifier {
   std::vector<uint32_t> newWedges_;
   uint32_t vertexCount_;
   VertexFans fans_;  // of the fine mesh: built before the pass, which changes tris_ only at its end
-  std::vector<uint64_t> edges_;                 // sorted undirected edges of the fine mesh
   std::unordered_set<uint64_t> newEdges_;       // edges created by this pass
   std::vector<uint8_t> state_;                  // 0 free, 1 locked (neighbour of a removed one), 2 removed
   std::vector<uint8_t> sharp_;
@@ -313,12 +320,6 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
 
 std::vector<RemovedVertex> Simplifier::run() {
   const size_t F = tris_.size() / 3;
-  edges_.clear();
-  edges_.reserve(tris_.size());
-  for (size_t f = 0; f < F; ++f)
-    for (int k = 0; k < 3; ++k) edges_.push_back(edgeKey(tris_[3 * f + size_t(k)], tris_[3 * f + size_t((k + 1) % 3)]));
-  std::sort(edges_.begin(), edges_.end());
-  edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
   if (options_.wgc) markSharpVertices();
   state_.assign(vertexCount_, 0);
   deadFace_.assign(F, 0);
@@ -336,9 +337,14 @@ std::vector<RemovedVertex> Simplifier::run() {
   std::vector<Candidate> candidates;
   std::vector<uint8_t> isCandidate(vertexCount_, 0);
   std::vector<Option> bestOption(vertexCount_);
+  // Each candidate's ring vertices, kept from its one walk (VertexFans::ringOf
+  // was a sixth of the encode time when every count asked for it again); the
+  // fine mesh does not change during the pass, so neither do they.
+  std::vector<uint32_t> ringBegin(vertexCount_ + 1, 0), ringVertices;
   Ring ring;
   Option opts[kMaxRing * (kMaxRing - 3) / 2 + 1];
   for (uint32_t v = 0; v < vertexCount_; ++v) {
+    ringBegin[v] = static_cast<uint32_t>(ringVertices.size());
     if (fans_.isolated(v) || !ringOf(v, ring)) continue;
     const int n = options_.midpoints ? alongCoarseEdge(v, ring, opts) : options(v, ring, opts);
     if (n == 0) continue;
@@ -346,16 +352,15 @@ std::vector<RemovedVertex> Simplifier::run() {
     candidates.push_back({opts[0].score + valencePenalty, v, 0});
     bestOption[v] = opts[0];
     isCandidate[v] = 1;
+    ringVertices.insert(ringVertices.end(), ring.v, ring.v + ring.size);
   }
-  auto freeNeighbours = [&](const Ring& r) {
+  ringBegin[vertexCount_] = static_cast<uint32_t>(ringVertices.size());
+  auto freeNeighbours = [&](uint32_t v) {
     int n = 0;
-    for (int t = 0; t < r.size; ++t) n += isCandidate[r.v[t]] && state_[r.v[t]] == 0 ? 1 : 0;
+    for (uint32_t j = ringBegin[v]; j < ringBegin[v + 1]; ++j) n += isCandidate[ringVertices[j]] && state_[ringVertices[j]] == 0 ? 1 : 0;
     return n;
   };
-  for (Candidate& c : candidates) {
-    ringOf(c.v, ring);
-    c.freeNeighbours = freeNeighbours(ring);
-  }
+  for (Candidate& c : candidates) c.freeNeighbours = freeNeighbours(c.v);
 
   // Greedy independent set, fewest free neighbours first (then the smallest
   // score): removing a vertex locks its ring, so taking the least connected
@@ -375,14 +380,15 @@ std::vector<RemovedVertex> Simplifier::run() {
     std::pop_heap(candidates.begin(), candidates.end(), later);
     Candidate cand = candidates.back();
     candidates.pop_back();
-    if (state_[cand.v] != 0 || !ringOf(cand.v, ring)) continue;
-    const int now = scoreFirst ? cand.freeNeighbours : freeNeighbours(ring);
+    if (state_[cand.v] != 0) continue;
+    const int now = scoreFirst ? cand.freeNeighbours : freeNeighbours(cand.v);
     if (now < cand.freeNeighbours) {
       cand.freeNeighbours = now;
       candidates.push_back(cand);
       std::push_heap(candidates.begin(), candidates.end(), later);
       continue;
     }
+    ringOf(cand.v, ring);  // a candidate's ring walk succeeded before, on the same fans
     if (tryRemove(cand.v, ring, bestOption[cand.v]) || options_.midpoints) continue;
     // Rarely, an edge the best option needs was made by an earlier removal.
     const int n = options(cand.v, ring, opts);
