@@ -50,7 +50,7 @@ inline void addNeighboursOption(CLI::App& cmd, EncodeOptions::Neighbours& out) {
 
 inline void addSubdivisionOption(CLI::App& cmd, bool& subdivisionAware) {
   cmd.add_flag_callback("--no-subdivision", [&subdivisionAware] { subdivisionAware = false; },
-                        "do not try undoing a 1:4 subdivision first (halves the encode time on subdivided meshes)");
+                        "do not try undoing a 1:4 subdivision first");
 }
 
 inline void addLiftingOption(CLI::App& cmd, bool& lifting) {
