@@ -607,9 +607,10 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
 
 // Whether one subdivision level of `s` adds at least half of its vertices.
 // Such a level codes them with about a bit per coarse edge, where the general
-// analysis needs three or more passes with split and side bits: on every
-// subdivided mesh measured the stream was 17 to 32% smaller, so the general
-// encoding, which would double the encode time, is not tried.
+// analysis needs three or more passes with split and side bits (mannequin's
+// stream is 43 to 46% smaller than the general analysis's; the subdivided test
+// meshes check it too), so the general encoding, which would double the encode
+// time, is not tried.
 bool subdivisionDominates(const EncodedStream& s) {
   for (size_t i = 1; i < s.levels.size(); ++i)
     if (s.levels[i].subdivision && 2 * uint64_t(s.levels[i].vertices - s.levels[i - 1].vertices) >= s.levels.back().vertices)
@@ -621,7 +622,7 @@ bool subdivisionDominates(const EncodedStream& s) {
 
 // A subdivided mesh is encoded both ways and the smaller stream kept (the
 // general one on a tie), unless its subdivision level dominates: taking the
-// subdivision's vertices out first saved 3 to 32% on the subdivided meshes
+// subdivision's vertices out first saved bytes on every subdivided mesh
 // measured, but nothing promises it will.
 Result<EncodedStream> encodeMesh(const float* positions, uint32_t vertexCount, const uint32_t* indices, uint32_t triangleCount,
                                  const EncodeOptions& options, const std::vector<AttributeInput>& attributes) {
