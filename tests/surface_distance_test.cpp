@@ -198,6 +198,64 @@ TEST(TriangleBvh, NearestMatchesBruteForce) {
   EXPECT_NEAR(bvh.nearest({0, 0, 2.5}).squaredDistance, 0, 1e-24);
 }
 
+// anyWithin agrees with brute force on either side of the nearest distance,
+// and the triangle it names is within the bound.
+TEST(TriangleBvh, AnyWithinMatchesBruteForce) {
+  TestMesh m = icosphere(3);
+  TriangleBvh bvh(m.positions.data(), m.indices.data(), m.indices.size() / 3);
+  SampleRandom random(23);
+  auto squaredTo = [&](const Vec3d& q, uint32_t t) {
+    return closestPointOnTriangle(q, m.vertex(m.indices[3 * t]), m.vertex(m.indices[3 * t + 1]), m.vertex(m.indices[3 * t + 2]))
+        .squaredDistance;
+  };
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 300; ++i) {
+    Vec3d query{random.nextUnit() * 4 - 2, random.nextUnit() * 4 - 2, random.nextUnit() * 4 - 2};
+    double brute = std::numeric_limits<double>::infinity();
+    for (uint32_t t = 0; t < m.indices.size() / 3; ++t) brute = std::min(brute, squaredTo(query, t));
+    for (double bound : {0.5 * brute, brute, 1.5 * brute + 1e-12}) {
+      uint32_t found = TriangleBvh::kNoHint;
+      const bool any = bvh.anyWithin(query, bound, i % 3 == 0 ? TriangleBvh::kNoHint : uint32_t(i % 50), &found);
+      EXPECT_EQ(any, brute <= bound) << "query " << i << " bound " << bound;
+      if (any) {
+        ASSERT_LT(found, m.indices.size() / 3);
+        EXPECT_LE(squaredTo(query, found), bound);
+        ++inside;
+      } else {
+        ++outside;
+      }
+    }
+  }
+  EXPECT_GT(inside, 300);
+  EXPECT_GT(outside, 100);
+}
+
+// The Hausdorff-only measurement gives exactly surfaceDistance's Hausdorff
+// distance, with one hierarchy of the second mesh used for several first meshes.
+TEST(SurfaceDistance, HausdorffAloneEqualsTheFullMeasurement) {
+  const TestMesh fine = icosphere(4);
+  const TriangleBvh fineHierarchy(fine.positions.data(), fine.indices.data(), fine.indices.size() / 3);
+  TestMesh moved = icosphere(3);
+  for (size_t i = 0; i < moved.positions.size(); i += 7) moved.positions[i] *= 1.05f;  // not only sagitta
+  const TestMesh others[] = {icosphere(1), icosphere(2), moved, cube(0.3), fine};
+  for (const TestMesh& a : others) {
+    SurfaceDistanceOptions options;
+    options.areaSamples = 20000;
+    auto full = surfaceDistance(a.view(), fine.view(), options);
+    auto alone = hausdorffDistance(a.view(), fine.view(), fineHierarchy, options);
+    ASSERT_TRUE(full.isOk() && alone.isOk());
+    EXPECT_EQ(*alone, full->hausdorff);
+  }
+  EXPECT_LT(*hausdorffDistance(fine.view(), fine.view(), fineHierarchy), 1e-12);  // area samples round off the surface
+  // A hierarchy over another mesh is refused, and so is an invalid mesh.
+  const TestMesh small = icosphere(1);
+  const TriangleBvh wrong(small.positions.data(), small.indices.data(), small.indices.size() / 3);
+  EXPECT_FALSE(hausdorffDistance(small.view(), fine.view(), wrong).isOk());
+  TestMesh broken = icosphere(1);
+  broken.indices[0] = 100000;
+  EXPECT_FALSE(hausdorffDistance(broken.view(), fine.view(), fineHierarchy).isOk());
+}
+
 // --- the sampler -------------------------------------------------------------
 
 TEST(SurfaceSampler, StratifiedCountsAndVerticesOnce) {

@@ -4,6 +4,7 @@
 
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/surface_distance.h"
+#include "pwmesh/triangle_bvh.h"
 
 namespace pwmesh {
 namespace {
@@ -133,12 +134,15 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
   const TriangleMeshView lastView{last.positions.data(), last.positions.size() / 3, last.triangles.data(), last.triangles.size() / 3};
   SurfaceDistanceOptions distanceOptions;
   distanceOptions.areaSamples = options.errorSamples;
+  // The last level's hierarchy is built once, for every level's measurement.
+  if (levelCount > 1) PWMESH_RETURN_IF_ERROR(validateTriangleMesh(lastView).withContext("measuring the last level"));
+  const TriangleBvh lastHierarchy(lastView.positions, levelCount > 1 ? lastView.indices : nullptr, levelCount > 1 ? lastView.triangleCount : 0);
   for (size_t k = 0; k + 1 < levelCount; ++k) {
     const LevelSurface& s = surfaces[k];
     const TriangleMeshView view{s.positions.data(), s.positions.size() / 3, s.triangles.data(), s.triangles.size() / 3};
-    Result<SurfaceDistance> distance = surfaceDistance(view, lastView, distanceOptions);
+    Result<double> distance = hausdorffDistance(view, lastView, lastHierarchy, distanceOptions);
     if (!distance) return distance.status().withContext("measuring level " + std::to_string(k));
-    summary.levels[k].error = distance->hausdorff;
+    summary.levels[k].error = *distance;
     if (progress) progress(kEncodedShare + (1 - kEncodedShare) * double(k + 1) / double(levelCount - 1));
   }
   return out;

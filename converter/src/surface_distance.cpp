@@ -75,6 +75,23 @@ DirectedDistance measure(const TriangleMeshView& sampled, const TriangleBvh& tar
   return d;
 }
 
+// The largest squared distance from a sample of `sampled` to `target`: the
+// same maximum as measure()'s, squared (the square root is monotonic).
+double largestSquaredDistance(const TriangleMeshView& sampled, const TriangleBvh& target, const SurfaceDistanceOptions& options) {
+  const uint64_t areaSamples = options.areaSamples ? options.areaSamples : defaultAreaSamples(sampled.triangleCount);
+  SurfaceSampler sampler(sampled.positions, sampled.vertexCount, sampled.indices, sampled.triangleCount, areaSamples, options.seed);
+  double largest = 0;
+  uint32_t hint = TriangleBvh::kNoHint;
+  Vec3d p;
+  while (sampler.next(p)) {
+    if (target.anyWithin(p, largest, hint, &hint)) continue;  // it cannot raise the maximum
+    const TriangleBvh::Nearest nearest = target.nearest(p, hint);
+    hint = nearest.triangle;
+    largest = std::max(largest, nearest.squaredDistance);
+  }
+  return largest;
+}
+
 TriangleBvh buildBvh(const TriangleMeshView& mesh) {
   return TriangleBvh(mesh.positions, mesh.indices, mesh.triangleCount);
 }
@@ -119,6 +136,17 @@ Result<SurfaceDistance> surfaceDistance(const TriangleMeshView& a, const Triangl
   r.hausdorffDiag = r.diag > 0 ? r.hausdorff / r.diag : 0;
   r.rmsDiag = r.diag > 0 ? r.rms / r.diag : 0;
   return r;
+}
+
+Result<double> hausdorffDistance(const TriangleMeshView& a, const TriangleMeshView& b, const TriangleBvh& bHierarchy,
+                                 const SurfaceDistanceOptions& options) {
+  PWMESH_RETURN_IF_ERROR(validateTriangleMesh(a).withContext("first mesh"));
+  PWMESH_RETURN_IF_ERROR(validateTriangleMesh(b).withContext("second mesh"));
+  PWMESH_RETURN_IF_ERROR(validateOptions(options));
+  if (bHierarchy.triangleCount() != b.triangleCount)
+    return errorStatus(StatusCode::InvalidArgument, "the second mesh's hierarchy is not over its triangles");
+  const double largest = std::max(largestSquaredDistance(a, bHierarchy, options), largestSquaredDistance(b, buildBvh(a), options));
+  return std::sqrt(largest);
 }
 
 }  // namespace pwmesh

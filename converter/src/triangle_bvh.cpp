@@ -150,4 +150,35 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3d& query, uint32_t hint) con
   return best;
 }
 
+bool TriangleBvh::anyWithin(const Vec3d& query, double bound, uint32_t hint, uint32_t* found) const {
+  assert(!triangles_.empty());
+  auto within = [&](uint32_t slot) {
+    const Triangle& tri = triangles_[slot];
+    if (closestPointOnTriangle(query, tri.a, tri.b, tri.c).squaredDistance > bound) return false;
+    if (found) *found = tri.original;
+    return true;
+  };
+  if (hint < slotOf_.size() && within(slotOf_[hint])) return true;
+  uint32_t stack[kStackSize];
+  size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (squaredDistanceToBox(query, node.box.min, node.box.max) > bound) continue;
+    if (node.count > 0) {
+      for (uint32_t i = 0; i < node.count; ++i)
+        if (within(node.first + i)) return true;
+      continue;
+    }
+    // The nearer child first, as in nearest(): it is the likelier to hold one.
+    const uint32_t left = static_cast<uint32_t>(&node - nodes_.data()) + 1;
+    const uint32_t right = node.first;
+    const bool leftFirst = squaredDistanceToBox(query, nodes_[left].box.min, nodes_[left].box.max) <=
+                           squaredDistanceToBox(query, nodes_[right].box.min, nodes_[right].box.max);
+    stack[top++] = leftFirst ? right : left;
+    stack[top++] = leftFirst ? left : right;
+  }
+  return false;
+}
+
 }  // namespace pwmesh

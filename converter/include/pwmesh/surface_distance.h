@@ -26,6 +26,7 @@
 #include <cstdint>
 
 #include "pwmesh/status.h"
+#include "pwmesh/triangle_bvh.h"
 
 namespace pwmesh {
 
@@ -87,5 +88,14 @@ Result<SurfaceDistance> surfaceDistance(const TriangleMeshView& a, const Triangl
 // One direction only: samples of `sampled`, distances to `target`. Both must be valid.
 Result<DirectedDistance> directedSurfaceDistance(const TriangleMeshView& sampled, const TriangleMeshView& target,
                                                  const SurfaceDistanceOptions& options = {});
+
+// surfaceDistance(a, b).hausdorff alone, from the same samples and exact
+// distances, for a caller that measures many meshes against one b (the
+// converter's levels against the last): bHierarchy, which must be
+// TriangleBvh over b, is built once by the caller, and a sample is measured
+// exactly only when no triangle lies within the largest distance so far, so
+// most samples cost a short search. Errors as surfaceDistance().
+Result<double> hausdorffDistance(const TriangleMeshView& a, const TriangleMeshView& b, const TriangleBvh& bHierarchy,
+                                 const SurfaceDistanceOptions& options = {});
 
 }  // namespace pwmesh

@@ -33,6 +33,12 @@ class TriangleBvh {
   // Requires triangleCount() > 0.
   Nearest nearest(const Vec3d& query, uint32_t hint = kNoHint) const;
 
+  // Whether some triangle lies within squared distance `bound` of the query;
+  // if so, `found` (when not null) names one. Much cheaper than nearest() when
+  // one is near: the search stops at the first, and skips every box farther
+  // than the bound. `hint` is used as in nearest(). Requires triangleCount() > 0.
+  bool anyWithin(const Vec3d& query, double bound, uint32_t hint = kNoHint, uint32_t* found = nullptr) const;
+
  private:
   struct Box {
     double min[3];
