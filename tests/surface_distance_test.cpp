@@ -231,29 +231,28 @@ TEST(TriangleBvh, AnyWithinMatchesBruteForce) {
 }
 
 // The Hausdorff-only measurement gives exactly surfaceDistance's Hausdorff
-// distance, with one hierarchy of the second mesh used for several first meshes.
+// distance, with one reference (and its hierarchy) used for several first meshes.
 TEST(SurfaceDistance, HausdorffAloneEqualsTheFullMeasurement) {
   const TestMesh fine = icosphere(4);
-  const TriangleBvh fineHierarchy(fine.positions.data(), fine.indices.data(), fine.indices.size() / 3);
+  SurfaceDistanceOptions options;
+  options.areaSamples = 20000;
+  auto reference = HausdorffReference::make(fine.view(), options);
+  ASSERT_TRUE(reference.isOk()) << reference.status().message();
   TestMesh moved = icosphere(3);
   for (size_t i = 0; i < moved.positions.size(); i += 7) moved.positions[i] *= 1.05f;  // not only sagitta
   const TestMesh others[] = {icosphere(1), icosphere(2), moved, cube(0.3), fine};
   for (const TestMesh& a : others) {
-    SurfaceDistanceOptions options;
-    options.areaSamples = 20000;
     auto full = surfaceDistance(a.view(), fine.view(), options);
-    auto alone = hausdorffDistance(a.view(), fine.view(), fineHierarchy, options);
+    auto alone = reference->distanceFrom(a.view());
     ASSERT_TRUE(full.isOk() && alone.isOk());
     EXPECT_EQ(*alone, full->hausdorff);
   }
-  EXPECT_LT(*hausdorffDistance(fine.view(), fine.view(), fineHierarchy), 1e-12);  // area samples round off the surface
-  // A hierarchy over another mesh is refused, and so is an invalid mesh.
-  const TestMesh small = icosphere(1);
-  const TriangleBvh wrong(small.positions.data(), small.indices.data(), small.indices.size() / 3);
-  EXPECT_FALSE(hausdorffDistance(small.view(), fine.view(), wrong).isOk());
+  EXPECT_LT(*reference->distanceFrom(fine.view()), 1e-12);  // area samples round off the surface
+  // An invalid mesh is refused, on either side.
   TestMesh broken = icosphere(1);
   broken.indices[0] = 100000;
-  EXPECT_FALSE(hausdorffDistance(broken.view(), fine.view(), fineHierarchy).isOk());
+  EXPECT_FALSE(reference->distanceFrom(broken.view()).isOk());
+  EXPECT_FALSE(HausdorffReference::make(broken.view()).isOk());
 }
 
 // --- the sampler -------------------------------------------------------------

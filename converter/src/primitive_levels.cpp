@@ -4,7 +4,6 @@
 
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/surface_distance.h"
-#include "pwmesh/triangle_bvh.h"
 
 namespace pwmesh {
 namespace {
@@ -134,13 +133,13 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
   const TriangleMeshView lastView{last.positions.data(), last.positions.size() / 3, last.triangles.data(), last.triangles.size() / 3};
   SurfaceDistanceOptions distanceOptions;
   distanceOptions.areaSamples = options.errorSamples;
-  // The last level's hierarchy is built once, for every level's measurement.
-  if (levelCount > 1) PWMESH_RETURN_IF_ERROR(validateTriangleMesh(lastView).withContext("measuring the last level"));
-  const TriangleBvh lastHierarchy(lastView.positions, levelCount > 1 ? lastView.indices : nullptr, levelCount > 1 ? lastView.triangleCount : 0);
+  if (levelCount < 2) return out;
+  Result<HausdorffReference> reference = HausdorffReference::make(lastView, distanceOptions);
+  if (!reference) return reference.status().withContext("measuring against the last level");
   for (size_t k = 0; k + 1 < levelCount; ++k) {
     const LevelSurface& s = surfaces[k];
     const TriangleMeshView view{s.positions.data(), s.positions.size() / 3, s.triangles.data(), s.triangles.size() / 3};
-    Result<double> distance = hausdorffDistance(view, lastView, lastHierarchy, distanceOptions);
+    Result<double> distance = reference->distanceFrom(view);
     if (!distance) return distance.status().withContext("measuring level " + std::to_string(k));
     summary.levels[k].error = *distance;
     if (progress) progress(kEncodedShare + (1 - kEncodedShare) * double(k + 1) / double(levelCount - 1));

@@ -43,11 +43,15 @@ Status validateOptions(const SurfaceDistanceOptions& options) {
   return Status::ok();
 }
 
+// The samples of `sampled` that both measurements below take.
+SurfaceSampler samplerOf(const TriangleMeshView& sampled, const SurfaceDistanceOptions& options) {
+  const uint64_t areaSamples = options.areaSamples ? options.areaSamples : defaultAreaSamples(sampled.triangleCount);
+  return SurfaceSampler(sampled.positions, sampled.vertexCount, sampled.indices, sampled.triangleCount, areaSamples, options.seed);
+}
+
 DirectedDistance measure(const TriangleMeshView& sampled, const TriangleBvh& target,
                          const SurfaceDistanceOptions& options) {
-  const uint64_t areaSamples = options.areaSamples ? options.areaSamples : defaultAreaSamples(sampled.triangleCount);
-  SurfaceSampler sampler(sampled.positions, sampled.vertexCount, sampled.indices, sampled.triangleCount,
-                         areaSamples, options.seed);
+  SurfaceSampler sampler = samplerOf(sampled, options);
   DirectedDistance d;
   d.vertexSamples = sampler.vertexSampleCount();
   d.areaSamples = sampler.areaSampleCount();
@@ -78,8 +82,7 @@ DirectedDistance measure(const TriangleMeshView& sampled, const TriangleBvh& tar
 // The largest squared distance from a sample of `sampled` to `target`: the
 // same maximum as measure()'s, squared (the square root is monotonic).
 double largestSquaredDistance(const TriangleMeshView& sampled, const TriangleBvh& target, const SurfaceDistanceOptions& options) {
-  const uint64_t areaSamples = options.areaSamples ? options.areaSamples : defaultAreaSamples(sampled.triangleCount);
-  SurfaceSampler sampler(sampled.positions, sampled.vertexCount, sampled.indices, sampled.triangleCount, areaSamples, options.seed);
+  SurfaceSampler sampler = samplerOf(sampled, options);
   double largest = 0;
   uint32_t hint = TriangleBvh::kNoHint;
   Vec3d p;
@@ -138,14 +141,15 @@ Result<SurfaceDistance> surfaceDistance(const TriangleMeshView& a, const Triangl
   return r;
 }
 
-Result<double> hausdorffDistance(const TriangleMeshView& a, const TriangleMeshView& b, const TriangleBvh& bHierarchy,
-                                 const SurfaceDistanceOptions& options) {
-  PWMESH_RETURN_IF_ERROR(validateTriangleMesh(a).withContext("first mesh"));
-  PWMESH_RETURN_IF_ERROR(validateTriangleMesh(b).withContext("second mesh"));
+Result<HausdorffReference> HausdorffReference::make(const TriangleMeshView& reference, const SurfaceDistanceOptions& options) {
+  PWMESH_RETURN_IF_ERROR(validateTriangleMesh(reference).withContext("second mesh"));
   PWMESH_RETURN_IF_ERROR(validateOptions(options));
-  if (bHierarchy.triangleCount() != b.triangleCount)
-    return errorStatus(StatusCode::InvalidArgument, "the second mesh's hierarchy is not over its triangles");
-  const double largest = std::max(largestSquaredDistance(a, bHierarchy, options), largestSquaredDistance(b, buildBvh(a), options));
+  return HausdorffReference(reference, options);
+}
+
+Result<double> HausdorffReference::distanceFrom(const TriangleMeshView& a) const {
+  PWMESH_RETURN_IF_ERROR(validateTriangleMesh(a).withContext("first mesh"));
+  const double largest = std::max(largestSquaredDistance(a, hierarchy_, options_), largestSquaredDistance(reference_, buildBvh(a), options_));
   return std::sqrt(largest);
 }
 

@@ -110,6 +110,30 @@ double squaredDistanceToBox(const Vec3d& p, const double* lo, const double* hi) 
 
 }  // namespace
 
+template <class Prune, class Visit>
+void TriangleBvh::descend(const Vec3d& query, Prune prune, Visit visit) const {
+  uint32_t stack[kStackSize];
+  size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (prune(squaredDistanceToBox(query, node.box.min, node.box.max))) continue;
+    if (node.count > 0) {
+      for (uint32_t i = 0; i < node.count; ++i)
+        if (visit(node.first + i)) return;
+      continue;
+    }
+    // Visit the nearer child first: push it last.
+    const uint32_t left = static_cast<uint32_t>(&node - nodes_.data()) + 1;
+    const uint32_t right = node.first;
+    const double dl = squaredDistanceToBox(query, nodes_[left].box.min, nodes_[left].box.max);
+    const double dr = squaredDistanceToBox(query, nodes_[right].box.min, nodes_[right].box.max);
+    const bool leftFirst = dl <= dr;
+    if (!prune(leftFirst ? dr : dl)) stack[top++] = leftFirst ? right : left;
+    stack[top++] = leftFirst ? left : right;
+  }
+}
+
 TriangleBvh::Nearest TriangleBvh::nearest(const Vec3d& query, uint32_t hint) const {
   assert(!triangles_.empty());
   Nearest best;
@@ -121,64 +145,25 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3d& query, uint32_t hint) con
       best.triangle = tri.original;
       best.point = cp.point;
     }
+    return false;  // only the whole search knows the nearest
   };
   if (hint < slotOf_.size()) consider(slotOf_[hint]);
-
-  uint32_t stack[kStackSize];
-  size_t top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (best.triangle != kNoHint &&
-        squaredDistanceToBox(query, node.box.min, node.box.max) >= best.squaredDistance)
-      continue;
-    if (node.count > 0) {
-      for (uint32_t i = 0; i < node.count; ++i) consider(node.first + i);
-      continue;
-    }
-    // Visit the nearer child first: push it last.
-    const uint32_t left = static_cast<uint32_t>(&node - nodes_.data()) + 1;
-    const uint32_t right = node.first;
-    const double dl = squaredDistanceToBox(query, nodes_[left].box.min, nodes_[left].box.max);
-    const double dr = squaredDistanceToBox(query, nodes_[right].box.min, nodes_[right].box.max);
-    const bool leftFirst = dl <= dr;
-    const uint32_t nearChild = leftFirst ? left : right, farChild = leftFirst ? right : left;
-    const double farDistance = leftFirst ? dr : dl;
-    if (best.triangle == kNoHint || farDistance < best.squaredDistance) stack[top++] = farChild;
-    stack[top++] = nearChild;
-  }
+  descend(query, [&](double d) { return best.triangle != kNoHint && d >= best.squaredDistance; }, consider);
   return best;
 }
 
 bool TriangleBvh::anyWithin(const Vec3d& query, double bound, uint32_t hint, uint32_t* found) const {
   assert(!triangles_.empty());
+  bool any = false;
   auto within = [&](uint32_t slot) {
     const Triangle& tri = triangles_[slot];
     if (closestPointOnTriangle(query, tri.a, tri.b, tri.c).squaredDistance > bound) return false;
     if (found) *found = tri.original;
-    return true;
+    return any = true;
   };
   if (hint < slotOf_.size() && within(slotOf_[hint])) return true;
-  uint32_t stack[kStackSize];
-  size_t top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (squaredDistanceToBox(query, node.box.min, node.box.max) > bound) continue;
-    if (node.count > 0) {
-      for (uint32_t i = 0; i < node.count; ++i)
-        if (within(node.first + i)) return true;
-      continue;
-    }
-    // The nearer child first, as in nearest(): it is the likelier to hold one.
-    const uint32_t left = static_cast<uint32_t>(&node - nodes_.data()) + 1;
-    const uint32_t right = node.first;
-    const bool leftFirst = squaredDistanceToBox(query, nodes_[left].box.min, nodes_[left].box.max) <=
-                           squaredDistanceToBox(query, nodes_[right].box.min, nodes_[right].box.max);
-    stack[top++] = leftFirst ? right : left;
-    stack[top++] = leftFirst ? left : right;
-  }
-  return false;
+  descend(query, [&](double d) { return d > bound; }, within);
+  return any;
 }
 
 }  // namespace pwmesh

@@ -89,13 +89,26 @@ Result<SurfaceDistance> surfaceDistance(const TriangleMeshView& a, const Triangl
 Result<DirectedDistance> directedSurfaceDistance(const TriangleMeshView& sampled, const TriangleMeshView& target,
                                                  const SurfaceDistanceOptions& options = {});
 
-// surfaceDistance(a, b).hausdorff alone, from the same samples and exact
-// distances, for a caller that measures many meshes against one b (the
-// converter's levels against the last): bHierarchy, which must be
-// TriangleBvh over b, is built once by the caller, and a sample is measured
-// exactly only when no triangle lies within the largest distance so far, so
-// most samples cost a short search. Errors as surfaceDistance().
-Result<double> hausdorffDistance(const TriangleMeshView& a, const TriangleMeshView& b, const TriangleBvh& bHierarchy,
-                                 const SurfaceDistanceOptions& options = {});
+// surfaceDistance(a, reference).hausdorff, for many meshes a measured against
+// one reference (the converter's levels against the last): the reference is
+// checked and its hierarchy built once, and a sample is searched exactly only
+// when no triangle lies within the largest distance so far, so most samples
+// cost a short search. The same samples and exact distances give the same value.
+class HausdorffReference {
+ public:
+  // Errors as surfaceDistance()'s, with the reference as its second mesh. The
+  // reference's arrays must outlive the result.
+  static Result<HausdorffReference> make(const TriangleMeshView& reference, const SurfaceDistanceOptions& options = {});
+  // Errors as surfaceDistance()'s for its first mesh.
+  Result<double> distanceFrom(const TriangleMeshView& a) const;
+
+ private:
+  HausdorffReference(const TriangleMeshView& reference, const SurfaceDistanceOptions& options)
+      : reference_(reference), options_(options), hierarchy_(reference.positions, reference.indices, reference.triangleCount) {}
+
+  TriangleMeshView reference_;
+  SurfaceDistanceOptions options_;
+  TriangleBvh hierarchy_;
+};
 
 }  // namespace pwmesh

@@ -54,6 +54,14 @@ class TriangleBvh {
     uint32_t original;  // index in the input
   };
 
+  // The descent both queries share: from the root, the nearer child first,
+  // skipping every box whose squared distance `prune` rejects (asked again
+  // when a box is reached, as the bound may have tightened); `visit(slot)` is
+  // called for each triangle of each leaf reached, and stops the search by
+  // returning true.
+  template <class Prune, class Visit>
+  void descend(const Vec3d& query, Prune prune, Visit visit) const;
+
   uint32_t buildNode(std::vector<uint32_t>& order, const std::vector<Box>& boxes, const std::vector<Vec3d>& centroids,
                      size_t begin, size_t end);
 
