@@ -26,10 +26,6 @@ struct BenchMesh {
   size_t triangleCount() const { return indices.size() / 3; }
 };
 
-bool readModel(const std::string& path, BenchMesh& mesh) {
-  return pwmesh_bench::readSingleMesh(path, mesh.positions, mesh.indices);
-}
-
 using pwmesh_bench::modelsDir;
 
 DracoOptions options(int level) {
@@ -107,7 +103,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "draco_bench: %s is absent, skipped\n", path.c_str());
       continue;
     }
-    if (!readModel(path, model.mesh)) {
+    if (!pwmesh_bench::readSingleMesh(path, model.mesh.positions, model.mesh.indices)) {
       std::fprintf(stderr, "draco_bench: %s could not be read, skipped\n", path.c_str());
       continue;
     }

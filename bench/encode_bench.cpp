@@ -43,10 +43,6 @@ constexpr ModelFile kModels[] = {{"fandisk.obj", 12},   {"cow.obj", 12},       {
 
 using pwmesh_bench::modelsDir;
 
-bool readModel(const std::string& path, BenchMesh& mesh) {
-  return pwmesh_bench::readSingleMesh(path, mesh.positions, mesh.indices);
-}
-
 // One encode; the stream's size, or 0 on failure.
 size_t encodeOurs(const BenchMesh& m, int quant) {
   pwmesh::EncodeOptions options;
@@ -127,7 +123,7 @@ int main(int argc, char** argv) {
     const std::string path = modelsDir() + "/" + f.file;
     BenchMesh mesh;
     mesh.name = std::filesystem::path(f.file).stem().string();
-    if (!std::filesystem::exists(path) || !readModel(path, mesh)) {
+    if (!std::filesystem::exists(path) || !pwmesh_bench::readSingleMesh(path, mesh.positions, mesh.indices)) {
       std::fprintf(stderr, "encode_bench: %s is absent or unreadable, skipped\n", path.c_str());
       continue;
     }

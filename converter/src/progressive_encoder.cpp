@@ -391,7 +391,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       auto pass = std::make_unique<SubdivisionPass>(undoSubdivision(coarse, coarseWedges, geometryCount, midpoints, misfits));
       if (pass->removed.size() >= kMinRemovedPerLevel) {
         out.subdivisionMidpoints += static_cast<uint32_t>(pass->removed.size());
-        std::vector<RemovedVertex> removed = pass->removed;
+        std::vector<RemovedVertex> removed = std::move(pass->removed);  // the level needs only the pass's diagonals after this
         PWMESH_RETURN_IF_ERROR(keepPass(coarse, coarseWedges, std::move(removed), std::move(pass)));
         simplifier.midpoints = nullptr;
         continue;
