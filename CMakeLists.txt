@@ -32,6 +32,8 @@ if(PWMESH_BUILD_SAMPLES)
 endif()
 # cmake --install: headers, pwmesh_loader, pwmesh_converter, find_package(pwmesh), pwmesh-loader.pc.
 include(cmake/pwmesh_install.cmake)
+# The loader as WebAssembly, with its JavaScript wrapper (when em++ is installed).
+include(cmake/pwmesh_wasm.cmake)
 
 if(PWMESH_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@ DEB_PACKAGES=(
   build-essential cmake pkg-config
   libtinygltf-dev libdraco-dev draco libglm-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libmeshoptimizer-dev
+  emscripten
 )
 # Node.js may come from elsewhere (the machine image ships its own node and npm,
 # which Debian's npm package conflicts with): only ask apt for it when missing.

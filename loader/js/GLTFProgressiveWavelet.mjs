@@ -1,0 +1,236 @@
+// EXT_mesh_progressive_wavelet for three.js's GLTFLoader: the scene arrives
+// with every progressive primitive at its decoded base level, then refines
+// level by level, one level per frame, uploading only what each level changed.
+//
+//   import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+//   import { createDecoder } from './pwmesh_loader.mjs';
+//   import { GLTFProgressiveWavelet } from './GLTFProgressiveWavelet.mjs';
+//
+//   const decoder = await createDecoder(fetch('pwmesh_loader.wasm'));
+//   const loader = new GLTFLoader().register((parser) => new GLTFProgressiveWavelet(parser, { decoder }));
+//   const gltf = await loader.loadAsync('model.glb');   // base levels decoded
+//   scene.add(gltf.scene);
+//   await gltf.userData.progressiveWavelet.refined;     // every level decoded
+//
+// Options: `maxError` stops at the coarsest level within that error (the
+// extension's `error`, in mesh units); `onLevel(info)` is called after each
+// level with { mesh, primitive, level, levelCount, vertexCount, triangleCount };
+// `nextFrame()` returns a promise that resolves when the next level may be
+// decoded (by default the next animation frame, or a macrotask in Node).
+//
+// Each level's bytes come from parser.getDependency('bufferView'), so a file
+// converted with --split-levels fetches a level's buffer only when it is due.
+// A level that fails to decode stops that primitive at its last good level,
+// with a console warning: the fallback or the decoded mesh is never mixed.
+import { Box3, BufferAttribute, Sphere, Vector3 } from 'three';
+
+const EXTENSION = 'EXT_mesh_progressive_wavelet';
+
+// glTF attribute semantics to three.js attribute names (as GLTFLoader names them).
+const ATTRIBUTE_NAMES = {
+  POSITION: 'position', NORMAL: 'normal', TANGENT: 'tangent', COLOR_0: 'color',
+  TEXCOORD_0: 'uv', TEXCOORD_1: 'uv1', TEXCOORD_2: 'uv2', TEXCOORD_3: 'uv3',
+  JOINTS_0: 'skinIndex', WEIGHTS_0: 'skinWeight',
+};
+
+function defaultNextFrame() {
+  if (typeof requestAnimationFrame === 'function') return new Promise((resolve) => requestAnimationFrame(() => resolve()));
+  return new Promise((resolve) => setTimeout(resolve, 0));
+}
+
+export class GLTFProgressiveWavelet {
+  constructor(parser, { decoder, maxError = 0, onLevel = null, nextFrame = defaultNextFrame } = {}) {
+    if (!decoder) throw new Error(`${EXTENSION}: the plugin needs a decoder (createDecoder from pwmesh_loader.mjs)`);
+    this.name = EXTENSION;
+    this.parser = parser;
+    this.decoder = decoder;
+    this.maxError = maxError;
+    this.onLevel = onLevel;
+    this.nextFrame = nextFrame;
+  }
+
+  async afterRoot(result) {
+    const json = this.parser.json;
+    // The scene's meshes by glTF primitive; meshes that reuse a primitive share its geometry.
+    const primitives = new Map();
+    for (const [object, ref] of this.parser.associations) {
+      if (!object.isMesh || ref.meshes === undefined || ref.primitives === undefined) continue;
+      const definition = json.meshes[ref.meshes].primitives[ref.primitives];
+      const extension = definition.extensions && definition.extensions[EXTENSION];
+      if (!extension) continue;
+      if (Object.keys(object.geometry.morphAttributes).length) continue;  // morph targets follow the fallback's vertices
+      const key = `${ref.meshes}/${ref.primitives}`;
+      if (!primitives.has(key))
+        primitives.set(key, { mesh: ref.meshes, primitive: ref.primitives, extension, definition, geometries: new Set() });
+      primitives.get(key).geometries.add(object.geometry);
+    }
+
+    // Level 0 before the scene is handed over, so that the decoded base
+    // replaces the fallback before anything is drawn.
+    const streams = [];
+    for (const p of primitives.values()) {
+      const stream = new PrimitiveStream(this, p);
+      if (await stream.open()) streams.push(stream);
+    }
+    const refined = (async () => {
+      for (let more = true; more;) {
+        more = false;
+        await this.nextFrame();
+        for (const stream of streams) more = (await stream.step()) || more;
+      }
+      for (const stream of streams) stream.close();
+    })();
+    result.userData.progressiveWavelet = { refined, primitives: streams.map((s) => s.info()) };
+  }
+}
+
+// One progressive primitive: its decoder, and the three.js buffers it fills.
+// The buffers are allocated once at the last level's size and drawn up to the
+// current level (drawRange), so a level uploads only the vertices it appended
+// or moved and the triangles it rewrote or appended (addUpdateRange).
+class PrimitiveStream {
+  constructor(plugin, p) {
+    this.plugin = plugin;
+    this.p = p;
+    this.mesh = null;
+    this.last = 0;
+    this.attributes = [];  // { name, itemSize, attribute }
+    this.index = null;
+  }
+
+  warn(what) {
+    console.warn(`${EXTENSION}: mesh ${this.p.mesh} primitive ${this.p.primitive}: ${what}`);
+  }
+
+  info() {
+    return { mesh: this.p.mesh, primitive: this.p.primitive, levelCount: this.mesh ? this.mesh.levelCount : 0, stream: this };
+  }
+
+  get decodedLevels() { return this.mesh ? this.mesh.decodedLevels : 0; }
+
+  async open() {
+    const { status, mesh } = this.plugin.decoder.openExtension(this.p.extension);
+    if (!status.ok) {
+      this.warn(`${status.name}: ${status.message}; keeping the fallback`);
+      return false;
+    }
+    this.mesh = mesh;
+    const levels = this.p.extension.levels;
+    this.last = levels.length - 1;
+    if (this.plugin.maxError > 0) this.last = mesh.levelForError(this.plugin.maxError);
+    if (!(await this.decodeLevel())) {
+      mesh.destroy();
+      this.mesh = null;
+      return false;
+    }
+    return true;
+  }
+
+  // Decodes the next level; false when the primitive is done (or failed).
+  async step() {
+    if (!this.mesh || this.mesh.decodedLevels > this.last) return false;
+    return this.decodeLevel();
+  }
+
+  async decodeLevel() {
+    const k = this.mesh.decodedLevels;
+    const level = this.p.extension.levels[k];
+    let bytes;
+    try {
+      bytes = await this.plugin.parser.getDependency('bufferView', level.bufferView);
+    } catch (error) {
+      this.warn(`level ${k}: its bytes could not be loaded (${error.message || error})`);
+      return false;
+    }
+    const status = this.mesh.decodeNext(bytes);
+    if (!status.ok) {
+      this.warn(`level ${k}: ${status.name}: ${status.message}; staying at level ${k - 1}`);
+      return false;
+    }
+    this.upload(k === 0);
+    const view = this.mesh.view();
+    if (this.plugin.onLevel)
+      this.plugin.onLevel({
+        mesh: this.p.mesh, primitive: this.p.primitive, level: k, levelCount: this.p.extension.levels.length,
+        vertexCount: view.vertexCount, triangleCount: view.triangleCount,
+      });
+    return this.mesh.decodedLevels <= this.last;
+  }
+
+  // Copies what the level changed into the three.js buffers.
+  upload(first) {
+    const view = this.mesh.view();
+    const delta = this.mesh.delta();
+    const final = this.p.extension.levels[this.p.extension.levels.length - 1];
+    if (first) this.allocate(view, final);
+    const copyVertices = (from, count) => {
+      if (count === 0) return;
+      for (const a of this.attributes) {
+        const source = a.name === 'position' ? view.positions : view.attributes[a.source].data;
+        a.attribute.array.set(source.subarray(from * a.itemSize, (from + count) * a.itemSize), from * a.itemSize);
+        a.attribute.addUpdateRange(from * a.itemSize, count * a.itemSize);
+        a.attribute.needsUpdate = true;
+      }
+    };
+    copyVertices(delta.appendedVertices.first, delta.appendedVertices.count);
+    // Moved vertices (lifted levels): their positions only.
+    const position = this.attributes[0].attribute;
+    for (const v of delta.changedVertexList) {
+      position.array.set(view.positions.subarray(3 * v, 3 * v + 3), 3 * v);
+      position.addUpdateRange(3 * v, 3);
+    }
+    if (delta.changedVertexList.length) position.needsUpdate = true;
+    // Triangles: the rewritten slots one by one, the appended ones as a range.
+    const index = this.index;
+    for (const t of delta.rewrittenTriangles) {
+      index.array.set(view.indices.subarray(3 * t, 3 * t + 3), 3 * t);
+      index.addUpdateRange(3 * t, 3);
+    }
+    const appended = delta.appendedTriangles;
+    index.array.set(view.indices.subarray(3 * appended.first, 3 * (appended.first + appended.count)), 3 * appended.first);
+    index.addUpdateRange(3 * appended.first, 3 * appended.count);
+    index.needsUpdate = true;
+
+    const bounds = boundsOf(view.positions, view.vertexCount);
+    for (const geometry of this.p.geometries) {
+      geometry.setDrawRange(0, 3 * view.triangleCount);
+      geometry.boundingBox = bounds.box.clone();
+      geometry.boundingSphere = bounds.sphere.clone();
+    }
+  }
+
+  // The buffers, at the last level's size, replacing the fallback's.
+  allocate(view, final) {
+    const geometries = [...this.p.geometries];
+    this.attributes = [{ name: 'position', itemSize: 3, source: -1 }];
+    view.attributes.forEach((a, i) => {
+      const name = ATTRIBUTE_NAMES[a.name] || a.name;
+      this.attributes.push({ name, itemSize: a.components, source: i });
+    });
+    for (const a of this.attributes) a.attribute = new BufferAttribute(new Float32Array(final.vertexCount * a.itemSize), a.itemSize);
+    this.index = new BufferAttribute(new Uint32Array(3 * final.triangleCount), 1);
+    for (const geometry of geometries) {
+      for (const a of this.attributes) geometry.setAttribute(a.name, a.attribute);
+      geometry.setIndex(this.index);
+      geometry.clearGroups();
+    }
+  }
+
+  close() {
+    if (this.mesh) this.mesh.destroy();
+    this.mesh = null;
+  }
+}
+
+// The box and sphere of the decoded vertices: three.js would otherwise
+// compute them over the whole buffers, whose undecoded tail is zeros.
+function boundsOf(positions, count) {
+  const box = new Box3();
+  const point = new Vector3();
+  for (let v = 0; v < count; ++v) box.expandByPoint(point.fromArray(positions, 3 * v));
+  const sphere = new Sphere(box.getCenter(new Vector3()), 0);
+  let radius2 = 0;
+  for (let v = 0; v < count; ++v) radius2 = Math.max(radius2, sphere.center.distanceToSquared(point.fromArray(positions, 3 * v)));
+  sphere.radius = Math.sqrt(radius2);
+  return { box, sphere };
+}

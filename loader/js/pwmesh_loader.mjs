@@ -1,0 +1,372 @@
+// pwmesh loader for JavaScript: the WebAssembly build of pwmesh::loader
+// (pwmesh_loader.wasm, built from the same sources by cmake/pwmesh_wasm.cmake)
+// behind a small API. It runs in browsers and in Node, and needs nothing else.
+//
+//   import { createDecoder } from './pwmesh_loader.mjs';
+//   const decoder = await createDecoder(fetch('pwmesh_loader.wasm'));   // or the bytes, or a WebAssembly.Module
+//   const { status, mesh } = decoder.openExtension(primitive.extensions.EXT_mesh_progressive_wavelet);
+//   status = mesh.decodeNext(levelBytes);   // as each level's bytes arrive
+//   const view = mesh.view();               // typed arrays over the decoded mesh
+//
+// Errors are values: every call that can fail returns a status object
+// { ok, code, name, message }, with the codes of pwmesh_c.h. A failed decode
+// keeps the last good level. Only misuse (a destroyed handle, a bad argument
+// type) throws.
+//
+// Handles own WebAssembly memory: call destroy() when done with one.
+
+const PTR = 4;  // wasm32
+
+// The byte offsets of the C API's structs; loader/wasm/struct_layout.cpp
+// checks each of them when the module is built.
+const PRIMITIVE_INFO = { size: 20, mesh: 0, primitive: 4, version: 8, supported: 12, levelCount: 16 };
+const LEVEL_INFO = { size: 40, vertexCount: 0, triangleCount: 4, error: 8, bufferView: 12, uri: 16, byteOffset: 24, byteLength: 32 };
+const MESH_VIEW = { size: 76, vertexCount: 0, triangleCount: 4, positions: 8, indices: 68, attributeCount: 72 };
+const ATTRIBUTE_VIEW = { size: 80, name: 0, components: 4, data: 8, componentType: 12, normalized: 16, accessor: 20 };
+const MESH_DELTA = {
+  size: 48, firstLevel: 0, levelsDecoded: 4, appendedVerticesFirst: 8, appendedVerticesCount: 12,
+  changedVerticesFirst: 16, changedVerticesCount: 20, rewrittenTriangles: 24, rewrittenTriangleCount: 28,
+  appendedTrianglesFirst: 32, appendedTrianglesCount: 36, changedVertexList: 40, changedVertexCount: 44,
+};
+
+/** The codes of pwmesh_status (pwmesh_c.h). */
+export const StatusCode = Object.freeze({
+  OK: 0, INVALID_ARGUMENT: 1, IO_ERROR: 2, PARSE_ERROR: 3, UNSUPPORTED: 4, TRUNCATED: 5, CORRUPT: 6,
+  UNSUPPORTED_VERSION: 7, LIMIT_EXCEEDED: 8, INTERNAL: 9,
+});
+const OK = StatusCode.OK;
+
+// What the standalone module imports: WASI calls that only its unused file
+// code and abort() could reach. A page has no files, so they fail (ENOSYS).
+function wasiStubs(getMemory) {
+  const ENOSYS = 52;
+  return {
+    env: { emscripten_notify_memory_growth() {} },
+    wasi_snapshot_preview1: {
+      proc_exit(code) {
+        throw new Error(`pwmesh: the WebAssembly loader aborted (exit code ${code})`);
+      },
+      fd_write(fd, iovs, iovCount, written) {
+        // Only abort messages are written; count them as written and drop them.
+        const view = new DataView(getMemory().buffer);
+        let total = 0;
+        for (let i = 0; i < iovCount; ++i) total += view.getUint32(iovs + 8 * i + 4, true);
+        view.setUint32(written, total, true);
+        return 0;
+      },
+      fd_read: () => ENOSYS,
+      fd_close: () => ENOSYS,
+      fd_seek: () => ENOSYS,
+    },
+  };
+}
+
+async function compileModule(source) {
+  source = await source;
+  if (source instanceof WebAssembly.Module) return source;
+  if (typeof Response !== 'undefined' && source instanceof Response) {
+    if (!source.ok) throw new Error(`pwmesh: could not fetch the WebAssembly loader (HTTP ${source.status})`);
+    return WebAssembly.compile(await source.arrayBuffer());
+  }
+  return WebAssembly.compile(source);
+}
+
+/**
+ * Instantiates the WebAssembly loader. `source` is the module's bytes
+ * (ArrayBuffer or typed array), a WebAssembly.Module, a fetch Response, or a
+ * promise of one of them.
+ */
+export async function createDecoder(source) {
+  const module = await compileModule(source);
+  let memory = null;
+  const instance = await WebAssembly.instantiate(module, wasiStubs(() => memory));
+  memory = instance.exports.memory;
+  instance.exports._initialize();
+  return new Decoder(instance.exports);
+}
+
+class Decoder {
+  constructor(exports) {
+    this.wasm = exports;
+    this.encoder = new TextEncoder();
+    this.textDecoder = new TextDecoder();
+  }
+
+  // Views over the module's memory, made again after every call that may have grown it.
+  u8() { return new Uint8Array(this.wasm.memory.buffer); }
+  data() { return new DataView(this.wasm.memory.buffer); }
+
+  string(pointer) {
+    if (!pointer) return '';
+    const bytes = this.u8();
+    let end = pointer;
+    while (bytes[end] !== 0) ++end;
+    return this.textDecoder.decode(bytes.subarray(pointer, end));
+  }
+
+  status(code, message = '') {
+    return { ok: code === OK, code, name: this.string(this.wasm.pwmesh_status_name(code)), message };
+  }
+
+  // Runs fn(pointer) with `bytes` copied into the module's memory.
+  withBytes(bytes, fn) {
+    const view = toBytes(bytes);
+    const pointer = this.wasm.malloc(Math.max(1, view.byteLength));
+    if (!pointer) return fn(0, -1);
+    try {
+      this.u8().set(view, pointer);
+      return fn(pointer, view.byteLength);
+    } finally {
+      this.wasm.free(pointer);
+    }
+  }
+
+  // Runs fn(pointer) with `size` scratch bytes (zeroed), for a struct or an out-parameter.
+  withScratch(size, fn) {
+    const pointer = this.wasm.malloc(size);
+    if (!pointer) throw new Error('pwmesh: out of WebAssembly memory');
+    try {
+      this.u8().fill(0, pointer, pointer + size);
+      return fn(pointer);
+    } finally {
+      this.wasm.free(pointer);
+    }
+  }
+
+  /**
+   * Opens a .glb (or a prefix of one that holds its JSON chunk) from memory.
+   * Returns { status, asset }; asset is null on failure.
+   */
+  openAsset(bytes) {
+    return this.withScratch(PTR, (out) => {
+      const code = this.withBytes(bytes, (pointer, size) =>
+        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_asset_open_bytes(pointer, size, 0, out));
+      const { status, handle } = this.adopt(code, this.data().getUint32(out, true), this.wasm.pwmesh_asset_error, this.wasm.pwmesh_asset_destroy);
+      return { status, asset: handle ? new Asset(this, handle) : null };
+    });
+  }
+
+  /**
+   * Opens one primitive from its EXT_mesh_progressive_wavelet object (parsed,
+   * or as JSON text), for callers that parse glTF themselves. Its levels are
+   * then fed with decodeNext. Returns { status, mesh }; mesh is null on failure.
+   */
+  openExtension(extension) {
+    const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
+    return this.withScratch(PTR, (out) => {
+      const code = this.withBytes(this.encoder.encode(json), (pointer, size) =>
+        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, 0, out));
+      return this.adoptMesh(code, this.data().getUint32(out, true));
+    });
+  }
+
+  adoptMesh(code, handle) {
+    const adopted = this.adopt(code, handle, this.wasm.pwmesh_mesh_error, this.wasm.pwmesh_mesh_destroy);
+    return { status: adopted.status, mesh: adopted.handle ? new ProgressiveMesh(this, adopted.handle) : null };
+  }
+
+  // A new handle from an open call: kept on success; on failure its message
+  // is read and it is destroyed (the C API makes one to carry the message).
+  adopt(code, handle, error, destroy) {
+    if (code === OK) return { status: this.status(OK), handle };
+    const message = handle ? this.string(error(handle)) : 'out of memory';
+    if (handle) destroy(handle);
+    return { status: this.status(code, message), handle: 0 };
+  }
+
+  readLevel(pointer) {
+    const d = this.data();
+    return {
+      vertexCount: d.getUint32(pointer + LEVEL_INFO.vertexCount, true),
+      triangleCount: d.getUint32(pointer + LEVEL_INFO.triangleCount, true),
+      error: d.getFloat32(pointer + LEVEL_INFO.error, true),
+      bufferView: d.getUint32(pointer + LEVEL_INFO.bufferView, true),
+      uri: this.string(d.getUint32(pointer + LEVEL_INFO.uri, true)),
+      byteOffset: Number(d.getBigUint64(pointer + LEVEL_INFO.byteOffset, true)),
+      byteLength: Number(d.getBigUint64(pointer + LEVEL_INFO.byteLength, true)),
+    };
+  }
+}
+
+function toBytes(bytes) {
+  if (bytes instanceof Uint8Array) return bytes;
+  if (ArrayBuffer.isView(bytes)) return new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (bytes instanceof ArrayBuffer) return new Uint8Array(bytes);
+  throw new TypeError('pwmesh: expected an ArrayBuffer or a typed array');
+}
+
+/** A .glb and its progressive primitives. */
+class Asset {
+  constructor(decoder, handle) {
+    this.decoder = decoder;
+    this.handle = handle;
+  }
+
+  live() {
+    if (!this.handle) throw new Error('pwmesh: the asset was destroyed');
+    return this.handle;
+  }
+
+  /** The progressive primitives: { mesh, primitive, version, supported, levels: [level info] }. */
+  primitives() {
+    const wasm = this.decoder.wasm;
+    const count = wasm.pwmesh_asset_primitive_count(this.live());
+    const out = [];
+    for (let p = 0; p < count; ++p) {
+      const info = this.decoder.withScratch(PRIMITIVE_INFO.size, (pointer) => {
+        wasm.pwmesh_asset_primitive_info(this.handle, p, pointer);
+        const d = this.decoder.data();
+        return {
+          mesh: d.getUint32(pointer + PRIMITIVE_INFO.mesh, true),
+          primitive: d.getUint32(pointer + PRIMITIVE_INFO.primitive, true),
+          version: d.getUint32(pointer + PRIMITIVE_INFO.version, true),
+          supported: d.getInt32(pointer + PRIMITIVE_INFO.supported, true) !== 0,
+          levelCount: d.getUint32(pointer + PRIMITIVE_INFO.levelCount, true),
+        };
+      });
+      info.levels = [];
+      for (let k = 0; k < info.levelCount; ++k)
+        info.levels.push(this.decoder.withScratch(LEVEL_INFO.size, (pointer) => {
+          wasm.pwmesh_asset_level_info(this.handle, p, k, pointer);
+          return this.decoder.readLevel(pointer);
+        }));
+      delete info.levelCount;
+      out.push(info);
+    }
+    return out;
+  }
+
+  /** A decoder for primitive `index` of primitives(): { status, mesh }. */
+  createMesh(index) {
+    return this.decoder.withScratch(PTR, (out) => {
+      const code = this.decoder.wasm.pwmesh_asset_create_mesh(this.live(), index, out);
+      return this.decoder.adoptMesh(code, this.decoder.data().getUint32(out, true));
+    });
+  }
+
+  destroy() {
+    if (this.handle) this.decoder.wasm.pwmesh_asset_destroy(this.handle);
+    this.handle = 0;
+  }
+}
+
+/** One progressive primitive, decoded level by level. */
+class ProgressiveMesh {
+  constructor(decoder, handle) {
+    this.decoder = decoder;
+    this.handle = handle;
+  }
+
+  live() {
+    if (!this.handle) throw new Error('pwmesh: the mesh was destroyed');
+    return this.handle;
+  }
+
+  result(code) {
+    const message = code === OK ? '' : this.decoder.string(this.decoder.wasm.pwmesh_mesh_error(this.handle));
+    return this.decoder.status(code, message);
+  }
+
+  get levelCount() { return this.decoder.wasm.pwmesh_mesh_level_count(this.live()); }
+  get decodedLevels() { return this.decoder.wasm.pwmesh_mesh_decoded_levels(this.live()); }
+
+  /** Level k's counts, byte range and error, from the extension's JSON. */
+  level(k) {
+    return this.decoder.withScratch(LEVEL_INFO.size, (pointer) => {
+      const code = this.decoder.wasm.pwmesh_mesh_level_info(this.live(), k, pointer);
+      return code === OK ? this.decoder.readLevel(pointer) : null;
+    });
+  }
+
+  /** Decodes level `decodedLevels` from exactly its bytes. */
+  decodeNext(bytes) {
+    this.live();
+    return this.result(this.decoder.withBytes(bytes, (pointer, size) =>
+      size < 0 ? StatusCode.LIMIT_EXCEEDED : this.decoder.wasm.pwmesh_mesh_decode_next(this.handle, pointer, size)));
+  }
+
+  /** Decodes every level up to `level` (meshes made by Asset.createMesh). */
+  decodeTo(level) {
+    return this.result(this.decoder.wasm.pwmesh_mesh_decode_to(this.live(), level));
+  }
+
+  /** The coarsest level whose error is at most maxError. */
+  levelForError(maxError) {
+    return this.decoder.wasm.pwmesh_mesh_level_for_error(this.live(), maxError);
+  }
+
+  /**
+   * The decoded mesh: { vertexCount, triangleCount, positions, indices,
+   * attributes: [{ name, components, data, componentType, normalized, accessor }] }.
+   * The arrays are views into WebAssembly memory, without a copy: they are
+   * valid until the next call on any handle of this decoder. Copy what must
+   * be kept (slice()).
+   */
+  view() {
+    const decoder = this.decoder;
+    const wasm = decoder.wasm;
+    return decoder.withScratch(Math.max(MESH_VIEW.size, ATTRIBUTE_VIEW.size), (pointer) => {
+      wasm.pwmesh_mesh_get_view(this.live(), pointer);
+      let d = decoder.data();
+      const vertexCount = d.getUint32(pointer + MESH_VIEW.vertexCount, true);
+      const triangleCount = d.getUint32(pointer + MESH_VIEW.triangleCount, true);
+      const positions = d.getUint32(pointer + MESH_VIEW.positions, true);
+      const indices = d.getUint32(pointer + MESH_VIEW.indices, true);
+      const attributeCount = d.getUint32(pointer + MESH_VIEW.attributeCount, true);
+      const attributes = [];
+      for (let a = 0; a < attributeCount; ++a) {
+        if (wasm.pwmesh_mesh_get_attribute(this.handle, a, pointer) !== OK) continue;
+        d = decoder.data();
+        const components = d.getUint32(pointer + ATTRIBUTE_VIEW.components, true);
+        const data = d.getUint32(pointer + ATTRIBUTE_VIEW.data, true);
+        attributes.push({
+          name: decoder.string(d.getUint32(pointer + ATTRIBUTE_VIEW.name, true)),
+          components,
+          data: new Float32Array(wasm.memory.buffer, data, vertexCount * components),
+          componentType: d.getUint16(pointer + ATTRIBUTE_VIEW.componentType, true),
+          normalized: d.getInt32(pointer + ATTRIBUTE_VIEW.normalized, true) !== 0,
+          accessor: d.getUint32(pointer + ATTRIBUTE_VIEW.accessor, true),
+        });
+      }
+      const buffer = wasm.memory.buffer;
+      return {
+        vertexCount,
+        triangleCount,
+        positions: new Float32Array(buffer, positions, 3 * vertexCount),
+        indices: new Uint32Array(buffer, indices, 3 * triangleCount),
+        attributes,
+      };
+    });
+  }
+
+  /**
+   * What the last decode call changed, for incremental GPU updates:
+   * { firstLevel, levelsDecoded, appendedVertices: { first, count },
+   *   changedVertices: { first, count }, changedVertexList, rewrittenTriangles,
+   *   appendedTriangles: { first, count } }. The two lists are copies.
+   */
+  delta() {
+    const decoder = this.decoder;
+    return decoder.withScratch(MESH_DELTA.size, (pointer) => {
+      decoder.wasm.pwmesh_mesh_get_delta(this.live(), pointer);
+      const d = decoder.data();
+      const u32 = (field) => d.getUint32(pointer + MESH_DELTA[field], true);
+      const list = (field, countField) =>
+        new Uint32Array(decoder.wasm.memory.buffer, u32(field), u32(countField)).slice();
+      return {
+        firstLevel: u32('firstLevel'),
+        levelsDecoded: u32('levelsDecoded'),
+        appendedVertices: { first: u32('appendedVerticesFirst'), count: u32('appendedVerticesCount') },
+        changedVertices: { first: u32('changedVerticesFirst'), count: u32('changedVerticesCount') },
+        changedVertexList: list('changedVertexList', 'changedVertexCount'),
+        rewrittenTriangles: list('rewrittenTriangles', 'rewrittenTriangleCount'),
+        appendedTriangles: { first: u32('appendedTrianglesFirst'), count: u32('appendedTrianglesCount') },
+      };
+    });
+  }
+
+  destroy() {
+    if (this.handle) this.decoder.wasm.pwmesh_mesh_destroy(this.handle);
+    this.handle = 0;
+  }
+}

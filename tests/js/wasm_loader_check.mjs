@@ -1,0 +1,166 @@
+#!/usr/bin/env node
+// Drives the WebAssembly loader (loader/js/pwmesh_loader.mjs) and the three.js
+// plugin (loader/js/GLTFProgressiveWavelet.mjs) over one converted .glb, for
+// tests/wasm_loader_test.cpp, which compares what it prints with the native
+// loader's output.
+//
+//   node tests/js/wasm_loader_check.mjs WASM FILE.glb WORKDIR [MAX_ERROR]
+//
+// Prints one JSON object (its last line of output):
+//   levels:  per level of the first primitive, decoded directly:
+//            { status, vertexCount, triangleCount, positions, indices, attributes: { NAME: hash } }
+//            (hashes are FNV-1a 32 over the bytes)
+//   hostile: statuses of bad input (garbage JSON, a truncated and a corrupted level)
+//   three:   the plugin: the levels it reported, the geometry when the scene was
+//            handed over (base) and after refinement (final), and the files fetched by then
+//   firstDecodeMs, warmDecodeMs: the direct decode of every level, first and best of five
+//
+// The plugin imports 'three' by name, as three.js addons do: WORKDIR gets a
+// copy of loader/js/ and a node_modules link to tools/node/node_modules.
+import { copyFileSync, mkdirSync, readFileSync, rmSync, symlinkSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const [wasmFile, glbFile, workDir, maxErrorArg] = process.argv.slice(2);
+if (!workDir) {
+  console.error('usage: node tests/js/wasm_loader_check.mjs WASM FILE.glb WORKDIR [MAX_ERROR]');
+  process.exit(2);
+}
+const source = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+mkdirSync(workDir, { recursive: true });
+for (const f of ['pwmesh_loader.mjs', 'GLTFProgressiveWavelet.mjs']) copyFileSync(path.join(source, 'loader/js', f), path.join(workDir, f));
+rmSync(path.join(workDir, 'node_modules'), { force: true });
+symlinkSync(path.join(source, 'tools/node/node_modules'), path.join(workDir, 'node_modules'));
+
+const at = (f) => pathToFileURL(path.join(workDir, f)).href;
+const { createDecoder } = await import(at('pwmesh_loader.mjs'));
+const { GLTFProgressiveWavelet } = await import(at('GLTFProgressiveWavelet.mjs'));
+const three = await import(at('node_modules/three/build/three.module.js'));
+const { GLTFLoader } = await import(at('node_modules/three/examples/jsm/loaders/GLTFLoader.js'));
+// Browser globals three.js's FileLoader uses: `self` (for URL) and ProgressEvent.
+globalThis.self ??= globalThis;
+globalThis.ProgressEvent ??= class ProgressEvent extends Event {
+  constructor(type, init = {}) {
+    super(type);
+    Object.assign(this, init);
+  }
+};
+
+function fnv(array) {
+  const bytes = new Uint8Array(array.buffer, array.byteOffset, array.byteLength);
+  let h = 0x811c9dc5;
+  for (let i = 0; i < bytes.length; ++i) h = Math.imul(h ^ bytes[i], 0x01000193) >>> 0;
+  return h;
+}
+
+const decoder = await createDecoder(readFileSync(wasmFile));
+const glb = readFileSync(glbFile);
+const out = { levels: [], hostile: {}, three: {} };
+
+// Every level, decoded directly from the asset's bytes.
+{
+  const { status, asset } = decoder.openAsset(glb);
+  if (!status.ok) throw new Error(`openAsset: ${status.name}: ${status.message}`);
+  const primitive = asset.primitives()[0];
+  out.primitives = asset.primitives().length;
+  out.levelCount = primitive.levels.length;
+  const { mesh } = asset.createMesh(0);
+  for (let k = 0; k < primitive.levels.length; ++k) {
+    const s = mesh.decodeTo(k);
+    const v = mesh.view();
+    const attributes = {};
+    for (const a of v.attributes) attributes[a.name] = fnv(a.data);
+    out.levels.push({ status: s.name, vertexCount: v.vertexCount, triangleCount: v.triangleCount, positions: fnv(v.positions), indices: fnv(v.indices), attributes });
+  }
+  mesh.destroy();
+  const times = [];
+  for (let r = 0; r < 6; ++r) {
+    const { mesh: m } = asset.createMesh(0);
+    const t0 = performance.now();
+    m.decodeTo(primitive.levels.length - 1);
+    times.push(performance.now() - t0);
+    m.destroy();
+  }
+  out.firstDecodeMs = times[0];
+  out.warmDecodeMs = Math.min(...times.slice(1));
+
+  // Bad input: errors come back as statuses, and the last good level stays.
+  const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + glb.readUInt32LE(12))));
+  const extension = json.meshes[primitive.mesh].primitives[primitive.primitive].extensions.EXT_mesh_progressive_wavelet;
+  out.hostile.garbageJson = decoder.openExtension('{"levels": [').status.name;
+  const opened = decoder.openExtension(extension);
+  const levelBytes = (k) => glb.subarray(primitive.levels[k].byteOffset, primitive.levels[k].byteOffset + primitive.levels[k].byteLength);
+  const m = opened.mesh;
+  out.hostile.level0 = m.decodeNext(levelBytes(0)).name;
+  const base = fnv(m.view().positions);
+  out.hostile.truncated = m.decodeNext(levelBytes(1).subarray(0, levelBytes(1).length - 1)).name;
+  const corrupt = Uint8Array.from(levelBytes(1));
+  for (let i = 0; i < corrupt.length; ++i) corrupt[i] ^= 0x5a;
+  out.hostile.corrupted = m.decodeNext(corrupt).name;
+  out.hostile.levelsAfterBadBytes = m.decodedLevels;
+  out.hostile.baseKept = fnv(m.view().positions) === base;
+  out.hostile.goodAfterBad = m.decodeNext(levelBytes(1)).name;
+  m.destroy();
+  try {
+    m.view();
+    out.hostile.destroyedUse = 'no error';
+  } catch (e) {
+    out.hostile.destroyedUse = e.message;
+  }
+  asset.destroy();
+}
+
+// The three.js plugin. External buffers are handed over as data: URIs (Node's
+// fetch reads no files), and each one fetched is recorded.
+{
+  const fetched = [];
+  const manager = new three.LoadingManager();
+  const directory = path.dirname(path.resolve(glbFile));
+  manager.setURLModifier((url) => {
+    if (url.startsWith('data:') || url.startsWith('blob:')) return url;
+    fetched.push(url);
+    return 'data:application/octet-stream;base64,' + readFileSync(path.join(directory, decodeURIComponent(url))).toString('base64');
+  });
+  const reported = [];
+  const loader = new GLTFLoader(manager).register((parser) => new GLTFProgressiveWavelet(parser, {
+    decoder,
+    maxError: maxErrorArg ? Number(maxErrorArg) : 0,
+    onLevel: (info) => reported.push(info.level),
+  }));
+  const data = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength);
+  // The plugin's warnings; Node cannot decode the textures, which GLTFLoader reports too.
+  const warnings = [];
+  const original = { warn: console.warn, error: console.error };
+  console.warn = console.error = (...args) => {
+    const text = args.map(String).join(' ');
+    if (text.includes('EXT_mesh_progressive_wavelet')) warnings.push(text);
+  };
+  const gltf = await new Promise((resolve, reject) => loader.parse(data, '', resolve, reject));
+  let target = null;
+  gltf.scene.traverse((object) => { if (object.isMesh && !target) target = object; });
+  // The drawn part of the geometry; its vertices are those of the level last reported.
+  const state = () => {
+    const g = target.geometry;
+    const triangles = g.drawRange.count === Infinity ? g.index.count / 3 : g.drawRange.count / 3;
+    const indices = g.index.array.subarray(0, 3 * triangles);
+    const vertexCount = reported.length ? out.levels[reported[reported.length - 1]].vertexCount : 0;
+    return {
+      level: reported.length ? reported[reported.length - 1] : -1,
+      triangleCount: triangles,
+      positions: fnv(g.getAttribute('position').array.subarray(0, 3 * vertexCount)),
+      indices: fnv(indices),
+      attributes: Object.keys(g.attributes).sort(),
+      sphereRadius: g.boundingSphere ? g.boundingSphere.radius : null,
+      fetched: fetched.length,
+    };
+  };
+  out.three.base = state();
+  out.three.reportedAtBase = reported.length;
+  await gltf.userData.progressiveWavelet.refined;
+  out.three.final = state();
+  out.three.reported = reported;
+  out.three.warnings = warnings;
+  Object.assign(console, original);
+}
+
+console.log(JSON.stringify(out));

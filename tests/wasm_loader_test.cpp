@@ -1,0 +1,201 @@
+// The WebAssembly loader and its three.js plugin (loader/js/), run in Node by
+// tests/js/wasm_loader_check.mjs, against the native loader:
+//   * every level decodes to the same bytes (positions, indices, attributes);
+//   * bad input comes back as statuses, and the last good level stays;
+//   * GLTFLoader hands over the scene at the decoded base level, then the
+//     plugin refines it to the last level (or to maxError), fetching a
+//     --split-levels file's level buffers only as they are due.
+// scripts/setup.sh installs emscripten and node, so their absence fails.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "node_tools.h"
+#include "pwmesh/loader.h"
+#include "test_paths.h"
+
+namespace pwmesh {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string wasmModule() { return std::string(PWMESH_BINARY_DIR) + "/wasm/pwmesh_loader.wasm"; }
+
+// FNV-1a 32 over bytes, as the check script hashes its typed arrays.
+uint32_t fnv(const void* data, size_t bytes) {
+  uint32_t h = 0x811c9dc5u;
+  for (size_t i = 0; i < bytes; ++i) h = (h ^ static_cast<const uint8_t*>(data)[i]) * 0x01000193u;
+  return h;
+}
+
+// Converts a sample with the pwmesh tool; returns the .glb's path.
+std::string convertSample(const std::string& sample, const std::string& name, const std::string& flags) {
+  const std::string dir = test::tempPath("wasm_loader/" + name);
+  fs::create_directories(dir);
+  const std::string out = dir + "/" + name + ".glb";
+  const test::CommandResult r =
+      test::runCommand(test::pwmeshTool() + " convert " + test::shellQuote(test::samplePath(sample)) + " " + test::shellQuote(out) + " --quiet " + flags);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  return out;
+}
+
+::testing::AssertionResult prerequisites() {
+  if (!fs::exists(wasmModule()))
+    return ::testing::AssertionFailure() << wasmModule() << " was not built: em++ is missing (run scripts/setup.sh)";
+  return test::nodeToolsInstalled();
+}
+
+json runCheck(const std::string& glb, const std::string& name, const std::string& maxError = "") {
+  const std::string work = test::tempPath("wasm_loader/" + name + "-js");
+  const test::CommandResult r = test::runCommand("node " + test::shellQuote(test::sourceDir() + "/tests/js/wasm_loader_check.mjs") + " " +
+                                                 test::shellQuote(wasmModule()) + " " + test::shellQuote(glb) + " " + test::shellQuote(work) +
+                                                 (maxError.empty() ? "" : " " + maxError));
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  // The JSON is the last line; three.js may print warnings of its own before it.
+  std::string last = r.output;
+  while (!last.empty() && last.back() == '\n') last.pop_back();
+  last = last.substr(last.rfind('\n') == std::string::npos ? 0 : last.rfind('\n') + 1);
+  const json out = json::parse(last, nullptr, false);
+  EXPECT_FALSE(out.is_discarded()) << r.output;
+  return out.is_discarded() ? json::object() : out;
+}
+
+struct NativeLevel {
+  uint32_t vertexCount = 0, triangleCount = 0, positions = 0, indices = 0;
+  json attributes = json::object();
+};
+
+std::vector<NativeLevel> nativeLevels(const std::string& glb) {
+  std::vector<NativeLevel> levels;
+  Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(glb);
+  EXPECT_TRUE(asset) << asset.status().message();
+  if (!asset) return levels;
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  EXPECT_TRUE(mesh) << mesh.status().message();
+  if (!mesh) return levels;
+  for (uint32_t k = 0; k < mesh->levelCount(); ++k) {
+    const Status s = mesh->decodeTo(k);
+    EXPECT_TRUE(s.isOk()) << s.message();
+    const MeshView v = mesh->view();
+    NativeLevel l;
+    l.vertexCount = v.vertexCount;
+    l.triangleCount = v.triangleCount;
+    l.positions = fnv(v.positions, 12 * size_t(v.vertexCount));
+    l.indices = fnv(v.indices, 12 * size_t(v.triangleCount));
+    for (size_t a = 0; a < v.attributeCount; ++a)
+      l.attributes[std::string(v.attributes[a].name)] = fnv(v.attributes[a].data, 4 * size_t(v.attributes[a].components) * v.vertexCount);
+    levels.push_back(l);
+  }
+  return levels;
+}
+
+void expectSameLevels(const json& js, const std::vector<NativeLevel>& native) {
+  ASSERT_TRUE(js.contains("levels"));
+  ASSERT_EQ(js["levels"].size(), native.size());
+  ASSERT_GE(native.size(), 2u);
+  for (size_t k = 0; k < native.size(); ++k) {
+    const json& l = js["levels"][k];
+    EXPECT_EQ(l["status"], "ok") << "level " << k;
+    EXPECT_EQ(l["vertexCount"], native[k].vertexCount) << "level " << k;
+    EXPECT_EQ(l["triangleCount"], native[k].triangleCount) << "level " << k;
+    EXPECT_EQ(l["positions"], native[k].positions) << "level " << k << ": positions differ from the native loader's";
+    EXPECT_EQ(l["indices"], native[k].indices) << "level " << k << ": indices differ";
+    EXPECT_EQ(l["attributes"], native[k].attributes) << "level " << k << ": attributes differ";
+  }
+}
+
+TEST(WasmLoader, DecodesEveryLevelToTheNativeLoadersBytes) {
+  ASSERT_TRUE(prerequisites());
+  // Fox: skinned (JOINTS_0, WEIGHTS_0) and textured. Spot, lifted: levels move old vertices.
+  for (const auto& [sample, name, flags] : {std::tuple{"Fox.glb", "fox", ""}, std::tuple{"spot.obj", "spot_lifted", "--lifting"}}) {
+    SCOPED_TRACE(name);
+    const std::string glb = convertSample(sample, name, flags);
+    const json js = runCheck(glb, name);
+    expectSameLevels(js, nativeLevels(glb));
+    EXPECT_GT(js.value("warmDecodeMs", -1.0), 0.0);
+  }
+}
+
+TEST(WasmLoader, ReturnsBadInputAsStatusesAndKeepsTheLastGoodLevel) {
+  ASSERT_TRUE(prerequisites());
+  const std::string glb = convertSample("spot.obj", "spot_hostile", "");
+  const json h = runCheck(glb, "spot_hostile")["hostile"];
+  EXPECT_EQ(h["garbageJson"], "parse error") << h;
+  EXPECT_EQ(h["level0"], "ok") << h;
+  EXPECT_EQ(h["truncated"], "truncated") << h;
+  EXPECT_NE(h["corrupted"], "ok") << h;
+  EXPECT_EQ(h["levelsAfterBadBytes"], 1) << "bad bytes must not advance the mesh";
+  EXPECT_EQ(h["baseKept"], true) << "bad bytes must leave the base level as it was";
+  EXPECT_EQ(h["goodAfterBad"], "ok") << "the right bytes still decode after bad ones";
+  EXPECT_EQ(h["destroyedUse"], "pwmesh: the mesh was destroyed");
+}
+
+TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
+  ASSERT_TRUE(prerequisites());
+  // Fox: skinned and textured. Spot, lifted: its levels move old vertices too.
+  for (const auto& [sample, name, flags, attributes] :
+       {std::tuple{"Fox.glb", "fox_three", "", json({"position", "skinIndex", "skinWeight", "uv"})},
+        std::tuple{"spot.obj", "spot_lifted_three", "--lifting", json({"position", "uv"})}}) {
+    SCOPED_TRACE(name);
+    const std::string glb = convertSample(sample, name, flags);
+    const std::vector<NativeLevel> native = nativeLevels(glb);
+    ASSERT_GE(native.size(), 2u);
+    const json three = runCheck(glb, name)["three"];
+    // When GLTFLoader resolves, the geometry holds the decoded level 0 and nothing more.
+    EXPECT_EQ(three["reportedAtBase"], 1) << three;
+    EXPECT_EQ(three["base"]["level"], 0);
+    EXPECT_EQ(three["base"]["triangleCount"], native[0].triangleCount);
+    EXPECT_EQ(three["base"]["positions"], native[0].positions);
+    EXPECT_EQ(three["base"]["indices"], native[0].indices);
+    // Then every level, in order, to the native loader's last level.
+    json expected = json::array();
+    for (size_t k = 0; k < native.size(); ++k) expected.push_back(k);
+    EXPECT_EQ(three["reported"], expected);
+    EXPECT_EQ(three["final"]["triangleCount"], native.back().triangleCount);
+    EXPECT_EQ(three["final"]["positions"], native.back().positions);
+    EXPECT_EQ(three["final"]["indices"], native.back().indices);
+    EXPECT_EQ(three["final"]["attributes"], attributes);
+    EXPECT_GT(three["final"]["sphereRadius"].get<double>(), 0.0);
+    EXPECT_EQ(three["warnings"].size(), 0u) << three["warnings"];
+  }
+}
+
+TEST(WasmLoader, ThreePluginFetchesSplitLevelsOnlyWhenDue) {
+  ASSERT_TRUE(prerequisites());
+  const std::string glb = convertSample("spot.obj", "spot_split", "--split-levels");
+  const json three = runCheck(glb, "spot_split")["three"];
+  ASSERT_TRUE(three.contains("reported")) << three;
+  const size_t levels = three["reported"].size();
+  ASSERT_GE(levels, 2u);
+  // One file per level: the scene arrives with level 0's alone.
+  EXPECT_EQ(three["base"]["fetched"], 1) << three;
+  EXPECT_EQ(three["final"]["fetched"], levels) << three;
+  EXPECT_EQ(three["final"]["level"], levels - 1);
+  EXPECT_EQ(three["warnings"].size(), 0u) << three["warnings"];
+}
+
+TEST(WasmLoader, ThreePluginStopsAtMaxError) {
+  ASSERT_TRUE(prerequisites());
+  const std::string glb = convertSample("spot.obj", "spot_max_error", "");
+  Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(glb);
+  ASSERT_TRUE(asset) << asset.status().message();
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh);
+  // A middle level's error: the plugin must stop where the native loader's levelForError does.
+  const float maxError = mesh->level(mesh->levelCount() / 2).error;
+  const uint32_t expected = mesh->levelForError(maxError);
+  ASSERT_GT(expected, 0u);
+  ASSERT_LT(expected + 1, mesh->levelCount());
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", maxError);
+  const json three = runCheck(glb, "spot_max_error", text)["three"];
+  EXPECT_EQ(three["final"]["level"], expected) << three;
+  EXPECT_EQ(three["reported"].size(), expected + 1) << three;
+}
+
+}  // namespace
+}  // namespace pwmesh
