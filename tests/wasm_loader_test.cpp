@@ -197,5 +197,24 @@ TEST(WasmLoader, ThreePluginStopsAtMaxError) {
   EXPECT_EQ(three["reported"].size(), expected + 1) << three;
 }
 
+// bench/wasm_decode_bench.mjs, as scripts/wasm_report.sh runs it, on a sample:
+// it must decode with both codecs and print a row (the figures are not checked).
+TEST(WasmLoader, DecodeBenchmarkRunsAgainstDraco) {
+  ASSERT_TRUE(prerequisites());
+  const std::string glb = convertSample("spot.obj", "spot_bench", "");
+  const std::string base = fs::path(glb).replace_extension().string();
+  std::string commands = test::pwmeshTool() + " encode " + test::shellQuote(test::samplePath("spot.obj")) + " " + test::shellQuote(base + ".pwm") +
+                         " && " + test::pwmeshTool() + " decode " + test::shellQuote(base + ".pwm") + " " + test::shellQuote(base + ".ply");
+  for (const char* cl : {"7", "10"})
+    commands += " && draco_encoder -i " + test::shellQuote(base + ".ply") + " -o " + test::shellQuote(base + "_cl" + cl + ".drc") + " -qp 12 -cl " + cl;
+  const test::CommandResult prepared = test::runCommand(commands);
+  ASSERT_EQ(prepared.exitCode, 0) << prepared.output;
+  const test::CommandResult r = test::runCommand("node " + test::shellQuote(test::sourceDir() + "/bench/wasm_decode_bench.mjs") + " " +
+                                                 test::shellQuote(wasmModule()) + " --runs 1 " +
+                                                 test::shellQuote("spot=" + glb + "," + base + "_cl7.drc," + base + "_cl10.drc"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("| spot | 5856 |"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace pwmesh
