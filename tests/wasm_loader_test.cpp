@@ -136,9 +136,11 @@ TEST(WasmLoader, ReturnsBadInputAsStatusesAndKeepsTheLastGoodLevel) {
 
 TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
   ASSERT_TRUE(prerequisites());
-  // Fox: skinned and textured. Spot, lifted: its levels move old vertices too.
+  // Fox: skinned and textured; also without a fallback (accessors without data).
+  // Spot, lifted: its levels move old vertices too.
+  const json fox = {"position", "skinIndex", "skinWeight", "uv"};
   for (const auto& [sample, name, flags, attributes] :
-       {std::tuple{"Fox.glb", "fox_three", "", json({"position", "skinIndex", "skinWeight", "uv"})},
+       {std::tuple{"Fox.glb", "fox_three", "", fox}, std::tuple{"Fox.glb", "fox_none_three", "--fallback none", fox},
         std::tuple{"spot.obj", "spot_lifted_three", "--lifting", json({"position", "uv"})}}) {
     SCOPED_TRACE(name);
     const std::string glb = convertSample(sample, name, flags);
