@@ -132,6 +132,7 @@ TEST(WasmLoader, ReturnsBadInputAsStatusesAndKeepsTheLastGoodLevel) {
   EXPECT_EQ(h["baseKept"], true) << "bad bytes must leave the base level as it was";
   EXPECT_EQ(h["goodAfterBad"], "ok") << "the right bytes still decode after bad ones";
   EXPECT_EQ(h["destroyedUse"], "pwmesh: the mesh was destroyed");
+  EXPECT_EQ(h["overLimit"], "limit exceeded") << "a decoder capped below the last level's vertices must refuse it";
 }
 
 TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {

@@ -19,6 +19,7 @@ const PTR = 4;  // wasm32
 
 // The byte offsets of the C API's structs; loader/wasm/struct_layout.cpp
 // checks each of them when the module is built.
+const OPTIONS = { size: 24, maxVertices: 0, maxTriangles: 4 };
 const PRIMITIVE_INFO = { size: 20, mesh: 0, primitive: 4, version: 8, supported: 12, levelCount: 16 };
 const LEVEL_INFO = { size: 40, vertexCount: 0, triangleCount: 4, error: 8, bufferView: 12, uri: 16, byteOffset: 24, byteLength: 32 };
 const MESH_VIEW = { size: 76, vertexCount: 0, triangleCount: 4, positions: 8, indices: 68, attributeCount: 72 };
@@ -75,19 +76,30 @@ async function compileModule(source) {
  * Instantiates the WebAssembly loader. `source` is the module's bytes
  * (ArrayBuffer or typed array), a WebAssembly.Module, a fetch Response, or a
  * promise of one of them.
+ *
+ * `limits` caps what any stream may declare, checked before anything is
+ * allocated. The defaults keep a hostile file within wasm32's memory (a
+ * decoder peaks near 110 bytes per vertex): 4 Mi vertices, 8 Mi triangles.
  */
-export async function createDecoder(source) {
+export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangles = 1 << 23 } = {}) {
   const module = await compileModule(source);
   let memory = null;
   const instance = await WebAssembly.instantiate(module, wasiStubs(() => memory));
   memory = instance.exports.memory;
   instance.exports._initialize();
-  return new Decoder(instance.exports);
+  return new Decoder(instance.exports, { maxVertices, maxTriangles });
 }
 
 class Decoder {
-  constructor(exports) {
+  constructor(exports, limits) {
     this.wasm = exports;
+    // The options every open call passes: the limits, float output, the default allocator.
+    this.options = exports.malloc(OPTIONS.size);
+    if (!this.options) throw new Error('pwmesh: out of WebAssembly memory');
+    exports.pwmesh_options_init(this.options);
+    const d = new DataView(exports.memory.buffer);
+    d.setUint32(this.options + OPTIONS.maxVertices, limits.maxVertices, true);
+    d.setUint32(this.options + OPTIONS.maxTriangles, limits.maxTriangles, true);
     this.encoder = new TextEncoder();
     this.textDecoder = new TextDecoder();
   }
@@ -140,7 +152,7 @@ class Decoder {
   openAsset(bytes) {
     return this.withScratch(PTR, (out) => {
       const code = this.withBytes(bytes, (pointer, size) =>
-        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_asset_open_bytes(pointer, size, 0, out));
+        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_asset_open_bytes(pointer, size, this.options, out));
       const { status, handle } = this.adopt(code, this.data().getUint32(out, true), this.wasm.pwmesh_asset_error, this.wasm.pwmesh_asset_destroy);
       return { status, asset: handle ? new Asset(this, handle) : null };
     });
@@ -155,7 +167,7 @@ class Decoder {
     const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
     return this.withScratch(PTR, (out) => {
       const code = this.withBytes(this.encoder.encode(json), (pointer, size) =>
-        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, 0, out));
+        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, this.options, out));
       return this.adoptMesh(code, this.data().getUint32(out, true));
     });
   }

@@ -7,6 +7,9 @@
 
 static_assert(sizeof(void*) == 4, "the JavaScript wrapper reads a wasm32 build");
 
+static_assert(sizeof(pwmesh_options) == 24);
+static_assert(offsetof(pwmesh_options, max_vertices) == 0 && offsetof(pwmesh_options, max_triangles) == 4);
+
 static_assert(sizeof(pwmesh_primitive_info) == 20);
 static_assert(offsetof(pwmesh_primitive_info, mesh) == 0 && offsetof(pwmesh_primitive_info, primitive) == 4 &&
               offsetof(pwmesh_primitive_info, version) == 8 && offsetof(pwmesh_primitive_info, supported) == 12 &&

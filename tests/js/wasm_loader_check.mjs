@@ -108,6 +108,18 @@ const out = { levels: [], hostile: {}, three: {} };
     out.hostile.destroyedUse = e.message;
   }
   asset.destroy();
+
+  // Limits: a stream that declares more than the decoder allows is refused before it is allocated.
+  const small = await createDecoder(readFileSync(wasmFile), { maxVertices: out.levels[0].vertexCount });
+  const capped = small.openAsset(glb);
+  if (capped.asset) {
+    const { status: created, mesh: cappedMesh } = capped.asset.createMesh(0);
+    out.hostile.overLimit = cappedMesh ? cappedMesh.decodeTo(primitive.levels.length - 1).name : created.name;
+    if (cappedMesh) cappedMesh.destroy();
+    capped.asset.destroy();
+  } else {
+    out.hostile.overLimit = capped.status.name;
+  }
 }
 
 // The three.js plugin. External buffers are handed over as data: URIs (Node's
