@@ -132,6 +132,10 @@ TEST(WasmLoader, ReturnsBadInputAsStatusesAndKeepsTheLastGoodLevel) {
   EXPECT_EQ(h["baseKept"], true) << "bad bytes must leave the base level as it was";
   EXPECT_EQ(h["goodAfterBad"], "ok") << "the right bytes still decode after bad ones";
   EXPECT_EQ(h["destroyedUse"], "pwmesh: the mesh was destroyed");
+  const json& mutations = h["mutations"];
+  EXPECT_EQ(mutations["threw"], 0) << mutations;
+  EXPECT_EQ(mutations["advancedOnFailure"], 0) << mutations;
+  EXPECT_GT(mutations["statuses"].size(), 1u) << "mutated bytes should fail in more than one way: " << mutations;
   EXPECT_EQ(h["overLimit"], "limit exceeded") << "a decoder capped below the last level's vertices must refuse it";
 }
 

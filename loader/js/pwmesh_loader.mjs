@@ -13,7 +13,9 @@
 // keeps the last good level. Only misuse (a destroyed handle, a bad argument
 // type) throws.
 //
-// Handles own WebAssembly memory: call destroy() when done with one.
+// Handles own WebAssembly memory: call destroy() when done with one. Should
+// the module run out of memory within the limits (see createDecoder), it
+// aborts: that call throws, and the decoder must not be used again.
 
 const PTR = 4;  // wasm32
 

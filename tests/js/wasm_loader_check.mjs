@@ -109,6 +109,32 @@ const out = { levels: [], hostile: {}, three: {} };
   }
   asset.destroy();
 
+  // Mutated levels (1 to 4 bytes changed, deterministic): each decode returns
+  // a status, never throws, and a failed level leaves the mesh as it was.
+  let seed = 0x2545f491;
+  const random = (n) => {
+    seed ^= seed << 13; seed >>>= 0; seed ^= seed >>> 17; seed ^= seed << 5; seed >>>= 0;
+    return seed % n;
+  };
+  const mutations = { statuses: {}, threw: 0, advancedOnFailure: 0 };
+  for (let i = 0; i < 300; ++i) {
+    const k = random(primitive.levels.length);
+    const bytes = Uint8Array.from(levelBytes(k));
+    for (let j = 1 + random(4); j > 0; --j) bytes[random(bytes.length)] ^= 1 + random(255);
+    const { mesh: victim } = decoder.openExtension(extension);
+    try {
+      for (let good = 0; good < k; ++good) victim.decodeNext(levelBytes(good));
+      const s = victim.decodeNext(bytes);
+      mutations.statuses[s.name] = (mutations.statuses[s.name] || 0) + 1;
+      if (!s.ok && victim.decodedLevels !== k) ++mutations.advancedOnFailure;
+    } catch (e) {
+      ++mutations.threw;
+      mutations.error ??= e.message;
+    }
+    victim.destroy();
+  }
+  out.hostile.mutations = mutations;
+
   // Limits: a stream that declares more than the decoder allows is refused before it is allocated.
   const small = await createDecoder(readFileSync(wasmFile), { maxVertices: out.levels[0].vertexCount });
   const capped = small.openAsset(glb);
