@@ -82,6 +82,8 @@ async function compileModule(source) {
  * `limits` caps what any stream may declare, checked before anything is
  * allocated. The defaults keep a hostile file within wasm32's memory (a
  * decoder peaks near 110 bytes per vertex): 4 Mi vertices, 8 Mi triangles.
+ * Larger values are clamped to 16 Mi, below which no count times its
+ * per-element size overflows wasm32's 32-bit sizes.
  */
 export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangles = 1 << 23 } = {}) {
   const module = await compileModule(source);
@@ -100,8 +102,9 @@ class Decoder {
     if (!this.options) throw new Error('pwmesh: out of WebAssembly memory');
     exports.pwmesh_options_init(this.options);
     const d = new DataView(exports.memory.buffer);
-    d.setUint32(this.options + OPTIONS.maxVertices, limits.maxVertices, true);
-    d.setUint32(this.options + OPTIONS.maxTriangles, limits.maxTriangles, true);
+    const cap = (n) => Math.max(0, Math.min(n, 1 << 24));
+    d.setUint32(this.options + OPTIONS.maxVertices, cap(limits.maxVertices), true);
+    d.setUint32(this.options + OPTIONS.maxTriangles, cap(limits.maxTriangles), true);
     this.encoder = new TextEncoder();
     this.textDecoder = new TextDecoder();
   }
