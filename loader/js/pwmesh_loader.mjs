@@ -82,8 +82,8 @@ async function compileModule(source) {
  * `limits` caps what any stream may declare, checked before anything is
  * allocated. The defaults keep a hostile file within wasm32's memory (a
  * decoder peaks near 110 bytes per vertex): 4 Mi vertices, 8 Mi triangles.
- * Larger values are clamped to 16 Mi, below which no count times its
- * per-element size overflows wasm32's 32-bit sizes.
+ * Larger values are clamped to 16 Mi: the decoder's largest array holds up
+ * to 128 integers per vertex, and 16 Mi × 128 still fits wasm32's 32-bit size_t.
  */
 export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangles = 1 << 23 } = {}) {
   const module = await compileModule(source);
