@@ -223,5 +223,29 @@ TEST(WasmLoader, DecodeBenchmarkRunsAgainstDraco) {
   EXPECT_NE(r.output.find("| spot | 5856 |"), std::string::npos) << r.output;
 }
 
+// samples/js/stream_levels.mjs prints what samples/stream_levels.cpp prints,
+// line for line: the same ranges, counts and deltas, through the WebAssembly loader.
+TEST(WasmLoader, StreamLevelsSampleMatchesTheCppSample) {
+  ASSERT_TRUE(prerequisites());
+  const std::string cpp = std::string(PWMESH_BINARY_DIR) + "/samples/stream_levels";
+  ASSERT_TRUE(fs::exists(cpp)) << cpp << " was not built";
+  const std::string js = "node " + test::shellQuote(test::sourceDir() + "/samples/js/stream_levels.mjs") + " " + test::shellQuote(wasmModule());
+  const std::string whole = convertSample("Fox.glb", "fox_stream", ""), split = convertSample("spot.obj", "spot_stream", "--split-levels");
+  for (const std::string& arguments : {test::shellQuote(whole), "--split-levels " + test::shellQuote(split)}) {
+    SCOPED_TRACE(arguments);
+    const test::CommandResult a = test::runCommand(js + " " + arguments), b = test::runCommand(cpp + " " + arguments);
+    ASSERT_EQ(a.exitCode, 0) << a.output;
+    ASSERT_EQ(b.exitCode, 0) << b.output;
+    EXPECT_EQ(a.output, b.output);
+    EXPECT_NE(a.output.find("-> level 1:"), std::string::npos) << a.output;
+  }
+  // A .glb has no level files: one line, exit 1, from both.
+  const test::CommandResult a = test::runCommand(js + " --split-levels " + test::shellQuote(whole)),
+                            b = test::runCommand(cpp + " --split-levels " + test::shellQuote(whole));
+  EXPECT_EQ(a.exitCode, 1) << a.output;
+  EXPECT_EQ(b.exitCode, 1) << b.output;
+  EXPECT_NE(a.output.find("stream_levels: level 0 is not in a file of its own"), std::string::npos) << a.output;
+}
+
 }  // namespace
 }  // namespace pwmesh

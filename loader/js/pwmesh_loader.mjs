@@ -151,6 +151,18 @@ class Decoder {
   }
 
   /**
+   * For reading a .glb in ranges: from its first 20 bytes (or more), how many
+   * bytes from the start hold its JSON chunk. Returns { status, size }.
+   */
+  glbPrefixSize(bytes) {
+    return this.withScratch(8, (out) => {
+      const code = this.withBytes(bytes, (pointer, size) =>
+        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_glb_prefix_size(pointer, size, out));
+      return { status: this.status(code), size: code === OK ? Number(this.data().getBigUint64(out, true)) : 0 };
+    });
+  }
+
+  /**
    * Opens a .glb (or a prefix of one that holds its JSON chunk) from memory.
    * Returns { status, asset }; asset is null on failure.
    */
