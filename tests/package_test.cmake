@@ -74,4 +74,22 @@ if(PKG_CONFIG)
   separate_arguments(extra UNIX_COMMAND "${EXTRA_FLAGS}")
   run(c++ -std=c++17 ${extra} ${SOURCE_DIR}/samples/decode_levels.cpp ${pc_flags} -o ${WORK_DIR}/decode_levels_pc)
 endif()
+# The WebAssembly loader (when this build made it; wasm_loader_test fails
+# when it did not): its wrapper and module work from the prefix alone.
+if(EXISTS ${BUILD_DIR}/wasm/pwmesh_loader.wasm)
+  set(js ${prefix}/share/pwmesh/js)
+  foreach(expected pwmesh_loader.wasm pwmesh_loader.mjs GLTFProgressiveWavelet.mjs)
+    if(NOT EXISTS ${js}/${expected})
+      message(FATAL_ERROR "not installed: share/pwmesh/js/${expected}")
+    endif()
+  endforeach()
+  file(WRITE ${WORK_DIR}/wasm_check.mjs "
+import { readFileSync } from 'node:fs';
+import { createDecoder } from '${js}/pwmesh_loader.mjs';
+const decoder = await createDecoder(readFileSync('${js}/pwmesh_loader.wasm'));
+const status = decoder.openExtension('{').status;
+if (status.name !== 'parse error') throw new Error('unexpected status ' + JSON.stringify(status));
+")
+  run(node ${WORK_DIR}/wasm_check.mjs)
+endif()
 message(STATUS "package test passed")
