@@ -155,6 +155,7 @@ TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
     // When GLTFLoader resolves, the geometry holds the decoded level 0 and nothing more.
     EXPECT_EQ(three["reportedAtBase"], 1) << three;
     EXPECT_EQ(three["base"]["level"], 0);
+    EXPECT_EQ(three["base"]["decodedLevels"], 1);
     EXPECT_EQ(three["base"]["triangleCount"], native[0].triangleCount);
     EXPECT_EQ(three["base"]["positions"], native[0].positions);
     EXPECT_EQ(three["base"]["indices"], native[0].indices);
@@ -162,6 +163,7 @@ TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
     json expected = json::array();
     for (size_t k = 0; k < native.size(); ++k) expected.push_back(k);
     EXPECT_EQ(three["reported"], expected);
+    EXPECT_EQ(three["final"]["decodedLevels"], native.size());
     EXPECT_EQ(three["final"]["triangleCount"], native.back().triangleCount);
     EXPECT_EQ(three["final"]["positions"], native.back().positions);
     EXPECT_EQ(three["final"]["indices"], native.back().indices);
@@ -169,6 +171,21 @@ TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
     EXPECT_GT(three["final"]["sphereRadius"].get<double>(), 0.0);
     EXPECT_EQ(three["warnings"].size(), 0u) << three["warnings"];
   }
+}
+
+// BoxTextured's seams leave nothing to simplify: one level, the base is the whole mesh.
+TEST(WasmLoader, ThreePluginTakesAPrimitiveOfOneLevel) {
+  ASSERT_TRUE(prerequisites());
+  const std::string glb = convertSample("BoxTextured.glb", "box_three", "");
+  const std::vector<NativeLevel> native = nativeLevels(glb);
+  ASSERT_EQ(native.size(), 1u);
+  const json three = runCheck(glb, "box_three")["three"];
+  EXPECT_EQ(three["reported"], json({0})) << three;
+  EXPECT_EQ(three["final"]["decodedLevels"], 1) << three;
+  EXPECT_EQ(three["final"]["positions"], native[0].positions);
+  EXPECT_EQ(three["final"]["indices"], native[0].indices);
+  EXPECT_EQ(three["final"]["attributes"], json({"normal", "position", "uv"}));
+  EXPECT_EQ(three["warnings"].size(), 0u) << three["warnings"];
 }
 
 TEST(WasmLoader, ThreePluginFetchesSplitLevelsOnlyWhenDue) {
@@ -202,6 +219,7 @@ TEST(WasmLoader, ThreePluginStopsAtMaxError) {
   const json three = runCheck(glb, "spot_max_error", text)["three"];
   EXPECT_EQ(three["final"]["level"], expected) << three;
   EXPECT_EQ(three["reported"].size(), expected + 1) << three;
+  EXPECT_EQ(three["final"]["decodedLevels"], expected + 1) << three;
 }
 
 // bench/wasm_decode_bench.mjs, as scripts/wasm_report.sh runs it, on a sample:

@@ -80,12 +80,13 @@ export class GLTFProgressiveWavelet {
       }
       for (const stream of streams) stream.close();
     })();
-    result.userData.progressiveWavelet = { refined, primitives: streams.map((s) => s.info()) };
+    // What a caller can watch: each primitive's progress, and when refinement ends.
+    result.userData.progressiveWavelet = { refined, primitives: streams.map((s) => s.progress) };
   }
 }
 
 // One progressive primitive: its decoder, and the three.js buffers it fills.
-// The buffers are allocated once at the last level's size and drawn up to the
+// The buffers are allocated once, at the size of the last level to decode, and drawn up to the
 // current level (drawRange), so a level uploads only the vertices it appended
 // or moved and the triangles it rewrote or appended (addUpdateRange).
 class PrimitiveStream {
@@ -94,19 +95,14 @@ class PrimitiveStream {
     this.p = p;
     this.mesh = null;
     this.last = 0;
-    this.attributes = [];  // { name, itemSize, attribute }
+    this.attributes = [];  // { name, itemSize, source, attribute }
     this.index = null;
+    this.progress = { mesh: p.mesh, primitive: p.primitive, levelCount: p.extension.levels.length, decodedLevels: 0 };
   }
 
   warn(what) {
     console.warn(`${EXTENSION}: mesh ${this.p.mesh} primitive ${this.p.primitive}: ${what}`);
   }
-
-  info() {
-    return { mesh: this.p.mesh, primitive: this.p.primitive, levelCount: this.mesh ? this.mesh.levelCount : 0, stream: this };
-  }
-
-  get decodedLevels() { return this.mesh ? this.mesh.decodedLevels : 0; }
 
   async open() {
     const { status, mesh } = this.plugin.decoder.openExtension(this.p.extension);
@@ -118,9 +114,8 @@ class PrimitiveStream {
     const levels = this.p.extension.levels;
     this.last = levels.length - 1;
     if (this.plugin.maxError > 0) this.last = mesh.levelForError(this.plugin.maxError);
-    if (!(await this.decodeLevel())) {
-      mesh.destroy();
-      this.mesh = null;
+    if ((await this.decodeLevel()) === 'failed') {
+      this.close();
       return false;
     }
     return true;
@@ -129,9 +124,10 @@ class PrimitiveStream {
   // Decodes the next level; false when the primitive is done (or failed).
   async step() {
     if (!this.mesh || this.mesh.decodedLevels > this.last) return false;
-    return this.decodeLevel();
+    return (await this.decodeLevel()) === 'more';
   }
 
+  // 'more' or 'done' when the next level decoded, 'failed' when it did not.
   async decodeLevel() {
     const k = this.mesh.decodedLevels;
     const level = this.p.extension.levels[k];
@@ -140,29 +136,29 @@ class PrimitiveStream {
       bytes = await this.plugin.parser.getDependency('bufferView', level.bufferView);
     } catch (error) {
       this.warn(`level ${k}: its bytes could not be loaded (${error.message || error})`);
-      return false;
+      return 'failed';
     }
     const status = this.mesh.decodeNext(bytes);
     if (!status.ok) {
-      this.warn(`level ${k}: ${status.name}: ${status.message}; staying at level ${k - 1}`);
-      return false;
+      this.warn(`level ${k}: ${status.name}: ${status.message}; ${k > 0 ? `staying at level ${k - 1}` : 'keeping the fallback'}`);
+      return 'failed';
     }
     this.upload(k === 0);
+    this.progress.decodedLevels = k + 1;
     const view = this.mesh.view();
     if (this.plugin.onLevel)
       this.plugin.onLevel({
         mesh: this.p.mesh, primitive: this.p.primitive, level: k, levelCount: this.p.extension.levels.length,
         vertexCount: view.vertexCount, triangleCount: view.triangleCount,
       });
-    return this.mesh.decodedLevels <= this.last;
+    return this.mesh.decodedLevels <= this.last ? 'more' : 'done';
   }
 
   // Copies what the level changed into the three.js buffers.
   upload(first) {
     const view = this.mesh.view();
     const delta = this.mesh.delta();
-    const final = this.p.extension.levels[this.p.extension.levels.length - 1];
-    if (first) this.allocate(view, final);
+    if (first) this.allocate(view, this.p.extension.levels[this.last]);
     const copyVertices = (from, count) => {
       if (count === 0) return;
       for (const a of this.attributes) {
@@ -199,7 +195,7 @@ class PrimitiveStream {
     }
   }
 
-  // The buffers, at the last level's size, replacing the fallback's.
+  // The buffers, at the size of the last level to decode, replacing the fallback's.
   allocate(view, final) {
     const geometries = [...this.p.geometries];
     this.attributes = [{ name: 'position', itemSize: 3, source: -1 }];

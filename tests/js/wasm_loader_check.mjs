@@ -84,56 +84,59 @@ const out = { levels: [], hostile: {}, three: {} };
   out.firstDecodeMs = times[0];
   out.warmDecodeMs = Math.min(...times.slice(1));
 
-  // Bad input: errors come back as statuses, and the last good level stays.
-  const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + glb.readUInt32LE(12))));
-  const extension = json.meshes[primitive.mesh].primitives[primitive.primitive].extensions.EXT_mesh_progressive_wavelet;
-  out.hostile.garbageJson = decoder.openExtension('{"levels": [').status.name;
-  const opened = decoder.openExtension(extension);
-  const levelBytes = (k) => glb.subarray(primitive.levels[k].byteOffset, primitive.levels[k].byteOffset + primitive.levels[k].byteLength);
-  const m = opened.mesh;
-  out.hostile.level0 = m.decodeNext(levelBytes(0)).name;
-  const base = fnv(m.view().positions);
-  out.hostile.truncated = m.decodeNext(levelBytes(1).subarray(0, levelBytes(1).length - 1)).name;
-  const corrupt = Uint8Array.from(levelBytes(1));
-  for (let i = 0; i < corrupt.length; ++i) corrupt[i] ^= 0x5a;
-  out.hostile.corrupted = m.decodeNext(corrupt).name;
-  out.hostile.levelsAfterBadBytes = m.decodedLevels;
-  out.hostile.baseKept = fnv(m.view().positions) === base;
-  out.hostile.goodAfterBad = m.decodeNext(levelBytes(1)).name;
-  m.destroy();
-  try {
-    m.view();
-    out.hostile.destroyedUse = 'no error';
-  } catch (e) {
-    out.hostile.destroyedUse = e.message;
-  }
-  asset.destroy();
-
-  // Mutated levels (1 to 4 bytes changed, deterministic): each decode returns
-  // a status, never throws, and a failed level leaves the mesh as it was.
-  let seed = 0x2545f491;
-  const random = (n) => {
-    seed ^= seed << 13; seed >>>= 0; seed ^= seed >>> 17; seed ^= seed << 5; seed >>>= 0;
-    return seed % n;
-  };
-  const mutations = { statuses: {}, threw: 0, advancedOnFailure: 0 };
-  for (let i = 0; i < 300; ++i) {
-    const k = random(primitive.levels.length);
-    const bytes = Uint8Array.from(levelBytes(k));
-    for (let j = 1 + random(4); j > 0; --j) bytes[random(bytes.length)] ^= 1 + random(255);
-    const { mesh: victim } = decoder.openExtension(extension);
+  // Bad input (with a level 1 to spoil): errors come back as statuses, and the last good level stays.
+  if (primitive.levels.length >= 2) {
+    const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + glb.readUInt32LE(12))));
+    const extension = json.meshes[primitive.mesh].primitives[primitive.primitive].extensions.EXT_mesh_progressive_wavelet;
+    out.hostile.garbageJson = decoder.openExtension('{"levels": [').status.name;
+    const opened = decoder.openExtension(extension);
+    const levelBytes = (k) => glb.subarray(primitive.levels[k].byteOffset, primitive.levels[k].byteOffset + primitive.levels[k].byteLength);
+    const m = opened.mesh;
+    out.hostile.level0 = m.decodeNext(levelBytes(0)).name;
+    const base = fnv(m.view().positions);
+    out.hostile.truncated = m.decodeNext(levelBytes(1).subarray(0, levelBytes(1).length - 1)).name;
+    const corrupt = Uint8Array.from(levelBytes(1));
+    for (let i = 0; i < corrupt.length; ++i) corrupt[i] ^= 0x5a;
+    out.hostile.corrupted = m.decodeNext(corrupt).name;
+    out.hostile.levelsAfterBadBytes = m.decodedLevels;
+    out.hostile.baseKept = fnv(m.view().positions) === base;
+    out.hostile.goodAfterBad = m.decodeNext(levelBytes(1)).name;
+    m.destroy();
     try {
-      for (let good = 0; good < k; ++good) victim.decodeNext(levelBytes(good));
-      const s = victim.decodeNext(bytes);
-      mutations.statuses[s.name] = (mutations.statuses[s.name] || 0) + 1;
-      if (!s.ok && victim.decodedLevels !== k) ++mutations.advancedOnFailure;
+      m.view();
+      out.hostile.destroyedUse = 'no error';
     } catch (e) {
-      ++mutations.threw;
-      mutations.error ??= e.message;
+      out.hostile.destroyedUse = e.message;
     }
-    victim.destroy();
+    asset.destroy();
+
+    // Mutated levels (1 to 4 bytes changed, deterministic): each decode returns
+    // a status, never throws, and a failed level leaves the mesh as it was.
+    let seed = 0x2545f491;
+    const random = (n) => {
+      seed ^= seed << 13; seed >>>= 0; seed ^= seed >>> 17; seed ^= seed << 5; seed >>>= 0;
+      return seed % n;
+    };
+    const mutations = { statuses: {}, threw: 0, advancedOnFailure: 0 };
+    for (let i = 0; i < 300; ++i) {
+      const k = random(primitive.levels.length);
+      const bytes = Uint8Array.from(levelBytes(k));
+      for (let j = 1 + random(4); j > 0; --j) bytes[random(bytes.length)] ^= 1 + random(255);
+      const { mesh: victim } = decoder.openExtension(extension);
+      try {
+        for (let good = 0; good < k; ++good) victim.decodeNext(levelBytes(good));
+        const s = victim.decodeNext(bytes);
+        mutations.statuses[s.name] = (mutations.statuses[s.name] || 0) + 1;
+        if (!s.ok && victim.decodedLevels !== k) ++mutations.advancedOnFailure;
+      } catch (e) {
+        ++mutations.threw;
+        mutations.error ??= e.message;
+      }
+      victim.destroy();
+    }
+    out.hostile.mutations = mutations;
+
   }
-  out.hostile.mutations = mutations;
 
   // Limits: a stream that declares more than the decoder allows is refused before it is allocated.
   const small = await createDecoder(readFileSync(wasmFile), { maxVertices: out.levels[0].vertexCount });
@@ -190,6 +193,7 @@ const out = { levels: [], hostile: {}, three: {} };
       attributes: Object.keys(g.attributes).sort(),
       sphereRadius: g.boundingSphere ? g.boundingSphere.radius : null,
       fetched: fetched.length,
+      decodedLevels: gltf.userData.progressiveWavelet.primitives[0].decodedLevels,
     };
   };
   out.three.base = state();
