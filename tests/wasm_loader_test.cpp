@@ -120,6 +120,38 @@ TEST(WasmLoader, DecodesEveryLevelToTheNativeLoadersBytes) {
   }
 }
 
+// The same quantized integers and dequantization parameters as the native
+// loader's OutputFormat::Quantized, for positions and every attribute.
+TEST(WasmLoader, QuantizedOutputIsTheNativeLoaders) {
+  ASSERT_TRUE(prerequisites());
+  const std::string glb = convertSample("Fox.glb", "fox_quantized", "");
+  const json js = runCheck(glb, "fox_quantized")["quantized"];
+  LoaderOptions options;
+  options.outputFormat = OutputFormat::Quantized;
+  Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(glb, options);
+  ASSERT_TRUE(asset) << asset.status().message();
+  Result<ProgressiveMesh> mesh = asset->createMesh(0);
+  ASSERT_TRUE(mesh);
+  ASSERT_TRUE(mesh->decodeTo(mesh->levelCount() - 1).isOk());
+  const MeshView v = mesh->view();
+  auto describe = [&](const QuantizedData& q) {
+    json offset = json::array(), scale = json::array();
+    for (int c = 0; c < 4; ++c) {
+      offset.push_back(q.offset[c]);
+      scale.push_back(q.scale[c]);
+    }
+    return json{{"hash", fnv(q.data, q.vertexBytes() * v.vertexCount)}, {"componentType", q.componentType}, {"components", q.components},
+                {"stride", q.stride}, {"encoding", q.encoding == QuantizedEncoding::Octahedral ? "octahedral" : "linear"},
+                {"bits", q.bits}, {"offset", offset}, {"scale", scale}};
+  };
+  EXPECT_EQ(js["status"], "ok");
+  EXPECT_EQ(js["floatsNull"], true) << "quantized output has no floats";
+  EXPECT_EQ(js["positions"], describe(v.quantizedPositions));
+  ASSERT_EQ(js["attributes"].size(), v.attributeCount);
+  for (size_t a = 0; a < v.attributeCount; ++a)
+    EXPECT_EQ(js["attributes"][std::string(v.attributes[a].name)], describe(v.attributes[a].quantized)) << v.attributes[a].name;
+}
+
 TEST(WasmLoader, ReturnsBadInputAsStatusesAndKeepsTheLastGoodLevel) {
   ASSERT_TRUE(prerequisites());
   const std::string glb = convertSample("spot.obj", "spot_hostile", "");

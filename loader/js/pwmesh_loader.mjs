@@ -21,11 +21,12 @@ const PTR = 4;  // wasm32
 
 // The byte offsets of the C API's structs; loader/wasm/struct_layout.cpp
 // checks each of them when the module is built.
-const OPTIONS = { size: 24, maxVertices: 0, maxTriangles: 4 };
+const OPTIONS = { size: 24, maxVertices: 0, maxTriangles: 4, outputFormat: 8 };
+const QUANTIZED = { size: 56, data: 0, componentType: 4, components: 8, stride: 12, encoding: 16, bits: 20, offset: 24, scale: 40 };
 const PRIMITIVE_INFO = { size: 20, mesh: 0, primitive: 4, version: 8, supported: 12, levelCount: 16 };
 const LEVEL_INFO = { size: 40, vertexCount: 0, triangleCount: 4, error: 8, bufferView: 12, uri: 16, byteOffset: 24, byteLength: 32 };
-const MESH_VIEW = { size: 76, vertexCount: 0, triangleCount: 4, positions: 8, indices: 68, attributeCount: 72 };
-const ATTRIBUTE_VIEW = { size: 80, name: 0, components: 4, data: 8, componentType: 12, normalized: 16, accessor: 20 };
+const MESH_VIEW = { size: 76, vertexCount: 0, triangleCount: 4, positions: 8, quantizedPositions: 12, indices: 68, attributeCount: 72 };
+const ATTRIBUTE_VIEW = { size: 80, name: 0, components: 4, data: 8, componentType: 12, normalized: 16, accessor: 20, quantized: 24 };
 const MESH_DELTA = {
   size: 48, firstLevel: 0, levelsDecoded: 4, appendedVerticesFirst: 8, appendedVerticesCount: 12,
   changedVerticesFirst: 16, changedVerticesCount: 20, rewrittenTriangles: 24, rewrittenTriangleCount: 28,
@@ -38,6 +39,9 @@ export const StatusCode = Object.freeze({
   UNSUPPORTED_VERSION: 7, LIMIT_EXCEEDED: 8, INTERNAL: 9,
 });
 const OK = StatusCode.OK;
+
+// The typed array of each glTF componentType the quantized output uses.
+const COMPONENT_ARRAYS = { 5120: Int8Array, 5121: Uint8Array, 5122: Int16Array, 5123: Uint16Array, 5125: Uint32Array };
 
 // What the standalone module imports: WASI calls that only its unused file
 // code and abort() could reach. A page has no files, so they fail (ENOSYS).
@@ -97,14 +101,20 @@ export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangle
 class Decoder {
   constructor(exports, limits) {
     this.wasm = exports;
-    // The options every open call passes: the limits, float output, the default allocator.
-    this.options = exports.malloc(OPTIONS.size);
-    if (!this.options) throw new Error('pwmesh: out of WebAssembly memory');
-    exports.pwmesh_options_init(this.options);
-    const d = new DataView(exports.memory.buffer);
-    const cap = (n) => Math.max(0, Math.min(n, 1 << 24));
-    d.setUint32(this.options + OPTIONS.maxVertices, cap(limits.maxVertices), true);
-    d.setUint32(this.options + OPTIONS.maxTriangles, cap(limits.maxTriangles), true);
+    // The options the open calls pass, for float and for quantized output:
+    // the limits, and the default allocator.
+    this.options = {};
+    for (const [format, value] of [['float', 0], ['quantized', 1]]) {
+      const pointer = exports.malloc(OPTIONS.size);
+      if (!pointer) throw new Error('pwmesh: out of WebAssembly memory');
+      exports.pwmesh_options_init(pointer);
+      const d = new DataView(exports.memory.buffer);
+      const cap = (n) => Math.max(0, Math.min(n, 1 << 24));
+      d.setUint32(pointer + OPTIONS.maxVertices, cap(limits.maxVertices), true);
+      d.setUint32(pointer + OPTIONS.maxTriangles, cap(limits.maxTriangles), true);
+      d.setUint32(pointer + OPTIONS.outputFormat, value, true);
+      this.options[format] = pointer;
+    }
     this.encoder = new TextEncoder();
     this.textDecoder = new TextDecoder();
   }
@@ -164,12 +174,13 @@ class Decoder {
 
   /**
    * Opens a .glb (or a prefix of one that holds its JSON chunk) from memory.
-   * Returns { status, asset }; asset is null on failure.
+   * Returns { status, asset }; asset is null on failure. With `quantized`,
+   * its meshes output the codec's integers instead of floats (see view()).
    */
-  openAsset(bytes) {
+  openAsset(bytes, { quantized = false } = {}) {
     return this.withScratch(PTR, (out) => {
       const code = this.withBytes(bytes, (pointer, size) =>
-        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_asset_open_bytes(pointer, size, this.options, out));
+        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_asset_open_bytes(pointer, size, this.options[quantized ? 'quantized' : 'float'], out));
       const { status, handle } = this.adopt(code, this.data().getUint32(out, true), this.wasm.pwmesh_asset_error, this.wasm.pwmesh_asset_destroy);
       return { status, asset: handle ? new Asset(this, handle) : null };
     });
@@ -178,13 +189,14 @@ class Decoder {
   /**
    * Opens one primitive from its EXT_mesh_progressive_wavelet object (parsed,
    * or as JSON text), for callers that parse glTF themselves. Its levels are
-   * then fed with decodeNext. Returns { status, mesh }; mesh is null on failure.
+   * then fed with decodeNext. Returns { status, mesh }; mesh is null on
+   * failure. `quantized` as for openAsset.
    */
-  openExtension(extension) {
+  openExtension(extension, { quantized = false } = {}) {
     const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
     return this.withScratch(PTR, (out) => {
       const code = this.withBytes(this.encoder.encode(json), (pointer, size) =>
-        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, this.options, out));
+        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, this.options[quantized ? 'quantized' : 'float'], out));
       return this.adoptMesh(code, this.data().getUint32(out, true));
     });
   }
@@ -326,7 +338,19 @@ class ProgressiveMesh {
 
   /**
    * The decoded mesh: { vertexCount, triangleCount, positions, indices,
-   * attributes: [{ name, components, data, componentType, normalized, accessor }] }.
+   * quantizedPositions, attributes: [{ name, components, data, componentType,
+   * normalized, accessor, quantized }] }.
+   *
+   * With float output, positions and each attribute's data are Float32Arrays,
+   * and quantizedPositions and quantized describe the integers without data.
+   * With quantized output (openAsset's or openExtension's `quantized`),
+   * positions and data are null, and quantizedPositions and quantized hold
+   * { data, componentType, components, stride, encoding, bits, offset, scale }:
+   * `stride` integers per vertex of the glTF componentType (data is the typed
+   * array of that type), the first `components` of them coded; encoding
+   * 'linear' means value[c] = offset[c] + scale[c] * q[c], and 'octahedral' a
+   * normal or tangent (pwmesh_c.h, pwmesh_quantized).
+   *
    * The arrays are views into WebAssembly memory, without a copy: they are
    * valid until the next call on any handle of this decoder. Copy what must
    * be kept (slice()).
@@ -336,36 +360,59 @@ class ProgressiveMesh {
     const wasm = decoder.wasm;
     return decoder.withScratch(Math.max(MESH_VIEW.size, ATTRIBUTE_VIEW.size), (pointer) => {
       wasm.pwmesh_mesh_get_view(this.live(), pointer);
-      let d = decoder.data();
+      const d = decoder.data();
       const vertexCount = d.getUint32(pointer + MESH_VIEW.vertexCount, true);
       const triangleCount = d.getUint32(pointer + MESH_VIEW.triangleCount, true);
       const positions = d.getUint32(pointer + MESH_VIEW.positions, true);
       const indices = d.getUint32(pointer + MESH_VIEW.indices, true);
       const attributeCount = d.getUint32(pointer + MESH_VIEW.attributeCount, true);
+      const quantizedPositions = this.readQuantized(pointer + MESH_VIEW.quantizedPositions, vertexCount);
       const attributes = [];
       for (let a = 0; a < attributeCount; ++a) {
         if (wasm.pwmesh_mesh_get_attribute(this.handle, a, pointer) !== OK) continue;
-        d = decoder.data();
-        const components = d.getUint32(pointer + ATTRIBUTE_VIEW.components, true);
-        const data = d.getUint32(pointer + ATTRIBUTE_VIEW.data, true);
+        const e = decoder.data();
+        const components = e.getUint32(pointer + ATTRIBUTE_VIEW.components, true);
+        const data = e.getUint32(pointer + ATTRIBUTE_VIEW.data, true);
         attributes.push({
-          name: decoder.string(d.getUint32(pointer + ATTRIBUTE_VIEW.name, true)),
+          name: decoder.string(e.getUint32(pointer + ATTRIBUTE_VIEW.name, true)),
           components,
-          data: new Float32Array(wasm.memory.buffer, data, vertexCount * components),
-          componentType: d.getUint16(pointer + ATTRIBUTE_VIEW.componentType, true),
-          normalized: d.getInt32(pointer + ATTRIBUTE_VIEW.normalized, true) !== 0,
-          accessor: d.getUint32(pointer + ATTRIBUTE_VIEW.accessor, true),
+          data: data ? new Float32Array(wasm.memory.buffer, data, vertexCount * components) : null,
+          componentType: e.getUint16(pointer + ATTRIBUTE_VIEW.componentType, true),
+          normalized: e.getInt32(pointer + ATTRIBUTE_VIEW.normalized, true) !== 0,
+          accessor: e.getUint32(pointer + ATTRIBUTE_VIEW.accessor, true),
+          quantized: this.readQuantized(pointer + ATTRIBUTE_VIEW.quantized, vertexCount),
         });
       }
       const buffer = wasm.memory.buffer;
       return {
         vertexCount,
         triangleCount,
-        positions: new Float32Array(buffer, positions, 3 * vertexCount),
+        positions: positions ? new Float32Array(buffer, positions, 3 * vertexCount) : null,
         indices: new Uint32Array(buffer, indices, 3 * triangleCount),
+        quantizedPositions,
         attributes,
       };
     });
+  }
+
+  // A pwmesh_quantized struct at `pointer`, with its data as a typed array over `vertexCount` vertices.
+  readQuantized(pointer, vertexCount) {
+    const d = this.decoder.data();
+    const componentType = d.getUint16(pointer + QUANTIZED.componentType, true);
+    const stride = d.getUint32(pointer + QUANTIZED.stride, true);
+    const data = d.getUint32(pointer + QUANTIZED.data, true);
+    const Type = COMPONENT_ARRAYS[componentType];
+    const floats = (at) => [0, 1, 2, 3].map((c) => d.getFloat32(pointer + at + 4 * c, true));
+    return {
+      data: data && Type ? new Type(this.decoder.wasm.memory.buffer, data, vertexCount * stride) : null,
+      componentType,
+      components: d.getUint32(pointer + QUANTIZED.components, true),
+      stride,
+      encoding: d.getInt32(pointer + QUANTIZED.encoding, true) === 1 ? 'octahedral' : 'linear',
+      bits: d.getInt32(pointer + QUANTIZED.bits, true),
+      offset: floats(QUANTIZED.offset),
+      scale: floats(QUANTIZED.scale),
+    };
   }
 
   /**

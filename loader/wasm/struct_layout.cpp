@@ -8,7 +8,14 @@
 static_assert(sizeof(void*) == 4, "the JavaScript wrapper reads a wasm32 build");
 
 static_assert(sizeof(pwmesh_options) == 24);
-static_assert(offsetof(pwmesh_options, max_vertices) == 0 && offsetof(pwmesh_options, max_triangles) == 4);
+static_assert(offsetof(pwmesh_options, max_vertices) == 0 && offsetof(pwmesh_options, max_triangles) == 4 &&
+              offsetof(pwmesh_options, output_format) == 8);
+
+static_assert(sizeof(pwmesh_quantized) == 56);
+static_assert(offsetof(pwmesh_quantized, data) == 0 && offsetof(pwmesh_quantized, component_type) == 4 &&
+              offsetof(pwmesh_quantized, components) == 8 && offsetof(pwmesh_quantized, stride) == 12 &&
+              offsetof(pwmesh_quantized, encoding) == 16 && offsetof(pwmesh_quantized, bits) == 20 &&
+              offsetof(pwmesh_quantized, offset) == 24 && offsetof(pwmesh_quantized, scale) == 40);
 
 static_assert(sizeof(pwmesh_primitive_info) == 20);
 static_assert(offsetof(pwmesh_primitive_info, mesh) == 0 && offsetof(pwmesh_primitive_info, primitive) == 4 &&
@@ -23,13 +30,15 @@ static_assert(offsetof(pwmesh_level_info, vertex_count) == 0 && offsetof(pwmesh_
 
 static_assert(sizeof(pwmesh_mesh_view) == 76);
 static_assert(offsetof(pwmesh_mesh_view, vertex_count) == 0 && offsetof(pwmesh_mesh_view, triangle_count) == 4 &&
-              offsetof(pwmesh_mesh_view, positions) == 8 && offsetof(pwmesh_mesh_view, indices) == 68 &&
+              offsetof(pwmesh_mesh_view, positions) == 8 && offsetof(pwmesh_mesh_view, quantized_positions) == 12 &&
+              offsetof(pwmesh_mesh_view, indices) == 68 &&
               offsetof(pwmesh_mesh_view, attribute_count) == 72);
 
 static_assert(sizeof(pwmesh_attribute_view) == 80);
 static_assert(offsetof(pwmesh_attribute_view, name) == 0 && offsetof(pwmesh_attribute_view, components) == 4 &&
               offsetof(pwmesh_attribute_view, data) == 8 && offsetof(pwmesh_attribute_view, component_type) == 12 &&
-              offsetof(pwmesh_attribute_view, normalized) == 16 && offsetof(pwmesh_attribute_view, accessor) == 20);
+              offsetof(pwmesh_attribute_view, normalized) == 16 && offsetof(pwmesh_attribute_view, accessor) == 20 &&
+              offsetof(pwmesh_attribute_view, quantized) == 24);
 
 static_assert(sizeof(pwmesh_mesh_delta) == 48);
 static_assert(offsetof(pwmesh_mesh_delta, first_level) == 0 && offsetof(pwmesh_mesh_delta, levels_decoded) == 4 &&

@@ -47,7 +47,7 @@ globalThis.ProgressEvent ??= class ProgressEvent extends Event {
 };
 
 function fnv(array) {
-  const bytes = new Uint8Array(array.buffer, array.byteOffset, array.byteLength);
+  const bytes = array ? new Uint8Array(array.buffer, array.byteOffset, array.byteLength) : new Uint8Array(0);
   let h = 0x811c9dc5;
   for (let i = 0; i < bytes.length; ++i) h = Math.imul(h ^ bytes[i], 0x01000193) >>> 0;
   return h;
@@ -80,6 +80,21 @@ const out = { levels: [], hostile: {}, three: {} };
     m.decodeTo(primitive.levels.length - 1);
     times.push(performance.now() - t0);
     m.destroy();
+  }
+  // The last level again, as the codec's integers (when every level is inside the .glb).
+  if (primitive.levels.every((l) => l.uri === '')) {
+    const q = decoder.openAsset(glb, { quantized: true }).asset;
+    const { mesh: qm } = q.createMesh(0);
+    const status = qm.decodeTo(primitive.levels.length - 1);
+    const v = qm.view();
+    const describe = (x) => ({ hash: fnv(x.data), componentType: x.componentType, components: x.components, stride: x.stride,
+                               encoding: x.encoding, bits: x.bits, offset: x.offset, scale: x.scale });
+    const attributes = {};
+    for (const a of v.attributes) attributes[a.name] = describe(a.quantized);
+    out.quantized = { status: status.name, floatsNull: v.positions === null && v.attributes.every((a) => a.data === null),
+                      positions: describe(v.quantizedPositions), attributes };
+    qm.destroy();
+    q.destroy();
   }
   out.firstDecodeMs = times[0];
   out.warmDecodeMs = Math.min(...times.slice(1));
