@@ -202,6 +202,18 @@ TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
     EXPECT_EQ(three["final"]["attributes"], attributes);
     EXPECT_GT(three["final"]["sphereRadius"].get<double>(), 0.0);
     EXPECT_EQ(three["warnings"].size(), 0u) << three["warnings"];
+    // What each level left for the renderer: one index range, and positions
+    // for its new vertices (and, lifted, one range over the moved ones). Without
+    // lifting every vertex is uploaded exactly once over the whole stream.
+    ASSERT_EQ(three["uploads"].size(), native.size()) << three["uploads"];
+    size_t positionElements = 0;
+    for (const json& u : three["uploads"]) {
+      EXPECT_EQ(u["index"]["ranges"], 1) << u;
+      EXPECT_LE(u["position"]["ranges"].get<int>(), 2) << u;
+      positionElements += u["position"]["elements"].get<size_t>();
+    }
+    if (std::string(flags).find("--lifting") == std::string::npos) EXPECT_EQ(positionElements, 3 * size_t(native.back().vertexCount));
+    else EXPECT_GT(positionElements, 3 * size_t(native.back().vertexCount)) << "a lifted stream moves old vertices too";
   }
 }
 

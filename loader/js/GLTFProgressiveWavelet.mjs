@@ -88,7 +88,7 @@ export class GLTFProgressiveWavelet {
 // One progressive primitive: its decoder, and the three.js buffers it fills.
 // The buffers are allocated once, at the size of the last level to decode, and drawn up to the
 // current level (drawRange), so a level uploads only the vertices it appended
-// or moved and the triangles it rewrote or appended (addUpdateRange).
+// or moved, and the index buffer from its lowest rewritten triangle on (addUpdateRange).
 class PrimitiveStream {
   constructor(plugin, p) {
     this.plugin = plugin;
@@ -169,22 +169,24 @@ class PrimitiveStream {
       }
     };
     copyVertices(delta.appendedVertices.first, delta.appendedVertices.count);
-    // Moved vertices (lifted levels): their positions only.
+    // Moved vertices (lifted levels): their positions only. The lists are
+    // ascending, and one upload range over each is far cheaper than a buffer
+    // call per entry (thousands per level on large meshes).
     const position = this.attributes[0].attribute;
-    for (const v of delta.changedVertexList) {
-      position.array.set(view.positions.subarray(3 * v, 3 * v + 3), 3 * v);
-      position.addUpdateRange(3 * v, 3);
+    const moved = delta.changedVertexList;
+    for (const v of moved) position.array.set(view.positions.subarray(3 * v, 3 * v + 3), 3 * v);
+    if (moved.length) {
+      position.addUpdateRange(3 * moved[0], 3 * (moved[moved.length - 1] + 1 - moved[0]));
+      position.needsUpdate = true;
     }
-    if (delta.changedVertexList.length) position.needsUpdate = true;
-    // Triangles: the rewritten slots one by one, the appended ones as a range.
+    // Triangles: the rewritten slots and the appended ones, uploaded from the lowest rewritten slot on.
     const index = this.index;
-    for (const t of delta.rewrittenTriangles) {
-      index.array.set(view.indices.subarray(3 * t, 3 * t + 3), 3 * t);
-      index.addUpdateRange(3 * t, 3);
-    }
+    const rewritten = delta.rewrittenTriangles;
+    for (const t of rewritten) index.array.set(view.indices.subarray(3 * t, 3 * t + 3), 3 * t);
     const appended = delta.appendedTriangles;
     index.array.set(view.indices.subarray(3 * appended.first, 3 * (appended.first + appended.count)), 3 * appended.first);
-    index.addUpdateRange(3 * appended.first, 3 * appended.count);
+    const from = rewritten.length ? Math.min(rewritten[0], appended.first) : appended.first;
+    index.addUpdateRange(3 * from, 3 * (appended.first + appended.count - from));
     index.needsUpdate = true;
 
     const bounds = boundsOf(view.positions, view.vertexCount);

@@ -12,7 +12,8 @@
 //            (hashes are FNV-1a 32 over the bytes)
 //   hostile: statuses of bad input (garbage JSON, a truncated and a corrupted level)
 //   three:   the plugin: the levels it reported, the geometry when the scene was
-//            handed over (base) and after refinement (final), and the files fetched by then
+//            handed over (base) and after refinement (final), the files fetched by
+//            then, and the update ranges each level left for the renderer (uploads)
 //   firstDecodeMs, warmDecodeMs: the direct decode of every level, first and best of five
 //
 // The plugin imports 'three' by name, as three.js addons do: WORKDIR gets a
@@ -178,10 +179,24 @@ const out = { levels: [], hostile: {}, three: {} };
     return 'data:application/octet-stream;base64,' + readFileSync(path.join(directory, decodeURIComponent(url))).toString('base64');
   });
   const reported = [];
+  // Where a renderer would upload: before each refinement step, and at the
+  // end. Each sample records the update ranges pending since the last one (the
+  // level just decoded), then clears them, as WebGLRenderer does.
+  let target = null;
+  const uploads = [];
+  const sampleUploads = () => {
+    if (!target) return;
+    const g = target.geometry;
+    const ranges = (a) => ({ ranges: a.updateRanges.length, elements: a.updateRanges.reduce((n, r) => n + r.count, 0) });
+    uploads.push({ level: reported[reported.length - 1], index: ranges(g.index), position: ranges(g.getAttribute('position')) });
+    g.index.clearUpdateRanges();
+    g.getAttribute('position').clearUpdateRanges();
+  };
   const loader = new GLTFLoader(manager).register((parser) => new GLTFProgressiveWavelet(parser, {
     decoder,
     maxError: maxErrorArg ? Number(maxErrorArg) : 0,
     onLevel: (info) => reported.push(info.level),
+    nextFrame: () => new Promise((resolve) => setTimeout(resolve, 0)).then(sampleUploads),
   }));
   const data = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength);
   // The plugin's warnings; Node cannot decode the textures, which GLTFLoader reports too.
@@ -192,7 +207,6 @@ const out = { levels: [], hostile: {}, three: {} };
     if (text.includes('EXT_mesh_progressive_wavelet')) warnings.push(text);
   };
   const gltf = await new Promise((resolve, reject) => loader.parse(data, '', resolve, reject));
-  let target = null;
   gltf.scene.traverse((object) => { if (object.isMesh && !target) target = object; });
   // The drawn part of the geometry; its vertices are those of the level last reported.
   const state = () => {
@@ -214,6 +228,8 @@ const out = { levels: [], hostile: {}, three: {} };
   out.three.base = state();
   out.three.reportedAtBase = reported.length;
   await gltf.userData.progressiveWavelet.refined;
+  sampleUploads();
+  out.three.uploads = uploads;
   out.three.final = state();
   out.three.reported = reported;
   out.three.warnings = warnings;
