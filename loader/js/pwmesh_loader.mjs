@@ -5,8 +5,8 @@
 //   import { createDecoder } from './pwmesh_loader.mjs';
 //   const decoder = await createDecoder(fetch('pwmesh_loader.wasm'));   // or the bytes, or a WebAssembly.Module
 //   const { status, mesh } = decoder.openExtension(primitive.extensions.EXT_mesh_progressive_wavelet);
-//   status = mesh.decodeNext(levelBytes);   // as each level's bytes arrive
-//   const view = mesh.view();               // typed arrays over the decoded mesh
+//   const decoded = mesh.decodeNext(levelBytes);   // as each level's bytes arrive; decoded.ok, .message
+//   const view = mesh.view();                      // typed arrays over the decoded mesh
 //
 // Errors are values: every call that can fail returns a status object
 // { ok, code, name, message }, with the codes of pwmesh_c.h. A failed decode
