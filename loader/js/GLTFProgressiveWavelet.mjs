@@ -1,6 +1,7 @@
 // EXT_mesh_progressive_wavelet for three.js's GLTFLoader: the scene arrives
 // with every progressive primitive at its decoded base level, then refines
-// level by level, one level per frame, uploading only what each level changed.
+// level by level, one level per frame, uploading each level's new (or moved)
+// vertices and the index buffer from its first rewritten triangle on.
 //
 //   import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 //   import { createDecoder } from './pwmesh_loader.mjs';
