@@ -103,21 +103,23 @@ class Decoder {
     this.wasm = exports;
     // The options the open calls pass, for float and for quantized output:
     // the limits, and the default allocator.
-    this.options = {};
-    for (const [format, value] of [['float', 0], ['quantized', 1]]) {
+    // Indexed by pwmesh_output_format: 0 float, 1 quantized.
+    const cap = (n) => Math.max(0, Math.min(n, 1 << 24));
+    this.options = [0, 1].map((format) => {
       const pointer = exports.malloc(OPTIONS.size);
       if (!pointer) throw new Error('pwmesh: out of WebAssembly memory');
       exports.pwmesh_options_init(pointer);
       const d = new DataView(exports.memory.buffer);
-      const cap = (n) => Math.max(0, Math.min(n, 1 << 24));
       d.setUint32(pointer + OPTIONS.maxVertices, cap(limits.maxVertices), true);
       d.setUint32(pointer + OPTIONS.maxTriangles, cap(limits.maxTriangles), true);
-      d.setUint32(pointer + OPTIONS.outputFormat, value, true);
-      this.options[format] = pointer;
-    }
+      d.setUint32(pointer + OPTIONS.outputFormat, format, true);
+      return pointer;
+    });
     this.encoder = new TextEncoder();
     this.textDecoder = new TextDecoder();
   }
+
+  optionsFor(quantized) { return this.options[quantized ? 1 : 0]; }
 
   // Views over the module's memory, made again after every call that may have grown it.
   u8() { return new Uint8Array(this.wasm.memory.buffer); }
@@ -135,11 +137,12 @@ class Decoder {
     return { ok: code === OK, code, name: this.string(this.wasm.pwmesh_status_name(code)), message };
   }
 
-  // Runs fn(pointer) with `bytes` copied into the module's memory.
+  // Returns fn(pointer, size)'s status code, with `bytes` copied into the
+  // module's memory; LIMIT_EXCEEDED when they do not fit.
   withBytes(bytes, fn) {
     const view = toBytes(bytes);
     const pointer = this.wasm.malloc(Math.max(1, view.byteLength));
-    if (!pointer) return fn(0, -1);
+    if (!pointer) return StatusCode.LIMIT_EXCEEDED;
     try {
       this.u8().set(view, pointer);
       return fn(pointer, view.byteLength);
@@ -166,8 +169,7 @@ class Decoder {
    */
   glbPrefixSize(bytes) {
     return this.withScratch(8, (out) => {
-      const code = this.withBytes(bytes, (pointer, size) =>
-        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_glb_prefix_size(pointer, size, out));
+      const code = this.withBytes(bytes, (pointer, size) => this.wasm.pwmesh_glb_prefix_size(pointer, size, out));
       return { status: this.status(code), size: code === OK ? Number(this.data().getBigUint64(out, true)) : 0 };
     });
   }
@@ -179,8 +181,7 @@ class Decoder {
    */
   openAsset(bytes, { quantized = false } = {}) {
     return this.withScratch(PTR, (out) => {
-      const code = this.withBytes(bytes, (pointer, size) =>
-        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_asset_open_bytes(pointer, size, this.options[quantized ? 'quantized' : 'float'], out));
+      const code = this.withBytes(bytes, (pointer, size) => this.wasm.pwmesh_asset_open_bytes(pointer, size, this.optionsFor(quantized), out));
       const { status, handle } = this.adopt(code, this.data().getUint32(out, true), this.wasm.pwmesh_asset_error, this.wasm.pwmesh_asset_destroy);
       return { status, asset: handle ? new Asset(this, handle) : null };
     });
@@ -196,7 +197,7 @@ class Decoder {
     const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
     return this.withScratch(PTR, (out) => {
       const code = this.withBytes(this.encoder.encode(json), (pointer, size) =>
-        size < 0 ? StatusCode.LIMIT_EXCEEDED : this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, this.options[quantized ? 'quantized' : 'float'], out));
+        this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, this.optionsFor(quantized), out));
       return this.adoptMesh(code, this.data().getUint32(out, true));
     });
   }
@@ -236,16 +237,30 @@ function toBytes(bytes) {
   throw new TypeError('pwmesh: expected an ArrayBuffer or a typed array');
 }
 
-/** A .glb and its progressive primitives. */
-class Asset {
-  constructor(decoder, handle) {
+// A C API handle: live() is it, or throws once destroy() has freed it.
+class Handle {
+  constructor(decoder, handle, kind, destroyFunction) {
     this.decoder = decoder;
     this.handle = handle;
+    this.kind = kind;
+    this.destroyFunction = destroyFunction;
   }
 
   live() {
-    if (!this.handle) throw new Error('pwmesh: the asset was destroyed');
+    if (!this.handle) throw new Error(`pwmesh: the ${this.kind} was destroyed`);
     return this.handle;
+  }
+
+  destroy() {
+    if (this.handle) this.destroyFunction(this.handle);
+    this.handle = 0;
+  }
+}
+
+/** A .glb and its progressive primitives. */
+class Asset extends Handle {
+  constructor(decoder, handle) {
+    super(decoder, handle, 'asset', decoder.wasm.pwmesh_asset_destroy);
   }
 
   /** The progressive primitives: { mesh, primitive, version, supported, levels: [level info] }. */
@@ -254,24 +269,24 @@ class Asset {
     const count = wasm.pwmesh_asset_primitive_count(this.live());
     const out = [];
     for (let p = 0; p < count; ++p) {
+      let levelCount = 0;
       const info = this.decoder.withScratch(PRIMITIVE_INFO.size, (pointer) => {
         wasm.pwmesh_asset_primitive_info(this.handle, p, pointer);
         const d = this.decoder.data();
+        levelCount = d.getUint32(pointer + PRIMITIVE_INFO.levelCount, true);
         return {
           mesh: d.getUint32(pointer + PRIMITIVE_INFO.mesh, true),
           primitive: d.getUint32(pointer + PRIMITIVE_INFO.primitive, true),
           version: d.getUint32(pointer + PRIMITIVE_INFO.version, true),
           supported: d.getInt32(pointer + PRIMITIVE_INFO.supported, true) !== 0,
-          levelCount: d.getUint32(pointer + PRIMITIVE_INFO.levelCount, true),
+          levels: [],
         };
       });
-      info.levels = [];
-      for (let k = 0; k < info.levelCount; ++k)
+      for (let k = 0; k < levelCount; ++k)
         info.levels.push(this.decoder.withScratch(LEVEL_INFO.size, (pointer) => {
           wasm.pwmesh_asset_level_info(this.handle, p, k, pointer);
           return this.decoder.readLevel(pointer);
         }));
-      delete info.levelCount;
       out.push(info);
     }
     return out;
@@ -285,22 +300,12 @@ class Asset {
     });
   }
 
-  destroy() {
-    if (this.handle) this.decoder.wasm.pwmesh_asset_destroy(this.handle);
-    this.handle = 0;
-  }
 }
 
 /** One progressive primitive, decoded level by level. */
-class ProgressiveMesh {
+class ProgressiveMesh extends Handle {
   constructor(decoder, handle) {
-    this.decoder = decoder;
-    this.handle = handle;
-  }
-
-  live() {
-    if (!this.handle) throw new Error('pwmesh: the mesh was destroyed');
-    return this.handle;
+    super(decoder, handle, 'mesh', decoder.wasm.pwmesh_mesh_destroy);
   }
 
   result(code) {
@@ -322,8 +327,7 @@ class ProgressiveMesh {
   /** Decodes level `decodedLevels` from exactly its bytes. */
   decodeNext(bytes) {
     this.live();
-    return this.result(this.decoder.withBytes(bytes, (pointer, size) =>
-      size < 0 ? StatusCode.LIMIT_EXCEEDED : this.decoder.wasm.pwmesh_mesh_decode_next(this.handle, pointer, size)));
+    return this.result(this.decoder.withBytes(bytes, (pointer, size) => this.decoder.wasm.pwmesh_mesh_decode_next(this.handle, pointer, size)));
   }
 
   /** Decodes every level up to `level` (meshes made by Asset.createMesh). */
@@ -439,10 +443,5 @@ class ProgressiveMesh {
         appendedTriangles: { first: u32('appendedTrianglesFirst'), count: u32('appendedTrianglesCount') },
       };
     });
-  }
-
-  destroy() {
-    if (this.handle) this.decoder.wasm.pwmesh_mesh_destroy(this.handle);
-    this.handle = 0;
   }
 }
