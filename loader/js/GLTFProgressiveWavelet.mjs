@@ -96,7 +96,7 @@ class PrimitiveStream {
     this.p = p;
     this.mesh = null;
     this.last = 0;
-    this.attributes = [];  // { name, itemSize, source, attribute }
+    this.attributes = [];  // { name, itemSize, attribute }: POSITION, then the view's attributes in order
     this.index = null;
     this.progress = { mesh: p.mesh, primitive: p.primitive, levelCount: p.extension.levels.length, decodedLevels: 0 };
   }
@@ -144,9 +144,8 @@ class PrimitiveStream {
       this.warn(`level ${k}: ${status.name}: ${status.message}; ${k > 0 ? `staying at level ${k - 1}` : 'keeping the fallback'}`);
       return 'failed';
     }
-    this.upload(k === 0);
+    const view = this.upload(k === 0);
     this.progress.decodedLevels = k + 1;
-    const view = this.mesh.view();
     if (this.plugin.onLevel)
       this.plugin.onLevel({
         mesh: this.p.mesh, primitive: this.p.primitive, level: k, levelCount: this.p.extension.levels.length,
@@ -155,21 +154,20 @@ class PrimitiveStream {
     return this.mesh.decodedLevels <= this.last ? 'more' : 'done';
   }
 
-  // Copies what the level changed into the three.js buffers.
+  // Copies what the level changed into the three.js buffers; returns the view.
   upload(first) {
     const view = this.mesh.view();
     const delta = this.mesh.delta();
     if (first) this.allocate(view, this.p.extension.levels[this.last]);
-    const copyVertices = (from, count) => {
-      if (count === 0) return;
-      for (const a of this.attributes) {
-        const source = a.name === 'position' ? view.positions : view.attributes[a.source].data;
-        a.attribute.array.set(source.subarray(from * a.itemSize, (from + count) * a.itemSize), from * a.itemSize);
-        a.attribute.addUpdateRange(from * a.itemSize, count * a.itemSize);
-        a.attribute.needsUpdate = true;
-      }
-    };
-    copyVertices(delta.appendedVertices.first, delta.appendedVertices.count);
+    // The new vertices, in every attribute: this.attributes follows [POSITION, ...view.attributes].
+    const { first: from, count } = delta.appendedVertices;
+    const sources = [view.positions, ...view.attributes.map((a) => a.data)];
+    if (count > 0)
+      this.attributes.forEach(({ itemSize, attribute }, i) => {
+        attribute.array.set(sources[i].subarray(from * itemSize, (from + count) * itemSize), from * itemSize);
+        attribute.addUpdateRange(from * itemSize, count * itemSize);
+        attribute.needsUpdate = true;
+      });
     // Moved vertices (lifted levels): their positions only. The lists are
     // ascending, and one upload range over each is far cheaper than a buffer
     // call per entry (thousands per level on large meshes).
@@ -186,8 +184,8 @@ class PrimitiveStream {
     for (const t of rewritten) index.array.set(view.indices.subarray(3 * t, 3 * t + 3), 3 * t);
     const appended = delta.appendedTriangles;
     index.array.set(view.indices.subarray(3 * appended.first, 3 * (appended.first + appended.count)), 3 * appended.first);
-    const from = rewritten.length ? Math.min(rewritten[0], appended.first) : appended.first;
-    index.addUpdateRange(3 * from, 3 * (appended.first + appended.count - from));
+    const lowest = rewritten.length ? Math.min(rewritten[0], appended.first) : appended.first;
+    index.addUpdateRange(3 * lowest, 3 * (appended.first + appended.count - lowest));
     index.needsUpdate = true;
 
     const bounds = boundsOf(view.positions, view.vertexCount);
@@ -196,17 +194,14 @@ class PrimitiveStream {
       geometry.boundingBox = bounds.box.clone();
       geometry.boundingSphere = bounds.sphere.clone();
     }
+    return view;
   }
 
   // The buffers, at the size of the last level to decode, replacing the fallback's.
   allocate(view, final) {
     const geometries = [...this.p.geometries];
-    this.attributes = [{ name: 'position', itemSize: 3, source: -1 }];
-    view.attributes.forEach((a, i) => {
-      const name = ATTRIBUTE_NAMES[a.name] || a.name;
-      this.attributes.push({ name, itemSize: a.components, source: i });
-    });
-    for (const a of this.attributes) a.attribute = new BufferAttribute(new Float32Array(final.vertexCount * a.itemSize), a.itemSize);
+    const layout = [{ name: 'position', itemSize: 3 }, ...view.attributes.map((a) => ({ name: ATTRIBUTE_NAMES[a.name] || a.name, itemSize: a.components }))];
+    this.attributes = layout.map(({ name, itemSize }) => ({ name, itemSize, attribute: new BufferAttribute(new Float32Array(final.vertexCount * itemSize), itemSize) }));
     this.index = new BufferAttribute(new Uint32Array(3 * final.triangleCount), 1);
     for (const geometry of geometries) {
       for (const a of this.attributes) geometry.setAttribute(a.name, a.attribute);
