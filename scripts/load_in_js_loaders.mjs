@@ -16,6 +16,7 @@
 import { createRequire } from 'node:module';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
+import { fileLoadingManager, installBrowserGlobals } from './three_in_node.mjs';
 
 const file = process.argv[2];
 if (!file) {
@@ -30,14 +31,7 @@ try {
   const threeRoot = path.join(path.dirname(require.resolve('three')), '..');
   three = await import(path.join(threeRoot, 'build/three.module.js'));
   ({ GLTFLoader } = await import(path.join(threeRoot, 'examples/jsm/loaders/GLTFLoader.js')));
-  // Browser globals three.js uses: `self` (for URL) and ProgressEvent (FileLoader).
-  globalThis.self ??= globalThis;
-  globalThis.ProgressEvent ??= class ProgressEvent extends Event {
-    constructor(type, init = {}) {
-      super(type);
-      Object.assign(this, init);
-    }
-  };
+  installBrowserGlobals();
 } catch (e) {
   console.error(`load_in_js_loaders: cannot load the node tools (run scripts/setup.sh): ${e.message}`);
   process.exit(2);
@@ -89,14 +83,7 @@ async function withThree() {
 
 async function readWithThree(warnings) {
   {
-    const manager = new three.LoadingManager();
-    const directory = path.dirname(path.resolve(file));
-    manager.setURLModifier((url) => {
-      if (url.startsWith('data:') || url.startsWith('blob:')) return url;
-      const bytes = readFileSync(path.join(directory, decodeURIComponent(url)));
-      return 'data:application/octet-stream;base64,' + bytes.toString('base64');
-    });
-    const loader = new GLTFLoader(manager);
+    const loader = new GLTFLoader(fileLoadingManager(three, file));
     const bytes = readFileSync(file);
     const data = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
     const gltf = await new Promise((resolve, reject) => loader.parse(data, '', resolve, reject));

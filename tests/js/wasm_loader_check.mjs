@@ -38,14 +38,8 @@ const { createDecoder } = await import(at('pwmesh_loader.mjs'));
 const { GLTFProgressiveWavelet } = await import(at('GLTFProgressiveWavelet.mjs'));
 const three = await import(at('node_modules/three/build/three.module.js'));
 const { GLTFLoader } = await import(at('node_modules/three/examples/jsm/loaders/GLTFLoader.js'));
-// Browser globals three.js's FileLoader uses: `self` (for URL) and ProgressEvent.
-globalThis.self ??= globalThis;
-globalThis.ProgressEvent ??= class ProgressEvent extends Event {
-  constructor(type, init = {}) {
-    super(type);
-    Object.assign(this, init);
-  }
-};
+const { fileLoadingManager, installBrowserGlobals } = await import(pathToFileURL(path.join(source, 'scripts/three_in_node.mjs')).href);
+installBrowserGlobals();
 
 function fnv(array) {
   const bytes = array ? new Uint8Array(array.buffer, array.byteOffset, array.byteLength) : new Uint8Array(0);
@@ -171,13 +165,7 @@ const out = { levels: [], hostile: {}, three: {} };
 // fetch reads no files), and each one fetched is recorded.
 {
   const fetched = [];
-  const manager = new three.LoadingManager();
-  const directory = path.dirname(path.resolve(glbFile));
-  manager.setURLModifier((url) => {
-    if (url.startsWith('data:') || url.startsWith('blob:')) return url;
-    fetched.push(url);
-    return 'data:application/octet-stream;base64,' + readFileSync(path.join(directory, decodeURIComponent(url))).toString('base64');
-  });
+  const manager = fileLoadingManager(three, glbFile, (url) => fetched.push(url));
   const reported = [];
   // Where a renderer would upload: before each refinement step, and at the
   // end. Each sample records the update ranges pending since the last one (the
