@@ -10,6 +10,11 @@
 // WebAssembly memory into JavaScript typed arrays, as a viewer must (three.js's
 // DRACOLoader does the same for Draco). Prints Markdown, and the first decode
 // of the run: V8 compiles a module's functions lazily, and optimizes them later.
+//
+// A second table decodes level by level, as the three.js plugin does (each
+// level's slices copied into buffers of the last level's size), once on the
+// main thread and once with the decoder in a worker (pwmesh_worker.mjs): the
+// main thread's busy time is Node's event-loop utilization over the loop.
 import { readFileSync, statSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
@@ -33,7 +38,8 @@ if (!wasmFile || models.length === 0) {
   process.exit(2);
 }
 
-const { createDecoder } = await import(pathToFileURL(path.join(source, 'loader/js/pwmesh_loader.mjs')).href);
+const { createDecoder, createWorkerDecoder } = await import(pathToFileURL(path.join(source, 'loader/js/pwmesh_loader.mjs')).href);
+const { Worker } = await import('node:worker_threads');
 const require = createRequire(path.join(source, 'tools/node/package.json'));
 const draco3d = require('draco3d');
 
@@ -112,5 +118,56 @@ for (const m of models) {
   console.log(`| ${m.name} | ${triangles} | ${kB(m.glb)} | ${kB(m.cl7)} / ${kB(m.cl10)} | ${a.toFixed(2)} | ${rate(a)} | ` +
               `${b.toFixed(2)} | ${rate(b)} | ${c.toFixed(2)} | ${rate(c)} | ${(b / a).toFixed(2)} | ${(c / a).toFixed(2)} |`);
 }
+// Level by level from the extension, as the plugin does: returns the wall
+// time, the main thread's busy time and the longest level (wall), in ms.
+async function levelByLevel(decoder, extension, levelBytes) {
+  const { status, mesh } = await decoder.openExtension(extension);
+  if (!status.ok) throw new Error(`pwmesh: ${status.name}: ${status.message}`);
+  const last = mesh.level(mesh.levelCount - 1);
+  const positions = new Float32Array(3 * last.vertexCount), indices = new Uint32Array(3 * last.triangleCount);
+  let longest = 0;
+  const elu = performance.eventLoopUtilization();
+  const t0 = performance.now();
+  for (let k = 0; k < mesh.levelCount; ++k) {
+    const l0 = performance.now();
+    const decoded = await mesh.decodeNext(levelBytes(k));
+    if (!decoded.ok) throw new Error(`pwmesh: level ${k}: ${decoded.name}: ${decoded.message}`);
+    const u = mesh.update();
+    positions.set(u.vertices.attributes[0].data, 3 * u.vertices.first);
+    if (u.moved) positions.set(u.moved.data, 3 * u.moved.first);
+    indices.set(u.indices.data, 3 * u.indices.first);
+    longest = Math.max(longest, performance.now() - l0);
+  }
+  const wall = performance.now() - t0;
+  const busy = performance.eventLoopUtilization(elu).active;
+  mesh.destroy();
+  return { wall, busy, longest };
+}
+
+console.log(`\n| model | levels | main thread: all levels ms | longest level ms | worker: all levels ms | main thread busy ms | busy / main-thread decode |`);
+console.log(`|---|--:|--:|--:|--:|--:|--:|`);
+const remote = await createWorkerDecoder(new Worker(new URL(pathToFileURL(path.join(source, 'loader/js/pwmesh_worker.mjs')))), pwmeshWasm);
+for (const m of models) {
+  const glb = readFileSync(m.glb);
+  const { asset } = decoder.openAsset(glb);
+  const primitive = asset.primitives()[0];
+  asset.destroy();
+  const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + glb.readUInt32LE(12))));
+  const extension = json.meshes[primitive.mesh].primitives[primitive.primitive].extensions.EXT_mesh_progressive_wavelet;
+  const levelBytes = (k) => glb.subarray(primitive.levels[k].byteOffset, primitive.levels[k].byteOffset + primitive.levels[k].byteLength);
+  await levelByLevel(decoder, extension, levelBytes);
+  await levelByLevel(remote, extension, levelBytes);
+  const here = [], there = [];
+  for (let r = 0; r < runs; ++r) {
+    here.push(await levelByLevel(decoder, extension, levelBytes));
+    there.push(await levelByLevel(remote, extension, levelBytes));
+  }
+  const med = (list, field) => median(list.map((x) => x[field]));
+  const [wallHere, longestHere, wallThere, busyThere] = [med(here, 'wall'), med(here, 'longest'), med(there, 'wall'), med(there, 'busy')];
+  console.log(`| ${m.name} | ${primitive.levels.length} | ${wallHere.toFixed(2)} | ${longestHere.toFixed(2)} | ${wallThere.toFixed(2)} | ` +
+              `${busyThere.toFixed(2)} | ${(busyThere / wallHere).toFixed(2)} |`);
+}
+remote.terminate();
+
 console.log(`\n${runs} runs of each, alternating; medians. The run's first pwmesh decode (${cold.name}, before V8 optimized the module) took ` +
             `${cold.ms.toFixed(1)} ms. Modules: pwmesh_loader.wasm ${kB(wasmFile)} kB, draco_decoder.wasm ${kB(require.resolve('draco3d/draco_decoder.wasm'))} kB.`);

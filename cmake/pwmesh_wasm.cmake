@@ -42,5 +42,6 @@ add_custom_command(OUTPUT ${PWMESH_WASM}
   COMMENT "Building the WebAssembly loader (em++)"
   VERBATIM)
 add_custom_target(pwmesh_wasm ALL DEPENDS ${PWMESH_WASM})
-install(FILES ${PWMESH_WASM} ${PROJECT_SOURCE_DIR}/loader/js/pwmesh_loader.mjs ${PROJECT_SOURCE_DIR}/loader/js/GLTFProgressiveWavelet.mjs
+install(FILES ${PWMESH_WASM} ${PROJECT_SOURCE_DIR}/loader/js/pwmesh_loader.mjs ${PROJECT_SOURCE_DIR}/loader/js/pwmesh_worker.mjs
+              ${PROJECT_SOURCE_DIR}/loader/js/GLTFProgressiveWavelet.mjs
   DESTINATION ${CMAKE_INSTALL_DATADIR}/pwmesh/js)

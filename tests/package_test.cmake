@@ -78,17 +78,24 @@ endif()
 # when it did not): its wrapper and module work from the prefix alone.
 if(EXISTS ${BUILD_DIR}/wasm/pwmesh_loader.wasm)
   set(js ${prefix}/share/pwmesh/js)
-  foreach(expected pwmesh_loader.wasm pwmesh_loader.mjs GLTFProgressiveWavelet.mjs)
+  foreach(expected pwmesh_loader.wasm pwmesh_loader.mjs pwmesh_worker.mjs GLTFProgressiveWavelet.mjs)
     if(NOT EXISTS ${js}/${expected})
       message(FATAL_ERROR "not installed: share/pwmesh/js/${expected}")
     endif()
   endforeach()
   file(WRITE ${WORK_DIR}/wasm_check.mjs "
 import { readFileSync } from 'node:fs';
-import { createDecoder } from '${js}/pwmesh_loader.mjs';
-const decoder = await createDecoder(readFileSync('${js}/pwmesh_loader.wasm'));
+import { Worker } from 'node:worker_threads';
+import { createDecoder, createWorkerDecoder } from '${js}/pwmesh_loader.mjs';
+const wasm = readFileSync('${js}/pwmesh_loader.wasm');
+const decoder = await createDecoder(wasm);
 const status = decoder.openExtension('{').status;
 if (status.name !== 'parse error') throw new Error('unexpected status ' + JSON.stringify(status));
+// The installed worker script finds the installed wrapper beside it.
+const worker = await createWorkerDecoder(new Worker(new URL('file://${js}/pwmesh_worker.mjs')), wasm);
+const inWorker = (await worker.openExtension('{')).status;
+worker.terminate();
+if (inWorker.name !== 'parse error') throw new Error('unexpected status from the worker ' + JSON.stringify(inWorker));
 ")
   run(node ${WORK_DIR}/wasm_check.mjs)
 endif()

@@ -4,7 +4,9 @@
 //   * bad input comes back as statuses, and the last good level stays;
 //   * GLTFLoader hands over the scene at the decoded base level, then the
 //     plugin refines it to the last level (or to maxError), fetching a
-//     --split-levels file's level buffers only as they are due.
+//     --split-levels file's level buffers only as they are due;
+//   * the decoder in a worker (pwmesh_worker.mjs) gives the same levels, the
+//     same statuses, and the plugin on it the same scene and uploads.
 // scripts/setup.sh installs emscripten and node, so their absence fails.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -183,7 +185,9 @@ TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
     const std::string glb = convertSample(sample, name, flags);
     const std::vector<NativeLevel> native = nativeLevels(glb);
     ASSERT_GE(native.size(), 2u);
-    const json three = runCheck(glb, name)["three"];
+    const json run = runCheck(glb, name), three = run["three"];
+    // With the decoder in a worker, the plugin builds the same geometry and leaves the same uploads.
+    EXPECT_EQ(run["threeWorker"], three);
     // When GLTFLoader resolves, the geometry holds the decoded level 0 and nothing more.
     EXPECT_EQ(three["reportedAtBase"], 1) << three;
     EXPECT_EQ(three["base"]["level"], 0);
@@ -235,7 +239,8 @@ TEST(WasmLoader, ThreePluginTakesAPrimitiveOfOneLevel) {
 TEST(WasmLoader, ThreePluginFetchesSplitLevelsOnlyWhenDue) {
   ASSERT_TRUE(prerequisites());
   const std::string glb = convertSample("spot.obj", "spot_split", "--split-levels");
-  const json three = runCheck(glb, "spot_split")["three"];
+  const json run = runCheck(glb, "spot_split"), three = run["three"];
+  EXPECT_EQ(run["threeWorker"], three);
   ASSERT_TRUE(three.contains("reported")) << three;
   const size_t levels = three["reported"].size();
   ASSERT_GE(levels, 2u);
@@ -260,10 +265,36 @@ TEST(WasmLoader, ThreePluginStopsAtMaxError) {
   ASSERT_LT(expected + 1, mesh->levelCount());
   char text[32];
   std::snprintf(text, sizeof text, "%.9g", maxError);
-  const json three = runCheck(glb, "spot_max_error", text)["three"];
+  const json run = runCheck(glb, "spot_max_error", text), three = run["three"];
+  EXPECT_EQ(run["threeWorker"], three);
   EXPECT_EQ(three["final"]["level"], expected) << three;
   EXPECT_EQ(three["reported"].size(), expected + 1) << three;
   EXPECT_EQ(three["final"]["decodedLevels"], expected + 1) << three;
+}
+
+// The decoder in a worker, fed level by level: bad bytes come back as
+// statuses with the last good level kept, and each level's update (the slices a
+// renderer uploads) hashes the same as the decoder's on the main thread.
+TEST(WasmLoader, WorkerDecoderGivesTheSameLevelsAndStatuses) {
+  ASSERT_TRUE(prerequisites());
+  for (const auto& [sample, name, flags] : {std::tuple{"Fox.glb", "fox_worker", ""}, std::tuple{"spot.obj", "spot_lifted_worker", "--lifting"}}) {
+    SCOPED_TRACE(name);
+    const std::string glb = convertSample(sample, name, flags);
+    const std::vector<NativeLevel> native = nativeLevels(glb);
+    ASSERT_GE(native.size(), 2u);
+    const json w = runCheck(glb, name)["worker"];
+    EXPECT_EQ(w["garbageJson"], "parse error") << w;
+    EXPECT_EQ(w["levelCount"], native.size()) << w;
+    EXPECT_EQ(w["levelsMatch"], true) << "the worker's level table differs: " << w;
+    EXPECT_EQ(w["level0"], "ok") << w;
+    EXPECT_NE(w["corrupted"], "ok") << w;
+    EXPECT_TRUE(w["updateAfterBadBytes"].is_null()) << w;
+    EXPECT_EQ(w["levelsAfterBadBytes"], 1) << "bad bytes must not advance the mesh";
+    EXPECT_EQ(w["corruptCopyKept"], true) << "decodeNext must copy the caller's bytes, not take them";
+    EXPECT_EQ(w["levelsWithTheSameUpdate"], native.size() - 1) << w;
+    EXPECT_EQ(w["decodedLevels"], native.size()) << w;
+    EXPECT_EQ(w["destroyedUse"], "pwmesh: the mesh was destroyed");
+  }
 }
 
 // bench/wasm_decode_bench.mjs, as scripts/wasm_report.sh runs it, on a sample:

@@ -13,6 +13,10 @@
 //   scene.add(gltf.scene);
 //   await gltf.userData.progressiveWavelet.refined;     // every level decoded
 //
+// `decoder` is createDecoder's, which decodes on this thread, or
+// createWorkerDecoder's, which decodes in a worker: this thread then only
+// copies each level's slices into the buffers.
+//
 // Options: `maxError` stops at the coarsest level within that error (the
 // extension's `error`, in mesh units); `onLevel(info)` is called after each
 // level with { mesh, primitive, level, levelCount, vertexCount, triangleCount };
@@ -77,7 +81,8 @@ export class GLTFProgressiveWavelet {
       for (let more = true; more;) {
         more = false;
         await this.nextFrame();
-        for (const stream of streams) more = (await stream.step()) || more;
+        // Every primitive's next level at once: a worker decoder queues them.
+        more = (await Promise.all(streams.map((stream) => stream.step()))).some((going) => going);
       }
       for (const stream of streams) stream.close();
     })();
@@ -96,7 +101,7 @@ class PrimitiveStream {
     this.p = p;
     this.mesh = null;
     this.last = 0;
-    this.attributes = [];  // { name, itemSize, attribute }: POSITION, then the view's attributes in order
+    this.attributes = [];  // { name, itemSize, attribute }: POSITION, then the mesh's attributes in order
     this.index = null;
     this.progress = { mesh: p.mesh, primitive: p.primitive, levelCount: p.extension.levels.length, decodedLevels: 0 };
   }
@@ -106,7 +111,7 @@ class PrimitiveStream {
   }
 
   async open() {
-    const { status, mesh } = this.plugin.decoder.openExtension(this.p.extension);
+    const { status, mesh } = await this.plugin.decoder.openExtension(this.p.extension);
     if (!status.ok) {
       this.warn(`${status.name}: ${status.message}; keeping the fallback`);
       return false;
@@ -114,7 +119,7 @@ class PrimitiveStream {
     this.mesh = mesh;
     const levels = this.p.extension.levels;
     this.last = levels.length - 1;
-    if (this.plugin.maxError > 0) this.last = mesh.levelForError(this.plugin.maxError);
+    if (this.plugin.maxError > 0) this.last = await mesh.levelForError(this.plugin.maxError);
     if ((await this.decodeLevel()) === 'failed') {
       this.close();
       return false;
@@ -139,68 +144,62 @@ class PrimitiveStream {
       this.warn(`level ${k}: its bytes could not be loaded (${error.message || error})`);
       return 'failed';
     }
-    const status = this.mesh.decodeNext(bytes);
+    const status = await this.mesh.decodeNext(bytes);
     if (!status.ok) {
       this.warn(`level ${k}: ${status.name}: ${status.message}; ${k > 0 ? `staying at level ${k - 1}` : 'keeping the fallback'}`);
       return 'failed';
     }
-    const view = this.upload(k === 0);
+    const update = this.mesh.update();
+    this.upload(update, k === 0);
     this.progress.decodedLevels = k + 1;
     if (this.plugin.onLevel)
       this.plugin.onLevel({
         mesh: this.p.mesh, primitive: this.p.primitive, level: k, levelCount: this.p.extension.levels.length,
-        vertexCount: view.vertexCount, triangleCount: view.triangleCount,
+        vertexCount: update.vertexCount, triangleCount: update.triangleCount,
       });
     return this.mesh.decodedLevels <= this.last ? 'more' : 'done';
   }
 
-  // Copies what the level changed into the three.js buffers; returns the view.
-  upload(first) {
-    const view = this.mesh.view();
-    const delta = this.mesh.delta();
-    if (first) this.allocate(view, this.p.extension.levels[this.last]);
-    // The new vertices, in every attribute: this.attributes follows [POSITION, ...view.attributes].
-    const { first: from, count } = delta.appendedVertices;
-    const sources = [view.positions, ...view.attributes.map((a) => a.data)];
+  // Copies the level's slices (ProgressiveMesh.update) into the three.js buffers.
+  upload(update, first) {
+    if (first) this.allocate(update, this.p.extension.levels[this.last]);
+    // The new vertices, in every attribute: this.attributes follows update.vertices.attributes.
+    const { first: from, count } = update.vertices;
     if (count > 0)
       this.attributes.forEach(({ itemSize, attribute }, i) => {
-        attribute.array.set(sources[i].subarray(from * itemSize, (from + count) * itemSize), from * itemSize);
+        attribute.array.set(update.vertices.attributes[i].data, from * itemSize);
         attribute.addUpdateRange(from * itemSize, count * itemSize);
         attribute.needsUpdate = true;
       });
-    // Moved vertices (lifted levels): their positions only. The lists are
-    // ascending, and one upload range over each is far cheaper than a buffer
-    // call per entry (thousands per level on large meshes).
-    const position = this.attributes[0].attribute;
-    const moved = delta.changedVertexList;
-    for (const v of moved) position.array.set(view.positions.subarray(3 * v, 3 * v + 3), 3 * v);
-    if (moved.length) {
-      position.addUpdateRange(3 * moved[0], 3 * (moved[moved.length - 1] + 1 - moved[0]));
+    // Moved vertices (lifted levels): their positions only, as one range.
+    if (update.moved) {
+      const position = this.attributes[0].attribute;
+      position.array.set(update.moved.data, 3 * update.moved.first);
+      position.addUpdateRange(3 * update.moved.first, 3 * update.moved.count);
       position.needsUpdate = true;
     }
-    // Triangles: the rewritten slots and the appended ones, uploaded from the lowest rewritten slot on.
-    const index = this.index;
-    const rewritten = delta.rewrittenTriangles;
-    for (const t of rewritten) index.array.set(view.indices.subarray(3 * t, 3 * t + 3), 3 * t);
-    const appended = delta.appendedTriangles;
-    index.array.set(view.indices.subarray(3 * appended.first, 3 * (appended.first + appended.count)), 3 * appended.first);
-    const lowest = rewritten.length ? Math.min(rewritten[0], appended.first) : appended.first;
-    index.addUpdateRange(3 * lowest, 3 * (appended.first + appended.count - lowest));
-    index.needsUpdate = true;
+    // Triangles, from the lowest rewritten one on.
+    const { first: lowest, data } = update.indices;
+    this.index.array.set(data, 3 * lowest);
+    this.index.addUpdateRange(3 * lowest, data.length);
+    this.index.needsUpdate = true;
 
-    const bounds = boundsOf(view.positions, view.vertexCount);
+    // The bounds of the decoded vertices: three.js would otherwise compute
+    // them over the whole buffers, whose undecoded tail is zeros.
+    const { bounds } = update;
+    const box = bounds ? new Box3(new Vector3().fromArray(bounds.min), new Vector3().fromArray(bounds.max)) : new Box3();
+    const sphere = bounds ? new Sphere(new Vector3().fromArray(bounds.center), bounds.radius) : new Sphere();
     for (const geometry of this.p.geometries) {
-      geometry.setDrawRange(0, 3 * view.triangleCount);
-      geometry.boundingBox = bounds.box.clone();
-      geometry.boundingSphere = bounds.sphere.clone();
+      geometry.setDrawRange(0, 3 * update.triangleCount);
+      geometry.boundingBox = box.clone();
+      geometry.boundingSphere = sphere.clone();
     }
-    return view;
   }
 
   // The buffers, at the size of the last level to decode, replacing the fallback's.
-  allocate(view, final) {
+  allocate(update, final) {
     const geometries = [...this.p.geometries];
-    const layout = [{ name: 'position', itemSize: 3 }, ...view.attributes.map((a) => ({ name: ATTRIBUTE_NAMES[a.name] || a.name, itemSize: a.components }))];
+    const layout = update.vertices.attributes.map((a) => ({ name: ATTRIBUTE_NAMES[a.name] || a.name, itemSize: a.components }));
     this.attributes = layout.map(({ name, itemSize }) => ({ name, itemSize, attribute: new BufferAttribute(new Float32Array(final.vertexCount * itemSize), itemSize) }));
     this.index = new BufferAttribute(new Uint32Array(3 * final.triangleCount), 1);
     for (const geometry of geometries) {
@@ -214,17 +213,4 @@ class PrimitiveStream {
     if (this.mesh) this.mesh.destroy();
     this.mesh = null;
   }
-}
-
-// The box and sphere of the decoded vertices: three.js would otherwise
-// compute them over the whole buffers, whose undecoded tail is zeros.
-function boundsOf(positions, count) {
-  const box = new Box3();
-  const point = new Vector3();
-  for (let v = 0; v < count; ++v) box.expandByPoint(point.fromArray(positions, 3 * v));
-  const sphere = new Sphere(box.getCenter(new Vector3()), 0);
-  let radius2 = 0;
-  for (let v = 0; v < count; ++v) radius2 = Math.max(radius2, sphere.center.distanceToSquared(point.fromArray(positions, 3 * v)));
-  sphere.radius = Math.sqrt(radius2);
-  return { box, sphere };
 }

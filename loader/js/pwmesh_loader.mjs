@@ -7,6 +7,11 @@
 //   const { status, mesh } = decoder.openExtension(primitive.extensions.EXT_mesh_progressive_wavelet);
 //   const decoded = mesh.decodeNext(levelBytes);   // as each level's bytes arrive; decoded.ok, .message
 //   const view = mesh.view();                      // typed arrays over the decoded mesh
+//   const update = mesh.update();                  // or only the slices that level changed
+//
+// createWorkerDecoder runs the same decoder in a worker (pwmesh_worker.mjs),
+// with the same calls returning promises, so that decoding never blocks the
+// thread that draws.
 //
 // Errors are values: every call that can fail returns a status object
 // { ok, code, name, message }, with the codes of pwmesh_c.h. A failed decode
@@ -96,6 +101,112 @@ export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangle
   memory = instance.exports.memory;
   instance.exports._initialize();
   return new Decoder(instance.exports, { maxVertices, maxTriangles });
+}
+
+/**
+ * The same decoder in a worker (pwmesh_worker.mjs), so that decoding never
+ * blocks the thread that draws. `worker` runs pwmesh_worker.mjs: in a page
+ * `new Worker(new URL('./pwmesh_worker.mjs', import.meta.url), { type: 'module' })`,
+ * in Node a node:worker_threads Worker. `source` and `limits` are as for
+ * createDecoder; the module is compiled here and handed to the worker.
+ *
+ * Its openExtension(extension, { quantized }) resolves to { status, mesh }.
+ * The mesh has levelCount, level(k), decodedLevels, decodeNext(bytes)
+ * (resolves to a status; the bytes are copied, so the caller's stay usable),
+ * levelForError(maxError) (resolves to a level), update() (the last decoded
+ * level's slices, as ProgressiveMesh.update gives them, or null after a
+ * failure) and destroy(). A call rejects only on misuse, or when the worker's
+ * module aborted; terminate() stops the worker.
+ */
+export async function createWorkerDecoder(worker, source, limits = {}) {
+  const module = await compileModule(source);
+  const decoder = new WorkerDecoder(worker);
+  await decoder.call('init', { module, limits });
+  return decoder;
+}
+
+class WorkerDecoder {
+  constructor(worker) {
+    this.worker = worker;
+    this.pending = new Map();  // request id -> { resolve, reject }
+    this.nextId = 1;
+    const receive = (reply) => {
+      const call = this.pending.get(reply.id);
+      if (!call) return;
+      this.pending.delete(reply.id);
+      if (reply.error !== undefined) call.reject(new Error(`pwmesh worker: ${reply.error}`));
+      else call.resolve(reply);
+    };
+    // A worker that dies fails every call still waiting for it.
+    const fail = (error) => {
+      for (const call of this.pending.values()) call.reject(error);
+      this.pending.clear();
+    };
+    if (typeof worker.on === 'function') {  // node:worker_threads
+      worker.on('message', receive);
+      worker.on('error', fail);
+    } else {
+      worker.addEventListener('message', (event) => receive(event.data));
+      worker.addEventListener('error', (event) => fail(new Error(`pwmesh worker: ${event.message || 'error'}`)));
+    }
+  }
+
+  call(op, args = {}, transfer = []) {
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject });
+      this.worker.postMessage({ id, op, ...args }, transfer);
+    });
+  }
+
+  async openExtension(extension, { quantized = false } = {}) {
+    const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
+    const reply = await this.call('openExtension', { extension: json, quantized });
+    return { status: reply.status, mesh: reply.mesh ? new WorkerMesh(this, reply.mesh, reply.levels) : null };
+  }
+
+  terminate() {
+    this.worker.terminate();
+    this.pending.clear();
+  }
+}
+
+/** One progressive primitive decoded in the worker (see createWorkerDecoder). */
+class WorkerMesh {
+  constructor(decoder, id, levels) {
+    this.decoder = decoder;
+    this.id = id;
+    this.levels = levels;
+    this.decodedLevels = 0;
+    this.lastUpdate = null;
+  }
+
+  live() {
+    if (!this.id) throw new Error('pwmesh: the mesh was destroyed');
+    return this.id;
+  }
+
+  get levelCount() { return this.levels.length; }
+  level(k) { return this.levels[k] || null; }
+
+  async decodeNext(bytes) {
+    const copy = new Uint8Array(toBytes(bytes));  // a copy (a Node Buffer's slice() would not be)
+    const reply = await this.decoder.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]);
+    this.decodedLevels = reply.decodedLevels;
+    this.lastUpdate = reply.update;
+    return reply.status;
+  }
+
+  update() { return this.lastUpdate; }
+
+  async levelForError(maxError) {
+    return (await this.decoder.call('levelForError', { mesh: this.live(), maxError })).level;
+  }
+
+  destroy() {
+    if (this.id) this.decoder.call('destroy', { mesh: this.id }).catch(() => {});
+    this.id = 0;
+  }
 }
 
 class Decoder {
@@ -444,4 +555,79 @@ class ProgressiveMesh extends Handle {
       };
     });
   }
+
+  /**
+   * What the last decode call changed, as the slices a renderer uploads
+   * (levelUpdate below): built from view() and delta(). The slices are views
+   * into WebAssembly memory, valid until the next call on this decoder; with
+   * `copy` they are copies, which can be transferred to another thread.
+   */
+  update({ copy = false } = {}) {
+    return levelUpdate(this.view(), this.delta(), copy);
+  }
+}
+
+/**
+ * The slices of a decoded mesh that its last decode changed, from view() and
+ * delta(), for a renderer that keeps GPU buffers at the last level's size:
+ *
+ *   { vertexCount, triangleCount,
+ *     vertices: { first, count, attributes: [{ name, components, stride, data }] },
+ *     moved:    null, or { first, count, data },
+ *     indices:  { first, data },
+ *     bounds:   null, or { min: [x, y, z], max: [x, y, z], center: [x, y, z], radius } }
+ *
+ * `vertices` holds the appended vertices of every attribute, POSITION first
+ * (`stride` values per vertex, of which the first `components` are used: floats, or the
+ * quantized integers). `moved` holds the positions of the vertices from the
+ * first to the last that a lifted level moved (the range delta()'s
+ * changedVertices spans; those between are unchanged and harmless to
+ * rewrite). `indices` holds the triangles from the lowest rewritten or
+ * appended one to the last, `first` counting triangles: a level rewrites slots
+ * all over the mesh, and one range beats a call per triangle. `bounds` are
+ * those of the decoded vertices (float output only): the buffers' undecoded
+ * tail would spoil a bounds computed over them.
+ */
+function levelUpdate(view, delta, copy) {
+  const take = (array, from, to) => (copy ? array.slice(from, to) : array.subarray(from, to));
+  const sources = [
+    { name: 'POSITION', components: 3, data: view.positions, quantized: view.quantizedPositions },
+    ...view.attributes,
+  ].map((a) => ({ name: a.name, components: a.components, stride: a.data ? a.components : a.quantized.stride, data: a.data || a.quantized.data }));
+  const { first, count } = delta.appendedVertices;
+  const vertices = {
+    first, count,
+    attributes: sources.map((a) => ({ name: a.name, components: a.components, stride: a.stride, data: take(a.data, first * a.stride, (first + count) * a.stride) })),
+  };
+  const position = sources[0];
+  const changed = delta.changedVertices;
+  const moved = changed.count === 0 ? null
+    : { first: changed.first, count: changed.count, data: take(position.data, changed.first * position.stride, (changed.first + changed.count) * position.stride) };
+  const rewritten = delta.rewrittenTriangles;
+  const appended = delta.appendedTriangles;
+  const lowest = rewritten.length ? Math.min(rewritten[0], appended.first) : appended.first;
+  const indices = { first: lowest, data: take(view.indices, 3 * lowest, 3 * view.triangleCount) };
+  return {
+    vertexCount: view.vertexCount, triangleCount: view.triangleCount,
+    vertices, moved, indices, bounds: view.positions ? boundsOf(view.positions, view.vertexCount) : null,
+  };
+}
+
+// The box of the first `count` points, and a sphere about its centre holding them all.
+function boundsOf(positions, count) {
+  if (count === 0) return null;
+  const min = [Infinity, Infinity, Infinity], max = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < 3 * count; i += 3)
+    for (let k = 0; k < 3; ++k) {
+      const x = positions[i + k];
+      if (x < min[k]) min[k] = x;
+      if (x > max[k]) max[k] = x;
+    }
+  const center = [0, 1, 2].map((k) => 0.5 * (min[k] + max[k]));
+  let radius2 = 0;
+  for (let i = 0; i < 3 * count; i += 3) {
+    const dx = positions[i] - center[0], dy = positions[i + 1] - center[1], dz = positions[i + 2] - center[2];
+    radius2 = Math.max(radius2, dx * dx + dy * dy + dz * dz);
+  }
+  return { min, max, center, radius: Math.sqrt(radius2) };
 }

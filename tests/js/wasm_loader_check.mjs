@@ -14,6 +14,9 @@
 //   three:   the plugin: the levels it reported, the geometry when the scene was
 //            handed over (base) and after refinement (final), the files fetched by
 //            then, and the update ranges each level left for the renderer (uploads)
+//   threeWorker: the same, with the decoder in a worker (createWorkerDecoder)
+//   worker:  statuses of bad input through the worker, and its level updates'
+//            hashes against those of the decoder on this thread
 //   firstDecodeMs, warmDecodeMs: the direct decode of every level, first and best of five
 //
 // The plugin imports 'three' by name, as three.js addons do: WORKDIR gets a
@@ -29,12 +32,14 @@ if (!workDir) {
 }
 const source = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 mkdirSync(workDir, { recursive: true });
-for (const f of ['pwmesh_loader.mjs', 'GLTFProgressiveWavelet.mjs']) copyFileSync(path.join(source, 'loader/js', f), path.join(workDir, f));
+for (const f of ['pwmesh_loader.mjs', 'pwmesh_worker.mjs', 'GLTFProgressiveWavelet.mjs']) copyFileSync(path.join(source, 'loader/js', f), path.join(workDir, f));
 rmSync(path.join(workDir, 'node_modules'), { force: true });
 symlinkSync(path.join(source, 'tools/node/node_modules'), path.join(workDir, 'node_modules'));
 
 const at = (f) => pathToFileURL(path.join(workDir, f)).href;
-const { createDecoder } = await import(at('pwmesh_loader.mjs'));
+const { createDecoder, createWorkerDecoder } = await import(at('pwmesh_loader.mjs'));
+const { Worker } = await import('node:worker_threads');
+const startWorker = () => createWorkerDecoder(new Worker(new URL(at('pwmesh_worker.mjs'))), readFileSync(wasmFile));
 const { GLTFProgressiveWavelet } = await import(at('GLTFProgressiveWavelet.mjs'));
 const three = await import(at('node_modules/three/build/three.module.js'));
 const { GLTFLoader } = await import(at('node_modules/three/examples/jsm/loaders/GLTFLoader.js'));
@@ -51,6 +56,16 @@ function fnv(array) {
 const decoder = await createDecoder(readFileSync(wasmFile));
 const glb = readFileSync(glbFile);
 const out = { levels: [], hostile: {}, three: {} };
+
+// The first progressive primitive's extension object, and each level's bytes
+// (for levels inside the .glb), given its entry of Asset.primitives().
+function extensionOf(primitive) {
+  const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + glb.readUInt32LE(12))));
+  return {
+    extension: json.meshes[primitive.mesh].primitives[primitive.primitive].extensions.EXT_mesh_progressive_wavelet,
+    levelBytes: (k) => glb.subarray(primitive.levels[k].byteOffset, primitive.levels[k].byteOffset + primitive.levels[k].byteLength),
+  };
+}
 
 // Every level, decoded directly from the asset's bytes.
 {
@@ -96,11 +111,9 @@ const out = { levels: [], hostile: {}, three: {} };
 
   // Bad input (with a level 1 to spoil): errors come back as statuses, and the last good level stays.
   if (primitive.levels.length >= 2) {
-    const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + glb.readUInt32LE(12))));
-    const extension = json.meshes[primitive.mesh].primitives[primitive.primitive].extensions.EXT_mesh_progressive_wavelet;
+    const { extension, levelBytes } = extensionOf(primitive);
     out.hostile.garbageJson = decoder.openExtension('{"levels": [').status.name;
     const opened = decoder.openExtension(extension);
-    const levelBytes = (k) => glb.subarray(primitive.levels[k].byteOffset, primitive.levels[k].byteOffset + primitive.levels[k].byteLength);
     const m = opened.mesh;
     out.hostile.level0 = m.decodeNext(levelBytes(0)).name;
     const base = fnv(m.view().positions);
@@ -161,9 +174,57 @@ const out = { levels: [], hostile: {}, three: {} };
   }
 }
 
+// The decoder in a worker, level by level from the extension, against the
+// decoder on this thread: the same statuses and the same slices (hashed).
+const opened = decoder.openAsset(glb).asset;
+const primitive = opened.primitives()[0];
+opened.destroy();
+if (primitive.levels.length >= 2 && primitive.levels.every((l) => l.uri === '')) {
+  const { extension, levelBytes } = extensionOf(primitive);
+  const hashUpdate = (u) => u && {
+    vertexCount: u.vertexCount, triangleCount: u.triangleCount, first: u.vertices.first, count: u.vertices.count,
+    attributes: u.vertices.attributes.map((a) => [a.name, a.components, fnv(a.data)]),
+    moved: u.moved && [u.moved.first, u.moved.count, fnv(u.moved.data)], indices: [u.indices.first, fnv(u.indices.data)], bounds: u.bounds,
+  };
+  const remote = await startWorker();
+  const w = {};
+  w.garbageJson = (await remote.openExtension('{"levels": [')).status.name;
+  const { mesh: far } = await remote.openExtension(extension);
+  const { mesh: near } = decoder.openExtension(extension);
+  w.levelCount = far.levelCount;
+  w.levelsMatch = far.levels.every((l, k) => JSON.stringify(l) === JSON.stringify(near.level(k)));
+  w.level0 = (await far.decodeNext(levelBytes(0))).name;
+  near.decodeNext(levelBytes(0));
+  const corrupt = Uint8Array.from(levelBytes(1));
+  for (let i = 0; i < corrupt.length; ++i) corrupt[i] ^= 0x5a;
+  w.corrupted = (await far.decodeNext(corrupt)).name;
+  w.updateAfterBadBytes = far.update();
+  w.levelsAfterBadBytes = far.decodedLevels;
+  w.corruptCopyKept = corrupt[0] === (levelBytes(1)[0] ^ 0x5a);
+  let same = 0;
+  for (let k = 1; k < primitive.levels.length; ++k) {
+    const status = await far.decodeNext(levelBytes(k));
+    near.decodeNext(levelBytes(k));
+    if (status.ok && JSON.stringify(hashUpdate(far.update())) === JSON.stringify(hashUpdate(near.update()))) ++same;
+  }
+  w.levelsWithTheSameUpdate = same;
+  w.decodedLevels = far.decodedLevels;
+  far.destroy();
+  near.destroy();
+  try {
+    await far.decodeNext(levelBytes(0));
+    w.destroyedUse = 'no error';
+  } catch (e) {
+    w.destroyedUse = e.message;
+  }
+  remote.terminate();
+  out.worker = w;
+}
+
 // The three.js plugin. External buffers are handed over as data: URIs (Node's
 // fetch reads no files), and each one fetched is recorded.
-{
+async function runPlugin(decoder) {
+  const result = {};
   const fetched = [];
   const manager = fileLoadingManager(three, glbFile, (url) => fetched.push(url));
   const reported = [];
@@ -213,15 +274,20 @@ const out = { levels: [], hostile: {}, three: {} };
       decodedLevels: gltf.userData.progressiveWavelet.primitives[0].decodedLevels,
     };
   };
-  out.three.base = state();
-  out.three.reportedAtBase = reported.length;
+  result.base = state();
+  result.reportedAtBase = reported.length;
   await gltf.userData.progressiveWavelet.refined;
   sampleUploads();
-  out.three.uploads = uploads;
-  out.three.final = state();
-  out.three.reported = reported;
-  out.three.warnings = warnings;
+  result.uploads = uploads;
+  result.final = state();
+  result.reported = reported;
+  result.warnings = warnings;
   Object.assign(console, original);
+  return result;
 }
+out.three = await runPlugin(decoder);
+const remote = await startWorker();
+out.threeWorker = await runPlugin(remote);
+remote.terminate();
 
 console.log(JSON.stringify(out));

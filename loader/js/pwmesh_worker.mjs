@@ -1,0 +1,79 @@
+// The WebAssembly loader in a worker, so that decoding never blocks the thread
+// that draws. The page talks to it through createWorkerDecoder in
+// pwmesh_loader.mjs, which documents the calls; this file only answers them.
+//
+//   const worker = new Worker(new URL('./pwmesh_worker.mjs', import.meta.url), { type: 'module' });
+//   const decoder = await createWorkerDecoder(worker, fetch('pwmesh_loader.wasm'));
+//
+// In Node, the same file runs under node:worker_threads.
+//
+// Each request is { id, op, ...arguments } and gets one reply { id, ...result },
+// or { id, error } when the call threw (misuse, or a module that aborted).
+// Decoded levels come back as copies whose buffers are transferred, not cloned.
+import { createDecoder } from './pwmesh_loader.mjs';
+
+const port = typeof self === 'object' && typeof self.postMessage === 'function' ? self : (await import('node:worker_threads')).parentPort;
+
+let decoder = null;
+const meshes = new Map();  // id -> ProgressiveMesh
+let nextMesh = 1;
+
+function meshOf(id) {
+  const mesh = meshes.get(id);
+  if (!mesh) throw new Error(`no mesh ${id} in this worker`);
+  return mesh;
+}
+
+const operations = {
+  async init({ module, limits }) {
+    decoder = await createDecoder(module, limits);
+    return {};
+  },
+  openExtension({ extension, quantized }) {
+    if (!decoder) throw new Error('the worker decoder was not initialized');
+    const { status, mesh } = decoder.openExtension(extension, { quantized });
+    if (!mesh) return { status };
+    const id = nextMesh++;
+    meshes.set(id, mesh);
+    const levels = [];
+    for (let k = 0; k < mesh.levelCount; ++k) levels.push(mesh.level(k));
+    return { status, mesh: id, levels };
+  },
+  decodeNext({ mesh, bytes }) {
+    const m = meshOf(mesh);
+    const status = m.decodeNext(bytes);
+    return { status, decodedLevels: m.decodedLevels, update: status.ok ? m.update({ copy: true }) : null };
+  },
+  levelForError({ mesh, maxError }) {
+    return { level: meshOf(mesh).levelForError(maxError) };
+  },
+  destroy({ mesh }) {
+    meshOf(mesh).destroy();
+    meshes.delete(mesh);
+    return {};
+  },
+};
+
+// The buffers of a level update's slices: each is its own copy, so all can move.
+function transferables(update) {
+  if (!update) return [];
+  const arrays = [...update.vertices.attributes.map((a) => a.data), update.indices.data];
+  if (update.moved) arrays.push(update.moved.data);
+  return arrays.map((a) => a.buffer);
+}
+
+async function answer(request) {
+  let reply;
+  try {
+    const operation = operations[request.op];
+    if (!operation) throw new Error(`unknown request '${request.op}'`);
+    reply = await operation(request);
+  } catch (error) {
+    reply = { error: String((error && error.message) || error) };
+  }
+  reply.id = request.id;
+  port.postMessage(reply, transferables(reply.update));
+}
+
+if (typeof port.on === 'function') port.on('message', answer);
+else port.addEventListener('message', (event) => answer(event.data));
