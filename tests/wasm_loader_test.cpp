@@ -274,7 +274,8 @@ TEST(WasmLoader, ThreePluginStopsAtMaxError) {
 
 // The decoder in a worker, fed level by level: bad bytes come back as
 // statuses with the last good level kept, and each level's update (the slices a
-// renderer uploads) hashes the same as the decoder's on the main thread.
+// renderer uploads) hashes the same as the decoder's on the main thread. A pool
+// of two workers takes two meshes, one each.
 TEST(WasmLoader, WorkerDecoderGivesTheSameLevelsAndStatuses) {
   ASSERT_TRUE(prerequisites());
   for (const auto& [sample, name, flags] : {std::tuple{"Fox.glb", "fox_worker", ""}, std::tuple{"spot.obj", "spot_lifted_worker", "--lifting"}}) {
@@ -294,6 +295,8 @@ TEST(WasmLoader, WorkerDecoderGivesTheSameLevelsAndStatuses) {
     EXPECT_EQ(w["levelsWithTheSameUpdate"], native.size() - 1) << w;
     EXPECT_EQ(w["decodedLevels"], native.size()) << w;
     EXPECT_EQ(w["destroyedUse"], "pwmesh: the mesh was destroyed");
+    EXPECT_EQ(w["poolWorkers"], json({0, 1})) << "two meshes opened at once go to the pool's two workers";
+    EXPECT_EQ(w["poolLastLevelsMatch"], json({true, true})) << w;
   }
 }
 

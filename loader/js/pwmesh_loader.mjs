@@ -104,32 +104,38 @@ export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangle
 }
 
 /**
- * The same decoder in a worker (pwmesh_worker.mjs), so that decoding never
- * blocks the thread that draws. `worker` runs pwmesh_worker.mjs: in a page
- * `new Worker(new URL('./pwmesh_worker.mjs', import.meta.url), { type: 'module' })`,
- * in Node a node:worker_threads Worker. `source` and `limits` are as for
- * createDecoder; the module is compiled here and handed to the worker.
+ * The same decoder in workers (pwmesh_worker.mjs), so that decoding never
+ * blocks the thread that draws. `workers` is one Worker running
+ * pwmesh_worker.mjs, or an array of them (a pool: each new mesh goes to the
+ * worker with the fewest open meshes, so primitives decode in parallel). In a
+ * page: `new Worker(new URL('./pwmesh_worker.mjs', import.meta.url), { type: 'module' })`;
+ * in Node, a node:worker_threads Worker. `source` and `limits` are as for
+ * createDecoder; the module is compiled once, here, and handed to each worker.
  *
  * Its openExtension(extension, { quantized }) resolves to { status, mesh }.
  * The mesh has levelCount, level(k), decodedLevels, decodeNext(bytes)
  * (resolves to a status; the bytes are copied, so the caller's stay usable),
  * levelForError(maxError) (resolves to a level), update() (the last decoded
  * level's slices, as ProgressiveMesh.update gives them, or null after a
- * failure) and destroy(). A call rejects only on misuse, or when the worker's
- * module aborted; terminate() stops the worker.
+ * failure) and destroy(). A call rejects only on misuse, or when a worker's
+ * module aborted; terminate() stops the workers.
  */
-export async function createWorkerDecoder(worker, source, limits = {}) {
+export async function createWorkerDecoder(workers, source, limits = {}) {
   const module = await compileModule(source);
-  const decoder = new WorkerDecoder(worker);
-  await decoder.call('init', { module, limits });
-  return decoder;
+  const connections = (Array.isArray(workers) ? workers : [workers]).map((worker, index) => new WorkerConnection(worker, index));
+  if (connections.length === 0) throw new TypeError('pwmesh: createWorkerDecoder needs at least one worker');
+  await Promise.all(connections.map((c) => c.call('init', { module, limits })));
+  return new WorkerDecoder(connections);
 }
 
-class WorkerDecoder {
-  constructor(worker) {
+// Requests to one worker, each answered by the reply with its id.
+class WorkerConnection {
+  constructor(worker, index) {
     this.worker = worker;
+    this.index = index;
     this.pending = new Map();  // request id -> { resolve, reject }
     this.nextId = 1;
+    this.meshes = 0;           // open meshes, for spreading new ones over a pool
     const receive = (reply) => {
       const call = this.pending.get(reply.id);
       if (!call) return;
@@ -158,23 +164,34 @@ class WorkerDecoder {
       this.worker.postMessage({ id, op, ...args }, transfer);
     });
   }
+}
+
+class WorkerDecoder {
+  constructor(connections) {
+    this.connections = connections;
+  }
 
   async openExtension(extension, { quantized = false } = {}) {
     const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
-    const reply = await this.call('openExtension', { extension: json, quantized });
-    return { status: reply.status, mesh: reply.mesh ? new WorkerMesh(this, reply.mesh, reply.levels) : null };
+    const connection = this.connections.reduce((best, c) => (c.meshes < best.meshes ? c : best));
+    ++connection.meshes;  // before the reply, so that meshes opened at once spread
+    const reply = await connection.call('openExtension', { extension: json, quantized });
+    if (!reply.mesh) --connection.meshes;
+    return { status: reply.status, mesh: reply.mesh ? new WorkerMesh(connection, reply.mesh, reply.levels) : null };
   }
 
   terminate() {
-    this.worker.terminate();
-    this.pending.clear();
+    for (const c of this.connections) {
+      c.worker.terminate();
+      c.pending.clear();
+    }
   }
 }
 
-/** One progressive primitive decoded in the worker (see createWorkerDecoder). */
+/** One progressive primitive decoded in a worker (see createWorkerDecoder). */
 class WorkerMesh {
-  constructor(decoder, id, levels) {
-    this.decoder = decoder;
+  constructor(connection, id, levels) {
+    this.connection = connection;
     this.id = id;
     this.levels = levels;
     this.decodedLevels = 0;
@@ -191,7 +208,7 @@ class WorkerMesh {
 
   async decodeNext(bytes) {
     const copy = new Uint8Array(toBytes(bytes));  // a copy (a Node Buffer's slice() would not be)
-    const reply = await this.decoder.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]);
+    const reply = await this.connection.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]);
     this.decodedLevels = reply.decodedLevels;
     this.lastUpdate = reply.update;
     return reply.status;
@@ -200,13 +217,18 @@ class WorkerMesh {
   update() { return this.lastUpdate; }
 
   async levelForError(maxError) {
-    return (await this.decoder.call('levelForError', { mesh: this.live(), maxError })).level;
+    return (await this.connection.call('levelForError', { mesh: this.live(), maxError })).level;
   }
 
   destroy() {
-    if (this.id) this.decoder.call('destroy', { mesh: this.id }).catch(() => {});
+    if (!this.id) return;
+    this.connection.call('destroy', { mesh: this.id }).catch(() => {});
+    --this.connection.meshes;
     this.id = 0;
   }
+
+  /** Which worker of the pool decodes this mesh (its index in createWorkerDecoder's array). */
+  get worker() { return this.connection.index; }
 }
 
 class Decoder {

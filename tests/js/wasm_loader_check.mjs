@@ -16,7 +16,8 @@
 //            then, and the update ranges each level left for the renderer (uploads)
 //   threeWorker: the same, with the decoder in a worker (createWorkerDecoder)
 //   worker:  statuses of bad input through the worker, and its level updates'
-//            hashes against those of the decoder on this thread
+//            hashes against those of the decoder on this thread; a pool of two
+//            workers decoding two meshes at once
 //   firstDecodeMs, warmDecodeMs: the direct decode of every level, first and best of five
 //
 // The plugin imports 'three' by name, as three.js addons do: WORKDIR gets a
@@ -39,7 +40,8 @@ symlinkSync(path.join(source, 'tools/node/node_modules'), path.join(workDir, 'no
 const at = (f) => pathToFileURL(path.join(workDir, f)).href;
 const { createDecoder, createWorkerDecoder } = await import(at('pwmesh_loader.mjs'));
 const { Worker } = await import('node:worker_threads');
-const startWorker = () => createWorkerDecoder(new Worker(new URL(at('pwmesh_worker.mjs'))), readFileSync(wasmFile));
+const newWorker = () => new Worker(new URL(at('pwmesh_worker.mjs')));
+const startWorker = (count = 1) => createWorkerDecoder(count === 1 ? newWorker() : Array.from({ length: count }, newWorker), readFileSync(wasmFile));
 const { GLTFProgressiveWavelet } = await import(at('GLTFProgressiveWavelet.mjs'));
 const three = await import(at('node_modules/three/build/three.module.js'));
 const { GLTFLoader } = await import(at('node_modules/three/examples/jsm/loaders/GLTFLoader.js'));
@@ -218,6 +220,22 @@ if (primitive.levels.length >= 2 && primitive.levels.every((l) => l.uri === ''))
     w.destroyedUse = e.message;
   }
   remote.terminate();
+
+  // A pool of two: two meshes opened at once go to different workers, decode
+  // concurrently, and end with the main thread decoder's last level.
+  const pool = await startWorker(2);
+  const pair = (await Promise.all([pool.openExtension(extension), pool.openExtension(extension)])).map((r) => r.mesh);
+  w.poolWorkers = pair.map((m) => m.worker);
+  await Promise.all(pair.map(async (m) => {
+    for (let k = 0; k < primitive.levels.length; ++k) await m.decodeNext(levelBytes(k));
+  }));
+  const { mesh: reference } = decoder.openExtension(extension);
+  for (let k = 0; k < primitive.levels.length; ++k) reference.decodeNext(levelBytes(k));
+  const last = JSON.stringify(hashUpdate(reference.update()));
+  w.poolLastLevelsMatch = pair.map((m) => JSON.stringify(hashUpdate(m.update())) === last);
+  reference.destroy();
+  pair.forEach((m) => m.destroy());
+  pool.terminate();
   out.worker = w;
 }
 
@@ -286,7 +304,7 @@ async function runPlugin(decoder) {
   return result;
 }
 out.three = await runPlugin(decoder);
-const remote = await startWorker();
+const remote = await startWorker(2);
 out.threeWorker = await runPlugin(remote);
 remote.terminate();
 
