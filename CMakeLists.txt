@@ -11,7 +11,7 @@ option(PWMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(PWMESH_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(PWMESH_BUILD_BENCH "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
 option(PWMESH_BUILD_SAMPLES "Build the loader samples in samples/" ${PROJECT_IS_TOP_LEVEL})
-option(PWMESH_TSAN "Build with ThreadSanitizer (scripts/test.sh builds only the loader thread test so)" OFF)
+option(PWMESH_TSAN "Build with ThreadSanitizer (scripts/test.sh builds only the two thread tests so)" OFF)
 
 include(cmake/pwmesh_defaults.cmake)
 

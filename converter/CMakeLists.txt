@@ -9,8 +9,10 @@ target_include_directories(pwmesh_converter PUBLIC
 # TinyGLTF must come before draco on every link line: Debian's libdraco exports
 # its own bundled copy of tinygltf's symbols (see docs/dependencies.md). libdraco
 # decodes KHR_draco_mesh_compression input (src/draco_primitive_decoder.cpp).
+# Threads: convert encodes a scene's primitives on several threads (parallel_for.h).
+find_package(Threads REQUIRED)
 target_link_libraries(pwmesh_converter PUBLIC pwmesh_loader
-                      PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json draco::draco)
+                      PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json draco::draco Threads::Threads)
 pwmesh_target_defaults(pwmesh_converter)
 
 # The Draco baseline: libdraco behind a small interface, for compare and the tests.

@@ -4,11 +4,15 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "draco_primitive_decoder.h"
 #include "gltf_json.h"
+#include "parallel_for.h"
 #include "primitive_levels.h"
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/gltf_accessor.h"
@@ -365,44 +369,64 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   for (const GltfPassThroughPrimitive& p : source.passedThrough)
     result.warnings.push_back(primitiveName(p.mesh, p.primitive) + " passed through unchanged: " + p.reason);
 
-  // Encode first: a primitive the codec refuses stays as it was.
+  // Encode first: a primitive the codec refuses stays as it was. The
+  // primitives are independent: they encode at once on options.threads
+  // threads, the largest first (so that the threads finish together), and
+  // are taken in scene order below, so the output is the same for any count.
+  const size_t count = scene.primitives.size();
+  std::vector<std::optional<Result<PrimitiveLevels>>> outcomes(count);
+  std::vector<bool> progressiveAlready(count, false);
+  std::vector<size_t> jobs;
+  for (size_t i = 0; i < count; ++i) {
+    const Primitive& p = scene.primitives[i];
+    if (scene.gltf) {
+      const Json& json = source.document["meshes"][size_t(p.mesh)]["primitives"][size_t(p.primitive)];
+      progressiveAlready[i] = gltf_json::has(json, "extensions") && gltf_json::has(json["extensions"], kProgressiveExtension);
+    }
+    if (!progressiveAlready[i]) jobs.push_back(i);
+  }
+  std::stable_sort(jobs.begin(), jobs.end(),
+                   [&](size_t a, size_t b) { return scene.primitives[a].triangleCount() > scene.primitives[b].triangleCount(); });
+  // Progress: the triangles of every primitive, each counted by the fraction of it done.
+  uint64_t trianglesTotal = 0;
+  for (const Primitive& p : scene.primitives) trianglesTotal += p.triangleCount();
+  std::vector<double> fractionDone(count, 0.0);
+  std::mutex progressMutex;
+  auto reportProgress = [&](size_t i, double fraction) {
+    if (!options.progress) return;
+    std::lock_guard<std::mutex> lock(progressMutex);
+    fractionDone[i] = std::max(fractionDone[i], fraction);
+    double done = 0;
+    for (size_t j = 0; j < count; ++j) done += fractionDone[j] * double(scene.primitives[j].triangleCount());
+    options.progress(std::min(uint64_t(done), trianglesTotal), trianglesTotal);
+  };
+  if (options.progress) options.progress(0, trianglesTotal);
+  parallelFor(jobs, options.threads, [&](size_t i) {
+    outcomes[i] = encodePrimitiveLevels(scene.primitives[i], options, [&, i](double fraction) { reportProgress(i, fraction); });
+  });
+
   std::vector<PrimitiveLevels> encoded;
   std::set<std::pair<int, int>> replaced;
-  uint64_t trianglesDone = 0, trianglesTotal = 0;
-  for (const Primitive& p : scene.primitives) trianglesTotal += p.triangleCount();
-  for (size_t i = 0; i < scene.primitives.size(); ++i) {
-    if (options.progress) options.progress(trianglesDone, trianglesTotal);
-    const uint64_t trianglesBefore = trianglesDone, triangles = scene.primitives[i].triangleCount();
-    trianglesDone += triangles;
-    Primitive primitive = scene.primitives[i];
-    if (!scene.gltf) {
-      primitive.mesh = 0;
-      primitive.primitive = int(i);
+  for (size_t i = 0; i < count; ++i) {
+    // An OBJ/PLY/OFF scene's primitives are the synthetic mesh 0's, in order.
+    const int mesh = scene.gltf ? scene.primitives[i].mesh : 0, primitive = scene.gltf ? scene.primitives[i].primitive : int(i);
+    if (progressiveAlready[i]) {
+      const std::string reason = "it is progressive already";
+      result.warnings.push_back(primitiveName(mesh, primitive) + " passed through unchanged: " + reason);
+      result.passedThrough.push_back({mesh, primitive, reason});
+      continue;
     }
-    if (scene.gltf) {
-      const Json& json = source.document["meshes"][size_t(primitive.mesh)]["primitives"][size_t(primitive.primitive)];
-      if (gltf_json::has(json, "extensions") && gltf_json::has(json["extensions"], kProgressiveExtension)) {
-        const std::string reason = "it is progressive already";
-        result.warnings.push_back(primitiveName(primitive.mesh, primitive.primitive) + " passed through unchanged: " + reason);
-        result.passedThrough.push_back({primitive.mesh, primitive.primitive, reason});
-        continue;
-      }
-    }
-    std::function<void(double)> levelProgress;
-    if (options.progress)
-      levelProgress = [&](double fraction) {
-        options.progress(trianglesBefore + uint64_t(fraction * double(triangles)), trianglesTotal);
-      };
-    Result<PrimitiveLevels> levels = encodePrimitiveLevels(primitive, options, levelProgress);
+    Result<PrimitiveLevels>& levels = *outcomes[i];
     if (!levels) {
-      result.warnings.push_back(primitiveName(primitive.mesh, primitive.primitive) + " passed through unchanged: " +
-                                levels.status().message());
-      result.passedThrough.push_back({primitive.mesh, primitive.primitive, levels.status().message()});
+      result.warnings.push_back(primitiveName(mesh, primitive) + " passed through unchanged: " + levels.status().message());
+      result.passedThrough.push_back({mesh, primitive, levels.status().message()});
       if (!scene.gltf) return levels.status();  // nothing to pass through
       continue;
     }
+    levels->summary.mesh = mesh;
+    levels->summary.primitive = primitive;
     levels->summary.sceneIndex = i;
-    replaced.insert({primitive.mesh, primitive.primitive});
+    replaced.insert({mesh, primitive});
     encoded.push_back(std::move(*levels));
   }
 
