@@ -188,6 +188,12 @@ TEST(WasmLoader, ThreePluginShowsTheBaseThenRefinesToTheLastLevel) {
     const json run = runCheck(glb, name), three = run["three"];
     // With the decoder in a worker, the plugin builds the same geometry and leaves the same uploads.
     EXPECT_EQ(run["threeWorker"], three);
+    // One level per frame (the check's frameBudgetMs 0); with a budget no level
+    // outlasts, every level in the first frame, to the same geometry.
+    EXPECT_EQ(three["frames"], native.size() - 1);
+    EXPECT_EQ(run["threeBudget"]["frames"], 1) << run["threeBudget"];
+    EXPECT_EQ(run["threeBudget"]["final"], three["final"]);
+    EXPECT_EQ(run["threeBudget"]["reported"], three["reported"]);
     // When GLTFLoader resolves, the geometry holds the decoded level 0 and nothing more.
     EXPECT_EQ(three["reportedAtBase"], 1) << three;
     EXPECT_EQ(three["base"]["level"], 0);

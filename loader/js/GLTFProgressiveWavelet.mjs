@@ -1,7 +1,7 @@
 // EXT_mesh_progressive_wavelet for three.js's GLTFLoader: the scene arrives
 // with every progressive primitive at its decoded base level, then refines
-// level by level, one level per frame, uploading each level's new (or moved)
-// vertices and the index buffer from its first rewritten triangle on.
+// level by level, a few milliseconds of each frame, uploading each level's new
+// (or moved) vertices and the index buffer from its first rewritten triangle on.
 //
 //   import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 //   import { createDecoder } from './pwmesh_loader.mjs';
@@ -20,8 +20,11 @@
 // Options: `maxError` stops at the coarsest level within that error (the
 // extension's `error`, in mesh units); `onLevel(info)` is called after each
 // level with { mesh, primitive, level, levelCount, vertexCount, triangleCount };
-// `nextFrame()` returns a promise that resolves when the next level may be
-// decoded (by default the next animation frame, or a macrotask in Node).
+// `nextFrame()` returns a promise that resolves when the next levels may be
+// decoded (by default the next animation frame, or a macrotask in Node);
+// `frameBudgetMs` (default 4) is how long each frame may go on decoding: every
+// primitive still refining gets a level, and then more while the budget lasts
+// (0: one level per frame). The coarse levels are small, so most go in the first frames.
 //
 // Each level's bytes come from parser.getDependency('bufferView'), so a file
 // converted with --split-levels fetches a level's buffer only when it is due.
@@ -44,7 +47,7 @@ function defaultNextFrame() {
 }
 
 export class GLTFProgressiveWavelet {
-  constructor(parser, { decoder, maxError = 0, onLevel = null, nextFrame = defaultNextFrame } = {}) {
+  constructor(parser, { decoder, maxError = 0, onLevel = null, nextFrame = defaultNextFrame, frameBudgetMs = 4 } = {}) {
     if (!decoder) throw new Error(`${EXTENSION}: the plugin needs a decoder (createDecoder from pwmesh_loader.mjs)`);
     this.name = EXTENSION;
     this.parser = parser;
@@ -52,6 +55,7 @@ export class GLTFProgressiveWavelet {
     this.maxError = maxError;
     this.onLevel = onLevel;
     this.nextFrame = nextFrame;
+    this.frameBudgetMs = frameBudgetMs;
   }
 
   async afterRoot(result) {
@@ -71,18 +75,23 @@ export class GLTFProgressiveWavelet {
     }
 
     // Level 0 before the scene is handed over, so that the decoded base
-    // replaces the fallback before anything is drawn.
-    const streams = [];
-    for (const p of primitives.values()) {
+    // replaces the fallback before anything is drawn; every primitive's at
+    // once, so that a pool of workers decodes them in parallel.
+    const opened = await Promise.all([...primitives.values()].map(async (p) => {
       const stream = new PrimitiveStream(this, p);
-      if (await stream.open()) streams.push(stream);
-    }
+      return (await stream.open()) ? stream : null;
+    }));
+    const streams = opened.filter((stream) => stream !== null);
     const refined = (async () => {
-      for (let more = true; more;) {
-        more = false;
+      let refining = streams;
+      while (refining.length) {
         await this.nextFrame();
-        // Every primitive's next level at once: a worker decoder queues them.
-        more = (await Promise.all(streams.map((stream) => stream.step()))).some((going) => going);
+        const start = performance.now();
+        do {
+          // Every refining primitive's next level at once: a worker decoder queues them.
+          const going = await Promise.all(refining.map((stream) => stream.step()));
+          refining = refining.filter((_, i) => going[i]);
+        } while (refining.length && performance.now() - start < this.frameBudgetMs);
       }
       for (const stream of streams) stream.close();
     })();

@@ -14,7 +14,10 @@
 //   three:   the plugin: the levels it reported, the geometry when the scene was
 //            handed over (base) and after refinement (final), the files fetched by
 //            then, and the update ranges each level left for the renderer (uploads)
+//            (one level per frame: frameBudgetMs 0)
 //   threeWorker: the same, with the decoder in a worker (createWorkerDecoder)
+//   threeBudget: the plugin with a frame budget no level outlasts: the frames
+//            it took, and its final geometry
 //   worker:  statuses of bad input through the worker, and its level updates'
 //            hashes against those of the decoder on this thread; a pool of two
 //            workers decoding two meshes at once
@@ -241,8 +244,8 @@ if (primitive.levels.length >= 2 && primitive.levels.every((l) => l.uri === ''))
 
 // The three.js plugin. External buffers are handed over as data: URIs (Node's
 // fetch reads no files), and each one fetched is recorded.
-async function runPlugin(decoder) {
-  const result = {};
+async function runPlugin(decoder, frameBudgetMs = 0) {
+  const result = { frames: 0 };
   const fetched = [];
   const manager = fileLoadingManager(three, glbFile, (url) => fetched.push(url));
   const reported = [];
@@ -263,7 +266,11 @@ async function runPlugin(decoder) {
     decoder,
     maxError: maxErrorArg ? Number(maxErrorArg) : 0,
     onLevel: (info) => reported.push(info.level),
-    nextFrame: () => new Promise((resolve) => setTimeout(resolve, 0)).then(sampleUploads),
+    frameBudgetMs,
+    nextFrame: () => new Promise((resolve) => setTimeout(resolve, 0)).then(() => {
+      ++result.frames;
+      sampleUploads();
+    }),
   }));
   const data = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength);
   // The plugin's warnings; Node cannot decode the textures, which GLTFLoader reports too.
@@ -304,6 +311,7 @@ async function runPlugin(decoder) {
   return result;
 }
 out.three = await runPlugin(decoder);
+out.threeBudget = await runPlugin(decoder, 1e9);
 const remote = await startWorker(2);
 out.threeWorker = await runPlugin(remote);
 remote.terminate();
