@@ -301,6 +301,12 @@ TEST(WasmLoader, WorkerDecoderGivesTheSameLevelsAndStatuses) {
     EXPECT_EQ(w["levelsWithTheSameUpdate"], native.size() - 1) << w;
     EXPECT_EQ(w["decodedLevels"], native.size()) << w;
     EXPECT_EQ(w["destroyedUse"], "pwmesh: the mesh was destroyed");
+    EXPECT_EQ(w["assetPrimitivesMatch"], true) << w;
+    EXPECT_EQ(w["decodeTo"], "ok") << w;
+    EXPECT_EQ(w["decodeToMatches"], true) << "decodeTo in the worker must give this thread's slices";
+    EXPECT_EQ(w["decodedLevelsAfterDecodeTo"], native.size()) << w;
+    EXPECT_NE(w["garbageAsset"], "ok") << w;
+    EXPECT_EQ(w["garbageAsset"], w["garbageAssetHere"]) << w;
     EXPECT_EQ(w["poolWorkers"], json({0, 1})) << "two meshes opened at once go to the pool's two workers";
     EXPECT_EQ(w["poolLastLevelsMatch"], json({true, true})) << w;
   }

@@ -112,13 +112,16 @@ export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangle
  * in Node, a node:worker_threads Worker. `source` and `limits` are as for
  * createDecoder; the module is compiled once, here, and handed to each worker.
  *
- * Its openExtension(extension, { quantized }) resolves to { status, mesh }.
+ * Its openExtension(extension, { quantized }) resolves to { status, mesh },
+ * and openAsset(bytes, { quantized }) to { status, asset }: the asset has
+ * primitives() and destroy(), and createMesh(index) resolves to { status, mesh }.
  * The mesh has levelCount, level(k), decodedLevels, decodeNext(bytes)
  * (resolves to a status; the bytes are copied, so the caller's stay usable),
- * levelForError(maxError) (resolves to a level), update() (the last decoded
- * level's slices, as ProgressiveMesh.update gives them, or null after a
- * failure) and destroy(). A call rejects only on misuse, or when a worker's
- * module aborted; terminate() stops the workers.
+ * decodeTo(level) (meshes of an asset), levelForError(maxError) (resolves to a
+ * level), update() (what the last decode call changed, as
+ * ProgressiveMesh.update gives it, or null after a failure) and destroy(). A
+ * call rejects only on misuse, or when a worker's module aborted; terminate()
+ * stops the workers.
  */
 export async function createWorkerDecoder(workers, source, limits = {}) {
   const module = await compileModule(source);
@@ -135,7 +138,7 @@ class WorkerConnection {
     this.index = index;
     this.pending = new Map();  // request id -> { resolve, reject }
     this.nextId = 1;
-    this.meshes = 0;           // open meshes, for spreading new ones over a pool
+    this.meshes = 0;           // open meshes and assets, for spreading new ones over a pool
     const receive = (reply) => {
       const call = this.pending.get(reply.id);
       if (!call) return;
@@ -171,13 +174,25 @@ class WorkerDecoder {
     this.connections = connections;
   }
 
+  // The worker with the fewest open meshes and assets, counted before its
+  // reply, so that handles opened at once spread over the pool.
+  leastLoaded() {
+    const connection = this.connections.reduce((best, c) => (c.meshes < best.meshes ? c : best));
+    ++connection.meshes;
+    return connection;
+  }
+
   async openExtension(extension, { quantized = false } = {}) {
     const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
-    const connection = this.connections.reduce((best, c) => (c.meshes < best.meshes ? c : best));
-    ++connection.meshes;  // before the reply, so that meshes opened at once spread
-    const reply = await connection.call('openExtension', { extension: json, quantized });
-    if (!reply.mesh) --connection.meshes;
-    return { status: reply.status, mesh: reply.mesh ? new WorkerMesh(connection, reply.mesh, reply.levels) : null };
+    return adoptWorkerMesh(this.leastLoaded(), 'openExtension', { extension: json, quantized });
+  }
+
+  async openAsset(bytes, { quantized = false } = {}) {
+    const connection = this.leastLoaded();
+    const copy = new Uint8Array(toBytes(bytes));  // a copy (a Node Buffer's slice() would not be)
+    const reply = await connection.call('openAsset', { bytes: copy, quantized }, [copy.buffer]);
+    if (!reply.asset) --connection.meshes;
+    return { status: reply.status, asset: reply.asset ? new WorkerAsset(connection, reply.asset, reply.primitives) : null };
   }
 
   terminate() {
@@ -185,6 +200,37 @@ class WorkerDecoder {
       c.worker.terminate();
       c.pending.clear();
     }
+  }
+}
+
+// A mesh made by `op` in the worker of `connection` (counted there already).
+async function adoptWorkerMesh(connection, op, args) {
+  const reply = await connection.call(op, args);
+  if (!reply.mesh) --connection.meshes;
+  return { status: reply.status, mesh: reply.mesh ? new WorkerMesh(connection, reply.mesh, reply.levels) : null };
+}
+
+/** A .glb opened in a worker (see createWorkerDecoder); its meshes decode in the same worker. */
+class WorkerAsset {
+  constructor(connection, id, primitives) {
+    this.connection = connection;
+    this.id = id;
+    this.list = primitives;
+  }
+
+  primitives() { return this.list; }
+
+  createMesh(index) {
+    if (!this.id) throw new Error('pwmesh: the asset was destroyed');
+    ++this.connection.meshes;
+    return adoptWorkerMesh(this.connection, 'createMesh', { asset: this.id, index });
+  }
+
+  destroy() {
+    if (!this.id) return;
+    this.connection.call('destroyAsset', { asset: this.id }).catch(() => {});
+    --this.connection.meshes;
+    this.id = 0;
   }
 }
 
@@ -209,6 +255,13 @@ class WorkerMesh {
   async decodeNext(bytes) {
     const copy = new Uint8Array(toBytes(bytes));  // a copy (a Node Buffer's slice() would not be)
     const reply = await this.connection.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]);
+    this.decodedLevels = reply.decodedLevels;
+    this.lastUpdate = reply.update;
+    return reply.status;
+  }
+
+  async decodeTo(level) {
+    const reply = await this.connection.call('decodeTo', { mesh: this.live(), level });
     this.decodedLevels = reply.decodedLevels;
     this.lastUpdate = reply.update;
     return reply.status;

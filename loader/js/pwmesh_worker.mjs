@@ -16,12 +16,34 @@ const port = typeof self === 'object' && typeof self.postMessage === 'function' 
 
 let decoder = null;
 const meshes = new Map();  // id -> ProgressiveMesh
-let nextMesh = 1;
+const assets = new Map();  // id -> Asset
+let nextHandle = 1;
 
-function meshOf(id) {
-  const mesh = meshes.get(id);
-  if (!mesh) throw new Error(`no mesh ${id} in this worker`);
-  return mesh;
+function handleOf(map, id, kind) {
+  const handle = map.get(id);
+  if (!handle) throw new Error(`no ${kind} ${id} in this worker`);
+  return handle;
+}
+const meshOf = (id) => handleOf(meshes, id, 'mesh');
+
+function initialized() {
+  if (!decoder) throw new Error('the worker decoder was not initialized');
+  return decoder;
+}
+
+// A new mesh's id and level table, for the reply that hands it over.
+function adoptMesh(status, mesh) {
+  if (!mesh) return { status };
+  const id = nextHandle++;
+  meshes.set(id, mesh);
+  const levels = [];
+  for (let k = 0; k < mesh.levelCount; ++k) levels.push(mesh.level(k));
+  return { status, mesh: id, levels };
+}
+
+// A decode call's reply: its status, and the slices it changed (copies, to transfer).
+function decoded(mesh, status) {
+  return { status, decodedLevels: mesh.decodedLevels, update: status.ok ? mesh.update({ copy: true }) : null };
 }
 
 const operations = {
@@ -30,19 +52,32 @@ const operations = {
     return {};
   },
   openExtension({ extension, quantized }) {
-    if (!decoder) throw new Error('the worker decoder was not initialized');
-    const { status, mesh } = decoder.openExtension(extension, { quantized });
-    if (!mesh) return { status };
-    const id = nextMesh++;
-    meshes.set(id, mesh);
-    const levels = [];
-    for (let k = 0; k < mesh.levelCount; ++k) levels.push(mesh.level(k));
-    return { status, mesh: id, levels };
+    const { status, mesh } = initialized().openExtension(extension, { quantized });
+    return adoptMesh(status, mesh);
+  },
+  openAsset({ bytes, quantized }) {
+    const { status, asset } = initialized().openAsset(bytes, { quantized });
+    if (!asset) return { status };
+    const id = nextHandle++;
+    assets.set(id, asset);
+    return { status, asset: id, primitives: asset.primitives() };
+  },
+  createMesh({ asset, index }) {
+    const { status, mesh } = handleOf(assets, asset, 'asset').createMesh(index);
+    return adoptMesh(status, mesh);
+  },
+  destroyAsset({ asset }) {
+    handleOf(assets, asset, 'asset').destroy();
+    assets.delete(asset);
+    return {};
   },
   decodeNext({ mesh, bytes }) {
     const m = meshOf(mesh);
-    const status = m.decodeNext(bytes);
-    return { status, decodedLevels: m.decodedLevels, update: status.ok ? m.update({ copy: true }) : null };
+    return decoded(m, m.decodeNext(bytes));
+  },
+  decodeTo({ mesh, level }) {
+    const m = meshOf(mesh);
+    return decoded(m, m.decodeTo(level));
   },
   levelForError({ mesh, maxError }) {
     return { level: meshOf(mesh).levelForError(maxError) };

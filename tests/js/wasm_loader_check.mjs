@@ -222,6 +222,21 @@ if (primitive.levels.length >= 2 && primitive.levels.every((l) => l.uri === ''))
   } catch (e) {
     w.destroyedUse = e.message;
   }
+  // A whole .glb through the worker: the same primitives, and decodeTo's last
+  // level the same as on this thread; bad bytes the same status.
+  const farAsset = (await remote.openAsset(glb)).asset;
+  const nearAsset = decoder.openAsset(glb).asset;
+  w.assetPrimitivesMatch = JSON.stringify(farAsset.primitives()) === JSON.stringify(nearAsset.primitives());
+  const { mesh: farWhole } = await farAsset.createMesh(0);
+  const { mesh: nearWhole } = nearAsset.createMesh(0);
+  w.decodeTo = (await farWhole.decodeTo(primitive.levels.length - 1)).name;
+  nearWhole.decodeTo(primitive.levels.length - 1);
+  w.decodeToMatches = JSON.stringify(hashUpdate(farWhole.update())) === JSON.stringify(hashUpdate(nearWhole.update()));
+  w.decodedLevelsAfterDecodeTo = farWhole.decodedLevels;
+  [farWhole, nearWhole, farAsset, nearAsset].forEach((h) => h.destroy());
+  const garbage = new Uint8Array([0x67, 0x6c, 0x54, 0x46, 2, 0, 0, 0, 9, 9, 9, 9]);
+  w.garbageAsset = (await remote.openAsset(garbage)).status.name;
+  w.garbageAssetHere = decoder.openAsset(garbage).status.name;
   remote.terminate();
 
   // A pool of two: two meshes opened at once go to different workers, decode
