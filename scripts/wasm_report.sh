@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Decode speed in WebAssembly, as Markdown on stdout: pwmesh's loader against
 # Google's draco3d (npm) on feline, armadillo, horse and fandisk from the
-# shared models, at Q = 12, in one Node process (bench/wasm_decode_bench.mjs).
+# shared models, at Q = 12, in one Node process (bench/wasm_decode_bench.mjs);
+# then level by level, with the decoder on the main thread and in a worker.
 # Builds build/release first (unless --no-build).
 #   scripts/wasm_report.sh [--no-build] [--runs N] [MODELS_DIR]
 set -euo pipefail

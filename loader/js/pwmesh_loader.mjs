@@ -131,6 +131,12 @@ export async function createWorkerDecoder(workers, source, limits = {}) {
   return new WorkerDecoder(connections);
 }
 
+// The bytes to post to a worker: a copy, so that transferring it leaves the
+// caller's bytes usable (a Node Buffer's slice() would not be a copy).
+function copyOf(bytes) {
+  return new Uint8Array(toBytes(bytes));
+}
+
 // Requests to one worker, each answered by the reply with its id.
 class WorkerConnection {
   constructor(worker, index) {
@@ -189,7 +195,7 @@ class WorkerDecoder {
 
   async openAsset(bytes, { quantized = false } = {}) {
     const connection = this.leastLoaded();
-    const copy = new Uint8Array(toBytes(bytes));  // a copy (a Node Buffer's slice() would not be)
+    const copy = copyOf(bytes);
     const reply = await connection.call('openAsset', { bytes: copy, quantized }, [copy.buffer]);
     if (!reply.asset) --connection.meshes;
     return { status: reply.status, asset: reply.asset ? new WorkerAsset(connection, reply.asset, reply.primitives) : null };
@@ -203,7 +209,8 @@ class WorkerDecoder {
   }
 }
 
-// A mesh made by `op` in the worker of `connection` (counted there already).
+// A mesh made by `op` in the worker of `connection`, which the caller has
+// already counted it on (and which it is uncounted from if none is made).
 async function adoptWorkerMesh(connection, op, args) {
   const reply = await connection.call(op, args);
   if (!reply.mesh) --connection.meshes;
@@ -253,15 +260,16 @@ class WorkerMesh {
   level(k) { return this.levels[k] || null; }
 
   async decodeNext(bytes) {
-    const copy = new Uint8Array(toBytes(bytes));  // a copy (a Node Buffer's slice() would not be)
-    const reply = await this.connection.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]);
-    this.decodedLevels = reply.decodedLevels;
-    this.lastUpdate = reply.update;
-    return reply.status;
+    const copy = copyOf(bytes);
+    return this.settle(await this.connection.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]));
   }
 
   async decodeTo(level) {
-    const reply = await this.connection.call('decodeTo', { mesh: this.live(), level });
+    return this.settle(await this.connection.call('decodeTo', { mesh: this.live(), level }));
+  }
+
+  // A decode call's reply: keeps its level count and slices, returns its status.
+  settle(reply) {
     this.decodedLevels = reply.decodedLevels;
     this.lastUpdate = reply.update;
     return reply.status;
