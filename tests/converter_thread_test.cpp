@@ -19,8 +19,9 @@ namespace {
 
 // Primitives encode on several threads, and the file is the same as on one:
 // three copies of spot (moved apart, the last with fewer triangles so that the
-// largest-first order differs from the scene's), and a GLB with a primitive
-// that is progressive already.
+// largest-first order differs from the scene's), spot alone (whose levels'
+// errors are measured on the threads), and a GLB whose primitives are
+// progressive already.
 TEST(ConverterThreads, ThreadCountDoesNotChangeTheOutput) {
   Result<Scene> spot = readScene(test::samplePath("spot.obj"));
   ASSERT_TRUE(spot) << spot.status().message();
@@ -55,6 +56,20 @@ TEST(ConverterThreads, ThreadCountDoesNotChangeTheOutput) {
     EXPECT_EQ(calls.back().first, total);
     for (size_t c = 1; c < calls.size(); ++c) EXPECT_GE(calls[c].first, calls[c - 1].first) << "call " << c;
   }
+  // One primitive: its levels' errors are measured on the threads instead, to the same file.
+  Scene one = *spot;
+  std::vector<uint8_t> alone;
+  for (unsigned threads : {1u, 2u, 4u}) {
+    ConvertOptions options;
+    options.threads = threads;
+    Result<ConvertResult> converted = convertScene(one, options);
+    ASSERT_TRUE(converted) << converted.status().message();
+    ASSERT_EQ(converted->primitives.size(), 1u);
+    EXPECT_GT(converted->primitives[0].levels.front().error, 0.0);
+    if (alone.empty()) alone = converted->glb;
+    else EXPECT_EQ(converted->glb, alone) << threads << " threads";
+  }
+
   // That file converted again: every primitive is progressive already and
   // passes through, in scene order, on any thread count.
   const std::string path = test::tempPath("convert_threads/three_spots.glb");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -401,8 +402,11 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
     options.progress(std::min(uint64_t(done), trianglesTotal), trianglesTotal);
   };
   if (options.progress) options.progress(0, trianglesTotal);
-  parallelFor(jobs, options.threads, [&](size_t i) {
-    outcomes[i] = encodePrimitiveLevels(scene.primitives[i], options, [&, i](double fraction) { reportProgress(i, fraction); });
+  // The threads left over from the primitives measure each primitive's levels (a single primitive gets them all).
+  const unsigned primitiveThreads = threadsFor(jobs.size(), options.threads);
+  const unsigned levelThreads = std::max(1u, threadsFor(SIZE_MAX, options.threads) / primitiveThreads);
+  parallelFor(jobs, primitiveThreads, [&](size_t i) {
+    outcomes[i] = encodePrimitiveLevels(scene.primitives[i], options, [&, i](double fraction) { reportProgress(i, fraction); }, levelThreads);
   });
 
   std::vector<PrimitiveLevels> encoded;

@@ -1,7 +1,9 @@
 #include "primitive_levels.h"
 
+#include <mutex>
 #include <string>
 
+#include "parallel_for.h"
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/surface_distance.h"
 
@@ -76,7 +78,7 @@ codec::AttributeDescriptor attributeDescriptorFor(const VertexAttribute& a, cons
 }
 
 Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options,
-                                              const std::function<void(double fraction)>& progress) {
+                                              const std::function<void(double fraction)>& progress, unsigned levelThreads) {
   std::vector<AttributeInput> inputs;
   for (const VertexAttribute& a : primitive.attributes) {
     if (a.components < 1 || a.components > 4 || a.values.size() != size_t(primitive.vertexCount()) * size_t(a.components))
@@ -136,14 +138,24 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
   if (levelCount < 2) return out;
   Result<HausdorffReference> reference = HausdorffReference::make(lastView, distanceOptions);
   if (!reference) return reference.status().withContext("measuring against the last level");
-  for (size_t k = 0; k + 1 < levelCount; ++k) {
+  // Each level against the same reference, which only reads: the levels
+  // measure at once, the finest (the largest) first.
+  std::vector<size_t> order;
+  for (size_t k = levelCount - 1; k-- > 0;) order.push_back(k);
+  std::vector<Status> failures(levelCount, Status::ok());
+  std::mutex progressMutex;
+  size_t measured = 0;
+  parallelFor(order, levelThreads, [&](size_t k) {
     const LevelSurface& s = surfaces[k];
     const TriangleMeshView view{s.positions.data(), s.positions.size() / 3, s.triangles.data(), s.triangles.size() / 3};
     Result<double> distance = reference->distanceFrom(view);
-    if (!distance) return distance.status().withContext("measuring level " + std::to_string(k));
-    summary.levels[k].error = *distance;
-    if (progress) progress(kEncodedShare + (1 - kEncodedShare) * double(k + 1) / double(levelCount - 1));
-  }
+    if (distance) summary.levels[k].error = *distance;
+    else failures[k] = distance.status().withContext("measuring level " + std::to_string(k));
+    std::lock_guard<std::mutex> lock(progressMutex);
+    ++measured;
+    if (progress) progress(kEncodedShare + (1 - kEncodedShare) * double(measured) / double(levelCount - 1));
+  });
+  for (const Status& failure : failures) PWMESH_RETURN_IF_ERROR(failure);
   return out;
 }
 

@@ -33,8 +33,10 @@ DecodedLevel decodedLevelOf(const codec::StreamDecoder& decoder);
 
 // progress, if set, is called with the fraction of the work done (0..1] as it
 // goes: once the stream is encoded and decoded, then after each level's error
-// is measured, which is most of the time.
+// is measured, which is most of the time. The levels' errors are measured on
+// up to `levelThreads` threads (progress is then called from any of them, one
+// call at a time); they are the same on any count.
 Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options,
-                                              const std::function<void(double fraction)>& progress = {});
+                                              const std::function<void(double fraction)>& progress = {}, unsigned levelThreads = 1);
 
 }  // namespace pwmesh

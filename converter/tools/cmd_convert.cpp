@@ -201,7 +201,7 @@ void addConvertCommand(CLI::App& app, Context& ctx) {
   addNeighboursOption(*cmd, o.encode.neighbours);
   addSubdivisionOption(*cmd, o.encode.subdivisionAware);
   addLiftingOption(*cmd, o.encode.lifting);
-  cmd->add_option("--threads", o.threads, "primitives to encode at once (default 0: one per core); the output is the same");
+  cmd->add_option("--threads", o.threads, "threads for the primitives and their levels (default 0: one per core); the output is the same");
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->add_flag("--quiet", args->quiet, "print only warnings and errors (and no progress bar)");
   // For tests: the progress bar's delay (it is drawn only on a terminal).

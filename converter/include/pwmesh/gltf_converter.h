@@ -49,9 +49,10 @@ struct ConvertOptions {
   // Area samples per direction for each level's Hausdorff error: enough to be
   // stable, few enough that many levels stay cheap.
   uint64_t errorSamples = 20000;
-  // Primitives encoded at once: 0 for one thread per core, 1 for this thread
-  // alone. The output is the same whatever the count; progress may then be
-  // called from any of the threads (one call at a time).
+  // Threads: 0 for one per core, 1 for this thread alone. Primitives encode at
+  // once, and the threads they leave measure each primitive's levels (all of
+  // them, for a scene of one). The output is the same whatever the count;
+  // progress may then be called from any of the threads (one call at a time).
   unsigned threads = 0;
 };
 
