@@ -280,8 +280,9 @@ TEST(WasmLoader, ThreePluginStopsAtMaxError) {
 
 // The decoder in a worker, fed level by level: bad bytes come back as
 // statuses with the last good level kept, and each level's update (the slices a
-// renderer uploads) hashes the same as the decoder's on the main thread. A pool
-// of two workers takes two meshes, one each.
+// renderer uploads) hashes the same as the decoder's on the main thread; so do
+// a whole .glb's decodeTo slices. Calls on a terminated or dead worker reject.
+// A pool of two workers takes two meshes, one each.
 TEST(WasmLoader, WorkerDecoderGivesTheSameLevelsAndStatuses) {
   ASSERT_TRUE(prerequisites());
   for (const auto& [sample, name, flags] : {std::tuple{"Fox.glb", "fox_worker", ""}, std::tuple{"spot.obj", "spot_lifted_worker", "--lifting"}}) {
@@ -307,6 +308,8 @@ TEST(WasmLoader, WorkerDecoderGivesTheSameLevelsAndStatuses) {
     EXPECT_EQ(w["decodedLevelsAfterDecodeTo"], native.size()) << w;
     EXPECT_NE(w["garbageAsset"], "ok") << w;
     EXPECT_EQ(w["garbageAsset"], w["garbageAssetHere"]) << w;
+    EXPECT_EQ(w["afterTerminate"], "pwmesh worker: terminated") << w;
+    EXPECT_EQ(w["deadWorker"], "pwmesh worker: it exited (code 3)") << w;
     EXPECT_EQ(w["poolWorkers"], json({0, 1})) << "two meshes opened at once go to the pool's two workers";
     EXPECT_EQ(w["poolLastLevelsMatch"], json({true, true})) << w;
   }

@@ -120,8 +120,8 @@ export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangle
  * decodeTo(level) (meshes of an asset), levelForError(maxError) (resolves to a
  * level), update() (what the last decode call changed, as
  * ProgressiveMesh.update gives it, or null after a failure) and destroy(). A
- * call rejects only on misuse, or when a worker's module aborted; terminate()
- * stops the workers.
+ * call rejects only on misuse, when a worker's module aborted, or once its
+ * worker died or was stopped by terminate().
  */
 export async function createWorkerDecoder(workers, source, limits = {}) {
   const module = await compileModule(source);
@@ -145,6 +145,7 @@ class WorkerConnection {
     this.pending = new Map();  // request id -> { resolve, reject }
     this.nextId = 1;
     this.meshes = 0;           // open meshes and assets, for spreading new ones over a pool
+    this.dead = null;          // the error that stopped the worker, once it has
     const receive = (reply) => {
       const call = this.pending.get(reply.id);
       if (!call) return;
@@ -152,21 +153,25 @@ class WorkerConnection {
       if (reply.error !== undefined) call.reject(new Error(`pwmesh worker: ${reply.error}`));
       else call.resolve(reply);
     };
-    // A worker that dies fails every call still waiting for it.
-    const fail = (error) => {
-      for (const call of this.pending.values()) call.reject(error);
-      this.pending.clear();
-    };
     if (typeof worker.on === 'function') {  // node:worker_threads
       worker.on('message', receive);
-      worker.on('error', fail);
+      worker.on('error', (error) => this.stop(error));
+      worker.on('exit', (code) => this.stop(new Error(`pwmesh worker: it exited (code ${code})`)));
     } else {
       worker.addEventListener('message', (event) => receive(event.data));
-      worker.addEventListener('error', (event) => fail(new Error(`pwmesh worker: ${event.message || 'error'}`)));
+      worker.addEventListener('error', (event) => this.stop(new Error(`pwmesh worker: ${event.message || 'error'}`)));
     }
   }
 
+  // A worker that died or was terminated fails every call still waiting for it, and every later one.
+  stop(error) {
+    this.dead ??= error;
+    for (const call of this.pending.values()) call.reject(this.dead);
+    this.pending.clear();
+  }
+
   call(op, args = {}, transfer = []) {
+    if (this.dead) return Promise.reject(this.dead);
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject });
@@ -204,7 +209,7 @@ class WorkerDecoder {
   terminate() {
     for (const c of this.connections) {
       c.worker.terminate();
-      c.pending.clear();
+      c.stop(new Error('pwmesh worker: terminated'));
     }
   }
 }

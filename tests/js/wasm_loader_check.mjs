@@ -238,6 +238,10 @@ if (primitive.levels.length >= 2 && primitive.levels.every((l) => l.uri === ''))
   w.garbageAsset = (await remote.openAsset(garbage)).status.name;
   w.garbageAssetHere = decoder.openAsset(garbage).status.name;
   remote.terminate();
+  // Calls on a terminated decoder, and on a worker that dies before it answers, reject.
+  w.afterTerminate = await remote.openExtension(extension).then(() => 'resolved', (e) => e.message);
+  w.deadWorker = await createWorkerDecoder(new Worker('process.exit(3)', { eval: true }), readFileSync(wasmFile))
+    .then(() => 'resolved', (e) => e.message);
 
   // A pool of two: two meshes opened at once go to different workers, decode
   // concurrently, and end with the main thread decoder's last level.
