@@ -175,23 +175,11 @@ class PrimitiveStream {
     // The new vertices, in every attribute: this.attributes follows update.vertices.attributes.
     const { first: from, count } = update.vertices;
     if (count > 0)
-      this.attributes.forEach(({ itemSize, attribute }, i) => {
-        attribute.array.set(update.vertices.attributes[i].data, from * itemSize);
-        attribute.addUpdateRange(from * itemSize, count * itemSize);
-        attribute.needsUpdate = true;
-      });
+      this.attributes.forEach(({ itemSize, attribute }, i) => patch(attribute, update.vertices.attributes[i].data, from * itemSize));
     // Moved vertices (lifted levels): their positions only, as one range.
-    if (update.moved) {
-      const position = this.attributes[0].attribute;
-      position.array.set(update.moved.data, 3 * update.moved.first);
-      position.addUpdateRange(3 * update.moved.first, 3 * update.moved.count);
-      position.needsUpdate = true;
-    }
+    if (update.moved) patch(this.attributes[0].attribute, update.moved.data, 3 * update.moved.first);
     // Triangles, from the lowest rewritten one on.
-    const { first: lowest, data } = update.indices;
-    this.index.array.set(data, 3 * lowest);
-    this.index.addUpdateRange(3 * lowest, data.length);
-    this.index.needsUpdate = true;
+    patch(this.index, update.indices.data, 3 * update.indices.first);
 
     // The bounds of the decoded vertices: three.js would otherwise compute
     // them over the whole buffers, whose undecoded tail is zeros.
@@ -208,8 +196,9 @@ class PrimitiveStream {
   // The buffers, at the size of the last level to decode, replacing the fallback's.
   allocate(update, final) {
     const geometries = [...this.p.geometries];
-    const layout = update.vertices.attributes.map((a) => ({ name: ATTRIBUTE_NAMES[a.name] || a.name, itemSize: a.components }));
-    this.attributes = layout.map(({ name, itemSize }) => ({ name, itemSize, attribute: new BufferAttribute(new Float32Array(final.vertexCount * itemSize), itemSize) }));
+    this.attributes = update.vertices.attributes.map(({ name, components: itemSize }) => ({
+      name: ATTRIBUTE_NAMES[name] || name, itemSize, attribute: new BufferAttribute(new Float32Array(final.vertexCount * itemSize), itemSize),
+    }));
     this.index = new BufferAttribute(new Uint32Array(3 * final.triangleCount), 1);
     for (const geometry of geometries) {
       for (const a of this.attributes) geometry.setAttribute(a.name, a.attribute);
@@ -222,4 +211,11 @@ class PrimitiveStream {
     if (this.mesh) this.mesh.destroy();
     this.mesh = null;
   }
+}
+
+// Copies `data` into `attribute` from element `offset` on, and marks that range for upload.
+function patch(attribute, data, offset) {
+  attribute.array.set(data, offset);
+  attribute.addUpdateRange(offset, data.length);
+  attribute.needsUpdate = true;
 }

@@ -103,200 +103,6 @@ export async function createDecoder(source, { maxVertices = 1 << 22, maxTriangle
   return new Decoder(instance.exports, { maxVertices, maxTriangles });
 }
 
-/**
- * The same decoder in workers (pwmesh_worker.mjs), so that decoding never
- * blocks the thread that draws. `workers` is one Worker running
- * pwmesh_worker.mjs, or an array of them (a pool: each new mesh goes to the
- * worker with the fewest open meshes, so primitives decode in parallel). In a
- * page: `new Worker(new URL('./pwmesh_worker.mjs', import.meta.url), { type: 'module' })`;
- * in Node, a node:worker_threads Worker. `source` and `limits` are as for
- * createDecoder; the module is compiled once, here, and handed to each worker.
- *
- * Its openExtension(extension, { quantized }) resolves to { status, mesh },
- * and openAsset(bytes, { quantized }) to { status, asset }: the asset has
- * primitives() and destroy(), and createMesh(index) resolves to { status, mesh }.
- * The mesh has levelCount, level(k), decodedLevels, decodeNext(bytes)
- * (resolves to a status; the bytes are copied, so the caller's stay usable),
- * decodeTo(level) (meshes of an asset), levelForError(maxError) (resolves to a
- * level), update() (what the last decode call changed, as
- * ProgressiveMesh.update gives it, or null after a failure) and destroy(). A
- * call rejects only on misuse, when a worker's module aborted, or once its
- * worker died or was stopped by terminate().
- */
-export async function createWorkerDecoder(workers, source, limits = {}) {
-  const module = await compileModule(source);
-  const connections = (Array.isArray(workers) ? workers : [workers]).map((worker, index) => new WorkerConnection(worker, index));
-  if (connections.length === 0) throw new TypeError('pwmesh: createWorkerDecoder needs at least one worker');
-  await Promise.all(connections.map((c) => c.call('init', { module, limits })));
-  return new WorkerDecoder(connections);
-}
-
-// The bytes to post to a worker: a copy, so that transferring it leaves the
-// caller's bytes usable (a Node Buffer's slice() would not be a copy).
-function copyOf(bytes) {
-  return new Uint8Array(toBytes(bytes));
-}
-
-// Requests to one worker, each answered by the reply with its id.
-class WorkerConnection {
-  constructor(worker, index) {
-    this.worker = worker;
-    this.index = index;
-    this.pending = new Map();  // request id -> { resolve, reject }
-    this.nextId = 1;
-    this.meshes = 0;           // open meshes and assets, for spreading new ones over a pool
-    this.dead = null;          // the error that stopped the worker, once it has
-    const receive = (reply) => {
-      const call = this.pending.get(reply.id);
-      if (!call) return;
-      this.pending.delete(reply.id);
-      if (reply.error !== undefined) call.reject(new Error(`pwmesh worker: ${reply.error}`));
-      else call.resolve(reply);
-    };
-    if (typeof worker.on === 'function') {  // node:worker_threads
-      worker.on('message', receive);
-      worker.on('error', (error) => this.stop(error));
-      worker.on('exit', (code) => this.stop(new Error(`pwmesh worker: it exited (code ${code})`)));
-    } else {
-      worker.addEventListener('message', (event) => receive(event.data));
-      worker.addEventListener('error', (event) => this.stop(new Error(`pwmesh worker: ${event.message || 'error'}`)));
-    }
-  }
-
-  // A worker that died or was terminated fails every call still waiting for it, and every later one.
-  stop(error) {
-    this.dead ??= error;
-    for (const call of this.pending.values()) call.reject(this.dead);
-    this.pending.clear();
-  }
-
-  call(op, args = {}, transfer = []) {
-    if (this.dead) return Promise.reject(this.dead);
-    const id = this.nextId++;
-    return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject });
-      this.worker.postMessage({ id, op, ...args }, transfer);
-    });
-  }
-}
-
-class WorkerDecoder {
-  constructor(connections) {
-    this.connections = connections;
-  }
-
-  // The worker with the fewest open meshes and assets, counted before its
-  // reply, so that handles opened at once spread over the pool.
-  leastLoaded() {
-    const connection = this.connections.reduce((best, c) => (c.meshes < best.meshes ? c : best));
-    ++connection.meshes;
-    return connection;
-  }
-
-  async openExtension(extension, { quantized = false } = {}) {
-    const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
-    return adoptWorkerMesh(this.leastLoaded(), 'openExtension', { extension: json, quantized });
-  }
-
-  async openAsset(bytes, { quantized = false } = {}) {
-    const connection = this.leastLoaded();
-    const copy = copyOf(bytes);
-    const reply = await connection.call('openAsset', { bytes: copy, quantized }, [copy.buffer]);
-    if (!reply.asset) --connection.meshes;
-    return { status: reply.status, asset: reply.asset ? new WorkerAsset(connection, reply.asset, reply.primitives) : null };
-  }
-
-  terminate() {
-    for (const c of this.connections) {
-      c.worker.terminate();
-      c.stop(new Error('pwmesh worker: terminated'));
-    }
-  }
-}
-
-// A mesh made by `op` in the worker of `connection`, which the caller has
-// already counted it on (and which it is uncounted from if none is made).
-async function adoptWorkerMesh(connection, op, args) {
-  const reply = await connection.call(op, args);
-  if (!reply.mesh) --connection.meshes;
-  return { status: reply.status, mesh: reply.mesh ? new WorkerMesh(connection, reply.mesh, reply.levels) : null };
-}
-
-/** A .glb opened in a worker (see createWorkerDecoder); its meshes decode in the same worker. */
-class WorkerAsset {
-  constructor(connection, id, primitives) {
-    this.connection = connection;
-    this.id = id;
-    this.list = primitives;
-  }
-
-  primitives() { return this.list; }
-
-  createMesh(index) {
-    if (!this.id) throw new Error('pwmesh: the asset was destroyed');
-    ++this.connection.meshes;
-    return adoptWorkerMesh(this.connection, 'createMesh', { asset: this.id, index });
-  }
-
-  destroy() {
-    if (!this.id) return;
-    this.connection.call('destroyAsset', { asset: this.id }).catch(() => {});
-    --this.connection.meshes;
-    this.id = 0;
-  }
-}
-
-/** One progressive primitive decoded in a worker (see createWorkerDecoder). */
-class WorkerMesh {
-  constructor(connection, id, levels) {
-    this.connection = connection;
-    this.id = id;
-    this.levels = levels;
-    this.decodedLevels = 0;
-    this.lastUpdate = null;
-  }
-
-  live() {
-    if (!this.id) throw new Error('pwmesh: the mesh was destroyed');
-    return this.id;
-  }
-
-  get levelCount() { return this.levels.length; }
-  level(k) { return this.levels[k] || null; }
-
-  async decodeNext(bytes) {
-    const copy = copyOf(bytes);
-    return this.settle(await this.connection.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]));
-  }
-
-  async decodeTo(level) {
-    return this.settle(await this.connection.call('decodeTo', { mesh: this.live(), level }));
-  }
-
-  // A decode call's reply: keeps its level count and slices, returns its status.
-  settle(reply) {
-    this.decodedLevels = reply.decodedLevels;
-    this.lastUpdate = reply.update;
-    return reply.status;
-  }
-
-  update() { return this.lastUpdate; }
-
-  async levelForError(maxError) {
-    return (await this.connection.call('levelForError', { mesh: this.live(), maxError })).level;
-  }
-
-  destroy() {
-    if (!this.id) return;
-    this.connection.call('destroy', { mesh: this.id }).catch(() => {});
-    --this.connection.meshes;
-    this.id = 0;
-  }
-
-  /** Which worker of the pool decodes this mesh (its index in createWorkerDecoder's array). */
-  get worker() { return this.connection.index; }
-}
-
 class Decoder {
   constructor(exports, limits) {
     this.wasm = exports;
@@ -393,9 +199,8 @@ class Decoder {
    * failure. `quantized` as for openAsset.
    */
   openExtension(extension, { quantized = false } = {}) {
-    const json = typeof extension === 'string' ? extension : JSON.stringify(extension);
     return this.withScratch(PTR, (out) => {
-      const code = this.withBytes(this.encoder.encode(json), (pointer, size) =>
+      const code = this.withBytes(this.encoder.encode(extensionJson(extension)), (pointer, size) =>
         this.wasm.pwmesh_mesh_open_extension(pointer, size, 0, 0, this.optionsFor(quantized), out));
       return this.adoptMesh(code, this.data().getUint32(out, true));
     });
@@ -427,6 +232,11 @@ class Decoder {
       byteLength: Number(d.getBigUint64(pointer + LEVEL_INFO.byteLength, true)),
     };
   }
+}
+
+// The extension object as JSON text (it may be given parsed or as text).
+function extensionJson(extension) {
+  return typeof extension === 'string' ? extension : JSON.stringify(extension);
 }
 
 function toBytes(bytes) {
@@ -718,4 +528,193 @@ function boundsOf(positions, count) {
     radius2 = Math.max(radius2, dx * dx + dy * dy + dz * dz);
   }
   return { min, max, center, radius: Math.sqrt(radius2) };
+}
+
+/**
+ * The same decoder in workers (pwmesh_worker.mjs), so that decoding never
+ * blocks the thread that draws. `workers` is one Worker running
+ * pwmesh_worker.mjs, or an array of them (a pool: each new mesh goes to the
+ * worker with the fewest open meshes, so primitives decode in parallel). In a
+ * page: `new Worker(new URL('./pwmesh_worker.mjs', import.meta.url), { type: 'module' })`;
+ * in Node, a node:worker_threads Worker. `source` and `limits` are as for
+ * createDecoder; the module is compiled once, here, and handed to each worker.
+ *
+ * Its openExtension(extension, { quantized }) resolves to { status, mesh },
+ * and openAsset(bytes, { quantized }) to { status, asset }: the asset has
+ * primitives() and destroy(), and createMesh(index) resolves to { status, mesh }.
+ * The mesh has levelCount, level(k), decodedLevels, decodeNext(bytes)
+ * (resolves to a status; the bytes are copied, so the caller's stay usable),
+ * decodeTo(level) (meshes of an asset), levelForError(maxError) (resolves to a
+ * level), update() (what the last decode call changed, as
+ * ProgressiveMesh.update gives it, or null after a failure) and destroy(). A
+ * call rejects only on misuse, when a worker's module aborted, or once its
+ * worker died or was stopped by terminate().
+ */
+export async function createWorkerDecoder(workers, source, limits = {}) {
+  const module = await compileModule(source);
+  const connections = (Array.isArray(workers) ? workers : [workers]).map((worker, index) => new WorkerConnection(worker, index));
+  if (connections.length === 0) throw new TypeError('pwmesh: createWorkerDecoder needs at least one worker');
+  await Promise.all(connections.map((c) => c.call('init', { module, limits })));
+  return new WorkerDecoder(connections);
+}
+
+// The bytes to post to a worker: a copy, so that transferring it leaves the
+// caller's bytes usable (a Node Buffer's slice() would not be a copy).
+function copyOf(bytes) {
+  return new Uint8Array(toBytes(bytes));
+}
+
+// Requests to one worker, each answered by the reply with its id.
+class WorkerConnection {
+  constructor(worker, index) {
+    this.worker = worker;
+    this.index = index;
+    this.pending = new Map();  // request id -> { resolve, reject }
+    this.nextId = 1;
+    this.handles = 0;          // open meshes and assets, for spreading new ones over a pool
+    this.dead = null;          // the error that stopped the worker, once it has
+    const receive = (reply) => {
+      const call = this.pending.get(reply.id);
+      if (!call) return;
+      this.pending.delete(reply.id);
+      if (reply.error !== undefined) call.reject(new Error(`pwmesh worker: ${reply.error}`));
+      else call.resolve(reply);
+    };
+    if (typeof worker.on === 'function') {  // node:worker_threads
+      worker.on('message', receive);
+      worker.on('error', (error) => this.stop(error));
+      worker.on('exit', (code) => this.stop(new Error(`pwmesh worker: it exited (code ${code})`)));
+    } else {
+      worker.addEventListener('message', (event) => receive(event.data));
+      worker.addEventListener('error', (event) => this.stop(new Error(`pwmesh worker: ${event.message || 'error'}`)));
+    }
+  }
+
+  // A worker that died or was terminated fails every call still waiting for it, and every later one.
+  stop(error) {
+    this.dead ??= error;
+    for (const call of this.pending.values()) call.reject(this.dead);
+    this.pending.clear();
+  }
+
+  // A request that makes a mesh or an asset: its reply's `handle`, or none.
+  // Counted before the reply, so that handles opened at once spread over a pool.
+  async make(op, args, transfer = []) {
+    ++this.handles;
+    try {
+      const reply = await this.call(op, args, transfer);
+      if (!reply.handle) --this.handles;
+      return reply;
+    } catch (error) {
+      --this.handles;
+      throw error;
+    }
+  }
+
+  release(handle) {
+    --this.handles;
+    this.call('destroy', { handle }).catch(() => {});  // a dead worker has freed it already
+  }
+
+  call(op, args = {}, transfer = []) {
+    if (this.dead) return Promise.reject(this.dead);
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject });
+      this.worker.postMessage({ id, op, ...args }, transfer);
+    });
+  }
+}
+
+class WorkerDecoder {
+  constructor(connections) {
+    this.connections = connections;
+  }
+
+  // The worker with the fewest open meshes and assets.
+  leastLoaded() {
+    return this.connections.reduce((best, c) => (c.handles < best.handles ? c : best));
+  }
+
+  async openExtension(extension, { quantized = false } = {}) {
+    const connection = this.leastLoaded();
+    const reply = await connection.make('openExtension', { extension: extensionJson(extension), quantized });
+    return { status: reply.status, mesh: reply.handle ? new WorkerMesh(connection, reply.handle, reply.levels) : null };
+  }
+
+  async openAsset(bytes, { quantized = false } = {}) {
+    const connection = this.leastLoaded();
+    const copy = copyOf(bytes);
+    const reply = await connection.make('openAsset', { bytes: copy, quantized }, [copy.buffer]);
+    return { status: reply.status, asset: reply.handle ? new WorkerAsset(connection, reply.handle, reply.primitives) : null };
+  }
+
+  terminate() {
+    for (const c of this.connections) {
+      c.worker.terminate();
+      c.stop(new Error('pwmesh worker: terminated'));
+    }
+  }
+}
+
+// A handle in a worker: Handle's live() and destroy(), which frees it there.
+class WorkerHandle extends Handle {
+  constructor(connection, handle, kind) {
+    super(connection, handle, kind, (h) => connection.release(h));
+  }
+
+  get connection() { return this.decoder; }  // Handle's owner: here the worker's connection
+}
+
+/** A .glb opened in a worker (see createWorkerDecoder); its meshes decode in the same worker. */
+class WorkerAsset extends WorkerHandle {
+  constructor(connection, handle, primitives) {
+    super(connection, handle, 'asset');
+    this.list = primitives;
+  }
+
+  primitives() { return this.list; }
+
+  async createMesh(index) {
+    const reply = await this.connection.make('createMesh', { asset: this.live(), index });
+    return { status: reply.status, mesh: reply.handle ? new WorkerMesh(this.connection, reply.handle, reply.levels) : null };
+  }
+}
+
+/** One progressive primitive decoded in a worker (see createWorkerDecoder). */
+class WorkerMesh extends WorkerHandle {
+  constructor(connection, handle, levels) {
+    super(connection, handle, 'mesh');
+    this.levels = levels;
+    this.decodedLevels = 0;
+    this.lastUpdate = null;
+  }
+
+  get levelCount() { return this.levels.length; }
+  level(k) { return this.levels[k] || null; }
+
+  async decodeNext(bytes) {
+    const copy = copyOf(bytes);
+    return this.settle(await this.connection.call('decodeNext', { mesh: this.live(), bytes: copy }, [copy.buffer]));
+  }
+
+  async decodeTo(level) {
+    return this.settle(await this.connection.call('decodeTo', { mesh: this.live(), level }));
+  }
+
+  // A decode call's reply: keeps its level count and slices, returns its status.
+  settle(reply) {
+    this.decodedLevels = reply.decodedLevels;
+    this.lastUpdate = reply.update;
+    return reply.status;
+  }
+
+  update() { return this.lastUpdate; }
+
+  async levelForError(maxError) {
+    return (await this.connection.call('levelForError', { mesh: this.live(), maxError })).level;
+  }
+
+  /** Which worker of the pool decodes this mesh (its index in createWorkerDecoder's array). */
+  get worker() { return this.connection.index; }
 }

@@ -15,30 +15,33 @@ import { createDecoder } from './pwmesh_loader.mjs';
 const port = typeof self === 'object' && typeof self.postMessage === 'function' ? self : (await import('node:worker_threads')).parentPort;
 
 let decoder = null;
-const meshes = new Map();  // id -> ProgressiveMesh
-const assets = new Map();  // id -> Asset
+const handles = new Map();  // id -> Asset or ProgressiveMesh (their `kind` says which)
 let nextHandle = 1;
 
-function handleOf(map, id, kind) {
-  const handle = map.get(id);
-  if (!handle) throw new Error(`no ${kind} ${id} in this worker`);
+function keep(handle) {
+  const id = nextHandle++;
+  handles.set(id, handle);
+  return id;
+}
+
+function handleOf(id, kind) {
+  const handle = handles.get(id);
+  if (!handle || handle.kind !== kind) throw new Error(`no ${kind} ${id} in this worker`);
   return handle;
 }
-const meshOf = (id) => handleOf(meshes, id, 'mesh');
+const meshOf = (id) => handleOf(id, 'mesh');
 
 function initialized() {
   if (!decoder) throw new Error('the worker decoder was not initialized');
   return decoder;
 }
 
-// A new mesh's id and level table, for the reply that hands it over.
+// A new mesh's handle and level table, for the reply that hands it over.
 function adoptMesh(status, mesh) {
   if (!mesh) return { status };
-  const id = nextHandle++;
-  meshes.set(id, mesh);
   const levels = [];
   for (let k = 0; k < mesh.levelCount; ++k) levels.push(mesh.level(k));
-  return { status, mesh: id, levels };
+  return { status, handle: keep(mesh), levels };
 }
 
 // A decode call's reply: its status, and the slices it changed (copies, to transfer).
@@ -58,18 +61,11 @@ const operations = {
   openAsset({ bytes, quantized }) {
     const { status, asset } = initialized().openAsset(bytes, { quantized });
     if (!asset) return { status };
-    const id = nextHandle++;
-    assets.set(id, asset);
-    return { status, asset: id, primitives: asset.primitives() };
+    return { status, handle: keep(asset), primitives: asset.primitives() };
   },
   createMesh({ asset, index }) {
-    const { status, mesh } = handleOf(assets, asset, 'asset').createMesh(index);
+    const { status, mesh } = handleOf(asset, 'asset').createMesh(index);
     return adoptMesh(status, mesh);
-  },
-  destroyAsset({ asset }) {
-    handleOf(assets, asset, 'asset').destroy();
-    assets.delete(asset);
-    return {};
   },
   decodeNext({ mesh, bytes }) {
     const m = meshOf(mesh);
@@ -82,9 +78,11 @@ const operations = {
   levelForError({ mesh, maxError }) {
     return { level: meshOf(mesh).levelForError(maxError) };
   },
-  destroy({ mesh }) {
-    meshOf(mesh).destroy();
-    meshes.delete(mesh);
+  destroy({ handle }) {
+    const h = handles.get(handle);
+    if (!h) throw new Error(`no handle ${handle} in this worker`);
+    h.destroy();
+    handles.delete(handle);
     return {};
   },
 };
