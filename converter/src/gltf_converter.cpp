@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -404,7 +403,7 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
   if (options.progress) options.progress(0, trianglesTotal);
   // The threads left over from the primitives measure each primitive's levels (a single primitive gets them all).
   const unsigned primitiveThreads = threadsFor(jobs.size(), options.threads);
-  const unsigned levelThreads = std::max(1u, threadsFor(SIZE_MAX, options.threads) / primitiveThreads);
+  const unsigned levelThreads = std::max(1u, threadCount(options.threads) / primitiveThreads);
   parallelFor(jobs, primitiveThreads, [&](size_t i) {
     outcomes[i] = encodePrimitiveLevels(scene.primitives[i], options, [&, i](double fraction) { reportProgress(i, fraction); }, levelThreads);
   });

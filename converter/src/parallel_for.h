@@ -15,11 +15,14 @@
 
 namespace pwmesh {
 
+// The threads `requested` means: itself, or one per core for 0.
+inline unsigned threadCount(unsigned requested) {
+  return requested != 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
+}
+
 // The threads to use for `jobs` jobs when `requested` (0: one per core) were asked for.
 inline unsigned threadsFor(size_t jobs, unsigned requested) {
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const size_t wanted = requested == 0 ? cores : requested;
-  return static_cast<unsigned>(std::max<size_t>(1, std::min(wanted, jobs)));
+  return static_cast<unsigned>(std::max<size_t>(1, std::min<size_t>(threadCount(requested), jobs)));
 }
 
 // Calls work(order[0]), work(order[1]), ... on up to `threads` threads (this one
