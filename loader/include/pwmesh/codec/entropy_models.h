@@ -31,11 +31,14 @@ struct BitModel {
                                            5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 6};
     return kShift[uses];
   }
+  // Both outcomes are computed and one is kept, so that the decoder has no
+  // branch on the bit here (see RangeDecoder::codeBit).
   void update(int bit) {
     const int s = shift();
-    if (bit == 0) p = static_cast<uint16_t>(p + ((kProbOne - p) >> s));
-    else p = static_cast<uint16_t>(p - (p >> s));
-    if (uses < 31) ++uses;
+    const uint32_t toZero = p + ((kProbOne - p) >> s), toOne = p - (p >> s);
+    const uint32_t mask = 0u - static_cast<uint32_t>(bit);
+    p = static_cast<uint16_t>((toZero & ~mask) | (toOne & mask));
+    uses = static_cast<uint8_t>(uses + (uses < 31 ? 1 : 0));
   }
 };
 

@@ -12,8 +12,10 @@ constexpr int32_t kBoundary = -1;     // half-edge with no twin
 constexpr int32_t kNonManifold = -2;  // edge shared by more than two triangles, or inconsistently oriented
 
 // Half-edge h belongs to triangle h / 3 and runs from corner h to the next corner.
-inline uint32_t nextHalfEdge(uint32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
-inline uint32_t prevHalfEdge(uint32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
+// Written as arithmetic, not as a choice: the walks ask for these at every
+// step, and a branch on h % 3 is one the processor cannot predict.
+inline uint32_t nextHalfEdge(uint32_t h) { return h + 1 - 3 * static_cast<uint32_t>(h % 3 == 2); }
+inline uint32_t prevHalfEdge(uint32_t h) { return h - 1 + 3 * static_cast<uint32_t>(h % 3 == 0); }
 
 // Heap bytes a vector holds: its capacity, not its size.
 template <class T>

@@ -18,22 +18,18 @@ class RangeDecoder {
     for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | nextByte();
   }
 
-  // Decodes one bit with an adaptive probability and updates it.
+  // Decodes one bit with an adaptive probability and updates it. Without
+  // branches: half the bits of a detail's exponent are near even odds, and a
+  // mispredicted branch costs more than both outcomes' arithmetic.
   int codeBit(BitModel& m, int /*unused*/ = 0) {
     const uint32_t bound = (range_ >> kProbBits) * m.p;
-    int bit;
-    if (code_ < bound) {
-      range_ = bound;
-      m.update(0);
-      bit = 0;
-    } else {
-      code_ -= bound;
-      range_ -= bound;
-      m.update(1);
-      bit = 1;
-    }
+    const uint32_t bit = code_ >= bound ? 1u : 0u;
+    const uint32_t mask = 0u - bit;
+    code_ -= bound & mask;
+    range_ = (bound & ~mask) | ((range_ - bound) & mask);
+    m.update(static_cast<int>(bit));
     normalize();
-    return bit;
+    return static_cast<int>(bit);
   }
 
   // Decodes `count` (<= 24) equiprobable bits, most significant first, in

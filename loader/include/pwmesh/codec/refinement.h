@@ -102,8 +102,10 @@ inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const in
   // self / mean(others), in tenths, against thresholds 0.8, 1.0, ..., 2.7.
   static constexpr int kTenths[kSplitLengthBuckets - 1] = {8, 10, 12, 14, 16, 18, 20, 23, 27};
   const int64_t scaled = self * count * 10;
+  // The thresholds rise, so the bucket is how many of them `scaled` reaches
+  // (counted without branches).
   int bucket = 0;
-  while (bucket < kSplitLengthBuckets - 1 && scaled >= others * kTenths[bucket]) ++bucket;
+  for (int i = 0; i < kSplitLengthBuckets - 1; ++i) bucket += scaled >= others * kTenths[i] ? 1 : 0;
   return ((longest * 2 + (twin < 0 ? 1 : 0)) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
 }
 
@@ -115,9 +117,9 @@ inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const in
 // triangle on this side, `across` those of the triangle beyond's other two.
 inline int sideContext(int kind, int step, const int64_t crossing[3], const int64_t across[2], int64_t splitLength) {
   static constexpr int kTwentieths[kSideLengthBuckets - 1] = {5, 9, 14, 20};  // ratio of squared lengths
-  int bucket = 0;
+  int bucket = 0;  // as in splitContext: the thresholds rise
   const int64_t crossed = crossing[0] * 20;
-  while (bucket < kSideLengthBuckets - 1 && crossed >= splitLength * kTwentieths[bucket]) ++bucket;
+  for (int i = 0; i < kSideLengthBuckets - 1; ++i) bucket += crossed >= splitLength * kTwentieths[i] ? 1 : 0;
   const bool crossingLongest = crossing[0] > crossing[1] && crossing[0] > crossing[2];
   const bool acrossLongest = crossing[0] > across[0] && crossing[0] > across[1];
   const int longest = (crossingLongest ? 2 : 0) + (acrossLongest ? 1 : 0);
@@ -204,8 +206,8 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   if (Coder::kIsEncoder && m != knownM) return 0;
 
   // P0..P(m+1) is the front in order, then the back reversed (nf + nb = m + 2),
-  // and the outer edges likewise (nfo + nbo = m + 1). Appended one by one:
-  // resize would zero-fill through an out-of-line call, per side.
+  // and the outer edges likewise (nfo + nbo = m + 1). Appended a range at a
+  // time: push_back would write the vector's end back to memory per element.
   const size_t base = s.polygon.size();
   for (int i = 0; i < nf; ++i) s.polygon.push_back(front[i]);
   for (int i = nb - 1; i >= 0; --i) s.polygon.push_back(back[i]);
