@@ -26,3 +26,15 @@ add_test(NAME package_install_and_build_samples
           -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
           "-DEXTRA_FLAGS=${PWMESH_PACKAGE_TEST_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
 set_tests_properties(package_install_and_build_samples PROPERTIES TIMEOUT 600)
+
+# scripts/decoder_ab.sh builds this revision's decoder and the working tree's
+# into one process; on a bundled sample, both must give the same mesh. Not in
+# the sanitizer build: the script compiles its own optimized decoders.
+if(NOT PWMESH_SANITIZE)
+  add_test(NAME decoder_ab_script
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/decoder_ab.sh --base HEAD --pairs 2 --pwmesh $<TARGET_FILE:pwmesh>
+            ${PROJECT_SOURCE_DIR}/samples/spot.obj)
+  set_tests_properties(decoder_ab_script PROPERTIES TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "spot\\.pwm \\|[^\n]*\\| yes \\|"
+    FAIL_REGULAR_EXPRESSION "\\| NO \\|")
+endif()
