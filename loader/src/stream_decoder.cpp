@@ -5,6 +5,7 @@
 
 #include "pwmesh/codec/attribute_coding.h"
 #include "pwmesh/codec/range_decoder.h"
+#include "huge_pages.h"
 
 namespace pwmesh::codec {
 
@@ -100,6 +101,11 @@ void StreamDecoder::reserveFor(uint32_t lastLevel) {
     mesh_.wedgeVertex.reserve(e.wedgeCount);
     mesh_.wedgeValues.reserve(size_t(e.wedgeCount) * size_t(mesh_.attributeStride));
   }
+  // What the walks read at random (huge_pages.h); small meshes are left as they are.
+  adviseHugePages(mesh_.positions);
+  adviseHugePages(mesh_.triangles);
+  adviseHugePages(mesh_.twins);
+  adviseHugePages(mesh_.cornerWedges);
 }
 
 Status StreamDecoder::decodeStream(const uint8_t* data, size_t size, uint32_t lastLevel) {

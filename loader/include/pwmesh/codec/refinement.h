@@ -335,8 +335,10 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   uint32_t lengthsOf = UINT32_MAX;
   s.marksDirty = true;  // until every split has unmarked its vertices
   for (uint32_t h = 0; h < halfEdges; ++h) {
-    // Reaching each edge's twin triangle and its apex vertex misses the cache
-    // on large meshes: ask for them a few edges ahead (5% faster on feline).
+    // Reaching each edge's twin triangle, its apex vertex and whether it is in
+    // a hole misses the cache on large meshes: ask for them a few edges ahead
+    // (5% faster on feline; the hole mark, 1% more on feline and about 3% on
+    // a mesh of 2 million triangles: scripts/decoder_ab.sh).
     if (h + 2 * kPrefetchAhead < halfEdges) {
       const int32_t t = mesh.twins[h + 2 * kPrefetchAhead];
       if (t >= 0) detail::prefetch(&mesh.triangles[static_cast<uint32_t>(t)]);
@@ -347,6 +349,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
       if (t >= 0) {
         detail::prefetch(&mesh.positions[3 * size_t(mesh.triangles[prevHalfEdge(static_cast<uint32_t>(t))])]);
         detail::prefetch(&mesh.twins[static_cast<uint32_t>(t) - static_cast<uint32_t>(t) % 3]);
+        detail::prefetch(&s.consumed[static_cast<uint32_t>(t) / 3]);
       }
     }
     if (s.consumed[h / 3]) {
