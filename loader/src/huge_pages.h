@@ -15,8 +15,12 @@ namespace pwmesh::codec {
 // call (or refuses), nothing changes, and the decoded bytes never do.
 void adviseHugePages(const void* data, size_t bytes);
 
+// v.reserve(n), with the hint on the new block when it had to grow (an
+// unchanged block was advised when it was made).
 template <class T>
-void adviseHugePages(const std::vector<T>& v) {
+void reserveWithHugePages(std::vector<T>& v, size_t n) {
+  if (v.capacity() >= n) return;
+  v.reserve(n);
   adviseHugePages(v.data(), v.capacity() * sizeof(T));
 }
 

@@ -90,22 +90,18 @@ void StreamDecoder::reserveFor(uint32_t lastLevel) {
   // The counts were checked against the limits when the header was read.
   const uint32_t last = static_cast<uint32_t>(std::min<size_t>(lastLevel, header_.levels.size() - 1));
   const LevelEntry& e = header_.levels[last];
-  mesh_.positions.reserve(3 * size_t(e.vertexCount));
-  mesh_.triangles.reserve(3 * size_t(e.triangleCount));
+  // What the walks read at random gets huge pages where it is large enough (huge_pages.h).
+  reserveWithHugePages(mesh_.positions, 3 * size_t(e.vertexCount));
+  reserveWithHugePages(mesh_.triangles, 3 * size_t(e.triangleCount));
   // The final level neither walks nor keeps the twins of its own triangles.
   const uint32_t walked = last > 0 && last + 1 == header_.levels.size() ? last - 1 : last;
-  mesh_.twins.reserve(3 * size_t(header_.levels[walked].triangleCount));
+  reserveWithHugePages(mesh_.twins, 3 * size_t(header_.levels[walked].triangleCount));
   if (mesh_.adaptive) mesh_.precisionShift.reserve(e.vertexCount);
   if (mesh_.hasWedges()) {
-    mesh_.cornerWedges.reserve(3 * size_t(e.triangleCount));
+    reserveWithHugePages(mesh_.cornerWedges, 3 * size_t(e.triangleCount));
     mesh_.wedgeVertex.reserve(e.wedgeCount);
     mesh_.wedgeValues.reserve(size_t(e.wedgeCount) * size_t(mesh_.attributeStride));
   }
-  // What the walks read at random (huge_pages.h); small meshes are left as they are.
-  adviseHugePages(mesh_.positions);
-  adviseHugePages(mesh_.triangles);
-  adviseHugePages(mesh_.twins);
-  adviseHugePages(mesh_.cornerWedges);
 }
 
 Status StreamDecoder::decodeStream(const uint8_t* data, size_t size, uint32_t lastLevel) {
