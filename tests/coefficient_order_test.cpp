@@ -90,5 +90,60 @@ TEST(CoefficientOrder, EverySignContextHasAModel) {
   for (int c = 0; c < kSignContexts; ++c) EXPECT_TRUE(seen[c]) << "sign context " << c << " is never used";
 }
 
+
+// Spec A.7.6, roundDiv: halves go up, towards +infinity, whatever the signs.
+TEST(PlaneCorrection, RoundedDivisionTakesHalvesUp) {
+  EXPECT_EQ(detail::roundedDivision(5, 2), 3);    // 2.5
+  EXPECT_EQ(detail::roundedDivision(-5, 2), -2);  // -2.5
+  EXPECT_EQ(detail::roundedDivision(5, -2), -2);  // -2.5
+  EXPECT_EQ(detail::roundedDivision(-5, -2), 3);  // 2.5
+  EXPECT_EQ(detail::roundedDivision(7, 3), 2);    // 2.33
+  EXPECT_EQ(detail::roundedDivision(-7, 3), -2);  // -2.33
+  EXPECT_EQ(detail::roundedDivision(-8, 3), -3);  // -2.67
+  EXPECT_EQ(detail::roundedDivision(0, -5), 0);
+}
+
+int64_t correctionFor(int64_t x, int64_t y, int64_t z, int64_t second, int64_t third, int w) {
+  const int64_t normal[3] = {x, y, z};
+  __int128 sq[3];
+  int order[3];
+  detail::axesByNormal(normal, sq, order);
+  return detail::planeCorrection(normal, order, second, third, w);
+}
+
+// A detail in the plane normal to (2, -3, 6) is (3, 0, -1): the axes go z, y,
+// x, and the full correction of z from y = 0 and x = 3 is exactly -1.
+TEST(PlaneCorrection, ADetailInTheTangentPlaneIsPredictedExactly) {
+  EXPECT_EQ(correctionFor(2, -3, 6, 0, 3, 4), -1);
+  // The same direction at the size of a real normal (over 20 bits, so cut).
+  EXPECT_EQ(correctionFor(2 * (int64_t(1) << 38), -3 * (int64_t(1) << 38), 6 * (int64_t(1) << 38), 0, 3, 4), -1);
+  // And with the orientation flipped: the plane is the same.
+  EXPECT_EQ(correctionFor(-2, 3, -6, 0, 3, 4), -1);
+  // Tilted 45 degrees about y: order x, z, y; the plane x + z = 0 gives x = -z.
+  EXPECT_EQ(correctionFor(1, 0, 1, 3, 5, 4), -3);
+  EXPECT_EQ(correctionFor(1, 0, 1, 3, 5, 2), -1);  // -1.5, halves up
+  EXPECT_EQ(correctionFor(1, 0, 1, 3, 5, 1), -1);  // -0.75
+}
+
+TEST(PlaneCorrection, NothingWithoutAWeightOrANormal) {
+  EXPECT_EQ(correctionFor(2, -3, 6, 100, -70, 0), 0);
+  EXPECT_EQ(correctionFor(0, 0, 0, 100, -70, 4), 0);
+  EXPECT_EQ(correctionFor(0, 0, 5, 100, -70, 4), 0);  // a plane along the axes needs none
+}
+
+// A hostile stream can give the largest coefficients with the largest normal
+// the positions allow, both terms of the same sign: the correction stays
+// within int64 (UBSan checks) and about the sum of the other two coefficients
+// (the cut normal's components differ by one unit in 2^20).
+TEST(PlaneCorrection, StaysBoundedOnTheLargestValues) {
+  const int64_t big = (int64_t(1) << 42) - 1, coefficient = (int64_t(1) << 24) - 1;
+  for (int64_t sx : {-1, 1})
+    for (int64_t sy : {-1, 1}) {
+      const int64_t c = correctionFor(big, sx * big, sy * big, sx * coefficient, sy * coefficient, 4);
+      EXPECT_LE(c, -2 * coefficient + 64);
+      EXPECT_GE(c, -2 * coefficient - 64);
+    }
+}
+
 }  // namespace
 }  // namespace pwmesh::codec

@@ -244,9 +244,9 @@ TEST(LoaderCApi, FailuresLeaveAHandleWithTheMessage) {
   EXPECT_STRNE(pwmesh_asset_error(asset), "");
   pwmesh_asset_destroy(asset);
 
-  EXPECT_EQ(pwmesh_mesh_open_extension("{\"version\":9}", 13, nullptr, nullptr, nullptr, &mesh), PWMESH_UNSUPPORTED_VERSION);
+  EXPECT_EQ(pwmesh_mesh_open_extension("{\"version\":99}", 14, nullptr, nullptr, nullptr, &mesh), PWMESH_UNSUPPORTED_VERSION);
   ASSERT_NE(mesh, nullptr);
-  EXPECT_NE(std::string(pwmesh_mesh_error(mesh)).find("version 9"), std::string::npos);
+  EXPECT_NE(std::string(pwmesh_mesh_error(mesh)).find("version 99"), std::string::npos);
   EXPECT_EQ(pwmesh_mesh_level_count(mesh), 0u);
   EXPECT_EQ(pwmesh_mesh_decode_to(mesh, 0), PWMESH_INVALID_ARGUMENT);
   pwmesh_mesh_destroy(mesh);

@@ -2,6 +2,7 @@
 // mesh and every level from coarse to fine by running the decoder's own code
 // (refinement.h, base_mesh_coder.h) with an oracle that knows the answers.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -145,6 +146,18 @@ struct LevelOracle {
     if (lifted) return lifted->details[3 * size_t(order[i]) + size_t(axis)];
     return (grid[3 * size_t(removed[order[i]].vertex) + size_t(axis)] >> shift(i)) - prediction;
   }
+  // The plane correction weight (level_geometry.h): the one under which the
+  // first coefficients' estimated bits are fewest, the first of equals.
+  void addPlaneCandidates(const int64_t* firstByWeight) {
+    for (int w = 0; w < codec::kPlaneWeights; ++w) planeBits[size_t(w)] += estimatedBits(std::abs(firstByWeight[w]));
+  }
+  int planeWeight() const {
+    int best = 0;
+    for (int w = 1; w < codec::kPlaneWeights; ++w)
+      if (planeBits[size_t(w)] < planeBits[size_t(best)]) best = w;
+    return best;
+  }
+  std::array<double, codec::kPlaneWeights> planeBits{};
 };
 
 // How much a removal's distance from the surface weighs against its midpoint

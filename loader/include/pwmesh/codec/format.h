@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 8: the constants and the level table. The
+// The pwmesh bitstream, version 9: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -24,8 +24,9 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // may lift (kFlagLifting, lifting.h); 7: a new vertex's coefficients follow
 // the axes in order of the normal estimate, and the first one's sign predicts
 // the others' (level_geometry.h, axesByNormal); 8: a level may be a
-// subdivision level, which undoes a 1:4 subdivision at once (subdivision_level.h).
-constexpr uint8_t kVersionMajor = 8;
+// subdivision level, which undoes a 1:4 subdivision at once (subdivision_level.h);
+// 9: each level weighs a plane correction of the first coefficient (level_geometry.h, planeCorrection).
+constexpr uint8_t kVersionMajor = 9;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision

@@ -37,6 +37,35 @@ inline void axesByNormal(const int64_t normal[3], __int128 sq[3], int order[3]) 
   if (sq[order[1]] > sq[order[0]]) std::swap(order[0], order[1]);
 }
 
+// Rounded n / d for d != 0, halves up (towards +infinity), for either sign.
+inline int64_t roundedDivision(int64_t n, int64_t d) {
+  if (d < 0) {
+    n = -n;
+    d = -d;
+  }
+  const int64_t twice = 2 * n + d, den = 2 * d;
+  return twice >= 0 ? twice / den : -((-twice + den - 1) / den);  // floor
+}
+
+// The plane correction of a new vertex's first coefficient (axis order[0]):
+// w/4 of the value a detail lying in the plane normal to `normal` would have
+// there, given its components `second` and `third` on the other two axes.
+// A detail is mostly a slip along the surface, and on a surface tilted
+// against the axes a slip moves every axis, the normal's main axis too; the
+// decoder reads the first coefficient less this correction. The normal is cut
+// to 20 bits first (its direction is what counts) so that the products fit 64
+// bits: |second|, |third| < 2^24 give |w n second| < 2^47.
+inline int64_t planeCorrection(const int64_t normal[3], const int order[3], int64_t second, int64_t third, int w) {
+  const int64_t largest = normal[order[0]] < 0 ? -normal[order[0]] : normal[order[0]];
+  if (w == 0 || largest == 0) return 0;
+  int cut = 0;
+  while ((largest >> cut) >= (int64_t(1) << 20)) ++cut;
+  // Floor division by 2^cut, for either sign.
+  auto reduced = [&](int64_t v) { return v >= 0 ? v >> cut : -((-v + (int64_t(1) << cut) - 1) >> cut); };
+  const int64_t n0 = reduced(normal[order[0]]), n1 = reduced(normal[order[1]]), n2 = reduced(normal[order[2]]);
+  return roundedDivision(-w * (n1 * second + n2 * third), 4 * n0);
+}
+
 // The sign model of the coefficient coded `rank`th (axis order[rank]), whose
 // share of the normal is `share`, after the coefficients d of the earlier
 // ranks. The first axis, or any axis while the first coefficient is 0: the
@@ -58,6 +87,45 @@ inline int coefficientSignContext(const int64_t normal[3], const int order[3], c
 inline int coefficientClass(int32_t v) {
   const uint32_t a = v < 0 ? static_cast<uint32_t>(-int64_t(v)) : static_cast<uint32_t>(v);
   return a == 0 ? 0 : (a < 4 ? 1 : 2);
+}
+
+// What a new vertex's coefficients are read against: its prediction (when
+// `predict`: a lifted level predicts later), the span of its split edge, and
+// the normal estimate. The detail mostly lies along the surface normal,
+// estimated from the split edge and the two apexes: its axis shares select
+// the models and its sign (the surface is oriented) hints at the detail's
+// sign. `sidesOut`, when given, receives the split's sides.
+struct VertexFrame {
+  int32_t prediction[3] = {0, 0, 0};
+  int64_t span = 0;
+  int64_t normal[3] = {0, 0, 0};
+};
+
+inline void vertexFrame(const MeshState& mesh, const RefinementScratch& s, const SplitRecord& r, bool predict, int weightT,
+                        int weightU, int32_t maxValue, VertexFrame& f, SplitSides* sidesOut = nullptr) {
+  const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
+  for (int k = 0; k < 3; ++k) {
+    const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
+    f.span = std::max<int64_t>(f.span, pa > pb ? pa - pb : pb - pa);
+  }
+  SplitSides local;
+  SplitSides& sides = sidesOut ? *sidesOut : local;
+  sidesOf(mesh, s, r, sides);
+  if (predict) {
+    PredictionInputs inputs;
+    gatherPredictionInputs(mesh, r.firstHalfEdge, sides.P[0], r.sideCount[0], sides.P[1], r.sideCount[1], weightU > 0, inputs);
+    for (int k = 0; k < 3; ++k) f.prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
+  }
+  const uint32_t x = sides.P[0][r.sideCount[0]];
+  int64_t across[3], edge[3];
+  for (int k = 0; k < 3; ++k) {
+    const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
+    edge[k] = pb - pa;
+    across[k] = r.sideCount[1] ? px - mesh.positions[3 * sides.P[1][r.sideCount[1]] + k] : 2 * px - pa - pb;
+  }
+  f.normal[0] = edge[1] * across[2] - edge[2] * across[1];
+  f.normal[1] = edge[2] * across[0] - edge[0] * across[2];
+  f.normal[2] = edge[0] * across[1] - edge[1] * across[0];
 }
 
 // Reads (or writes) the geometry of the level whose splits `s` holds, and
@@ -85,6 +153,27 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
       lift = 1 + static_cast<int>(coder.codeDirect(kLiftingWeightBits, static_cast<uint32_t>(known - 1)));
   }
   const int32_t maxValue = static_cast<int32_t>(grid.maxValue());
+  // The level's plane correction weight, which the encoder estimates from the
+  // level's true details (each split's frame is computed again below).
+  int planeWeight = 0;
+  if constexpr (Coder::kIsEncoder) {
+    for (uint32_t i = 0; i < static_cast<uint32_t>(s.splits.size()); ++i) {
+      VertexFrame f;
+      vertexFrame(mesh, s, s.splits[i], lift == 0, weightT, weightU, maxValue, f);
+      const int shift = mesh.adaptive ? oracle.shift(i) : 0;
+      int64_t truth[3];
+      for (int k = 0; k < 3; ++k) truth[k] = oracle.coefficient(i, k, f.prediction[k] >> shift);
+      __int128 sq[3];
+      int order[3];
+      detail::axesByNormal(f.normal, sq, order);
+      int64_t first[kPlaneWeights];
+      for (int w = 0; w < kPlaneWeights; ++w)
+        first[w] = truth[order[0]] - detail::planeCorrection(f.normal, order, truth[order[1]], truth[order[2]], w);
+      oracle.addPlaneCandidates(first);
+    }
+    planeWeight = oracle.planeWeight();
+  }
+  planeWeight = coder.codeSymbol(models.planeWeight, planeWeight);
   const PositionBounds bounds = positionBounds(grid.maxValue(), mesh.lifting, finalLevel);
   // The new vertices go straight to the end of mesh.positions (their
   // predictions read old vertices only); a failure takes them off again, and
@@ -125,19 +214,11 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
   for (uint32_t i = 0; i < added; ++i) {
     const SplitRecord& r = s.splits[i];
     const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
-    int64_t span = 0;
-    int32_t prediction[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k];
-      span = std::max<int64_t>(span, pa > pb ? pa - pb : pb - pa);
-    }
     SplitSides sides;
-    sidesOf(mesh, s, r, sides);
-    if (lift == 0) {
-      PredictionInputs inputs;
-      gatherPredictionInputs(mesh, r.firstHalfEdge, sides.P[0], r.sideCount[0], sides.P[1], r.sideCount[1], weightU > 0, inputs);
-      for (int k = 0; k < 3; ++k) prediction[k] = predictAxis(inputs, k, weightT, weightU, maxValue);
-    }
+    VertexFrame frame;
+    vertexFrame(mesh, s, r, lift == 0, weightT, weightU, maxValue, frame, &sides);
+    int32_t* prediction = frame.prediction;
+    int64_t span = frame.span;
     // Adaptive precision: the vertex is sent without its `shift` low bits and
     // rebuilt at the centre of its cell; the prediction drops the same bits.
     int shift = 0;
@@ -150,32 +231,33 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
       s.newShifts.push_back(static_cast<uint8_t>(shift));
     }
     const int scale = std::min(bitLength(static_cast<uint32_t>(std::min<int64_t>(span, UINT32_MAX))), kCoefficientScaleBuckets - 1);
-    // The detail mostly lies along the surface normal, estimated from the
-    // split edge and the two apexes: its axis shares select the models and its
-    // sign (the surface is oriented) hints at the detail's sign.
-    const uint32_t x = sides.P[0][r.sideCount[0]];
-    int64_t across[3], edge[3];
-    for (int k = 0; k < 3; ++k) {
-      const int64_t pa = mesh.positions[3 * a + k], pb = mesh.positions[3 * b + k], px = mesh.positions[3 * x + k];
-      edge[k] = pb - pa;
-      across[k] = r.sideCount[1] ? px - mesh.positions[3 * sides.P[1][r.sideCount[1]] + k] : 2 * px - pa - pb;
-    }
-    const int64_t normal[3] = {edge[1] * across[2] - edge[2] * across[1], edge[2] * across[0] - edge[0] * across[2],
-                               edge[0] * across[1] - edge[1] * across[0]};
+    const int64_t* normal = frame.normal;
     IntegerModel* scaleModels = &models.coefficient[scale * kCoefficientAxisContexts];
     int32_t d[3] = {0, 0, 0};
     __int128 sq[3];
     int order[3];
     detail::axesByNormal(normal, sq, order);
     const __int128 n2 = sq[0] + sq[1] + sq[2];
+    // The values coded by rank: the details, but the first less its plane
+    // correction, which is added back once the other two are read.
+    int32_t coded[3] = {0, 0, 0};
+    if constexpr (Coder::kIsEncoder) {
+      int64_t truth[3];
+      for (int k = 0; k < 3; ++k) truth[k] = oracle.coefficient(i, k, prediction[k]);
+      coded[0] = static_cast<int32_t>(truth[order[0]] - detail::planeCorrection(normal, order, truth[order[1]], truth[order[2]], planeWeight));
+      coded[1] = static_cast<int32_t>(truth[order[1]]);
+      coded[2] = static_cast<int32_t>(truth[order[2]]);
+    }
     int earlier = 0;
     for (int rank = 0; rank < 3; ++rank) {
       const int k = order[rank];
       const int share = 2 * sq[k] > n2 ? 2 : (8 * sq[k] > n2 ? 1 : 0);
       const int sign = detail::coefficientSignContext(normal, order, d, rank, share);
-      d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], Coder::kIsEncoder ? oracle.coefficient(i, k, prediction[k]) : 0, ok, sign);
+      d[k] = codeInteger(coder, scaleModels[share * 3 + earlier], coded[rank], ok, sign);
       earlier = std::max(earlier, detail::coefficientClass(d[k]));
     }
+    // |d| < 2^24 each, so the first stays below 2^26.
+    d[order[0]] = static_cast<int32_t>(d[order[0]] + detail::planeCorrection(normal, order, d[order[1]], d[order[2]], planeWeight));
     for (int k = 0; k < 3 && lift == 0; ++k) {
       const int64_t v = int64_t(prediction[k]) + d[k];
       if (!ok || v < (bounds.low >> shift) || v > (bounds.high >> shift))

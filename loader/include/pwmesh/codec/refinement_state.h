@@ -27,6 +27,7 @@ constexpr int kSideContexts = kSideKinds * kSideSteps * kSideLengthBuckets * 4; 
 constexpr int kCoefficientScaleBuckets = 16;
 constexpr int kCoefficientAxisContexts = 9;  // the axis's share of the normal x the earlier axes' magnitude
 constexpr int kAttributeScaleBuckets = 8;
+constexpr int kPlaneWeights = 5;  // each level's plane correction weight, 0..4 quarters (level_geometry.h)
 // A subdivision level's split bits: boundary x how many of the four wing edges
 // are decided (0..4) and how many of those split.
 constexpr int kSubdivisionSplitContexts = 2 * 15;
@@ -46,6 +47,8 @@ struct RefinementModels {
   // Each level's predictor (see vertex_predictor.h): the centroid's weight t,
   // and whether a curvature term follows.
   FrequencyModel predictorWeight = FrequencyModel(kPredictorWeights);
+  // Each level's weight of the first coefficient's plane correction (level_geometry.h).
+  FrequencyModel planeWeight = FrequencyModel(kPlaneWeights);
   BitModel curvature;
   // In a lifted stream: whether the level lifts (its weight follows as direct bits).
   BitModel lifting;
@@ -214,6 +217,10 @@ struct NoOracle {
   int32_t coefficient(uint32_t /*split*/, int /*axis*/, int32_t /*prediction*/) { return 0; }
   int32_t wedgeValue(uint32_t /*split*/, int /*side*/, int /*component*/, int32_t /*prediction*/) { return 0; }
   int shift(uint32_t /*split*/) { return 0; }
+  // The encoder's choice of the level's plane correction weight: it is shown
+  // each new vertex's first coefficient under every weight.
+  void addPlaneCandidates(const int64_t* /*firstByWeight*/) {}
+  int planeWeight() { return 0; }
   // The level's lifting weight (lifting.h), 0 for none.
   int lifting() { return 0; }
   // Whether the level is a subdivision level (subdivision_level.h), and the
