@@ -43,8 +43,7 @@ inline int64_t roundedDivision(int64_t n, int64_t d) {
     n = -n;
     d = -d;
   }
-  const int64_t twice = 2 * n + d, den = 2 * d;
-  return twice >= 0 ? twice / den : -((-twice + den - 1) / den);  // floor
+  return floorDivide(2 * n + d, 2 * d);
 }
 
 // The plane correction of a new vertex's first coefficient (axis order[0]):
@@ -60,8 +59,7 @@ inline int64_t planeCorrection(const int64_t normal[3], const int order[3], int6
   if (w == 0 || largest == 0) return 0;
   int cut = 0;
   while ((largest >> cut) >= (int64_t(1) << 20)) ++cut;
-  // Floor division by 2^cut, for either sign.
-  auto reduced = [&](int64_t v) { return v >= 0 ? v >> cut : -((-v + (int64_t(1) << cut) - 1) >> cut); };
+  auto reduced = [&](int64_t v) { return floorDivide(v, int64_t(1) << cut); };
   const int64_t n0 = reduced(normal[order[0]]), n1 = reduced(normal[order[1]]), n2 = reduced(normal[order[2]]);
   return roundedDivision(-w * (n1 * second + n2 * third), 4 * n0);
 }
