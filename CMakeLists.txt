@@ -12,6 +12,7 @@ option(PWMESH_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(PWMESH_BUILD_BENCH "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
 option(PWMESH_BUILD_SAMPLES "Build the loader samples in samples/" ${PROJECT_IS_TOP_LEVEL})
 option(PWMESH_TSAN "Build with ThreadSanitizer (scripts/test.sh builds only the two thread tests so)" OFF)
+option(PWMESH_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 include(cmake/pwmesh_defaults.cmake)
 
@@ -26,6 +27,12 @@ find_package(meshoptimizer CONFIG REQUIRED)
 add_subdirectory(loader)
 # The converter holds the encoder, the file readers and the pwmesh tool.
 add_subdirectory(converter)
+
+# The libFuzzer executables (tests/fuzz/CMakeLists.txt); their bodies are also
+# replayed by ctests in every build (tests/CMakeLists.txt).
+if(PWMESH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(PWMESH_BUILD_SAMPLES)
   add_subdirectory(samples)

@@ -11,6 +11,15 @@ if(PWMESH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(PWMESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PWMESH_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage for libFuzzer in every library; the fuzz executables add the
+  # fuzzer's main (tests/fuzz/CMakeLists.txt). Used with PWMESH_SANITIZE.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 function(pwmesh_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow)
   if(PWMESH_WERROR)

@@ -38,3 +38,36 @@ if(NOT PWMESH_SANITIZE)
     PASS_REGULAR_EXPRESSION "spot\\.pwm \\|[^\n]*\\| yes \\|"
     FAIL_REGULAR_EXPRESSION "\\| NO \\|")
 endif()
+
+# The libFuzzer targets' bodies (tests/fuzz/), built with a replay main so that
+# they compile and run in every build, and fed the seed files scripts/fuzz.sh
+# starts from plus the regression inputs in tests/data/fuzz/ (fuzzer findings,
+# each with its mode byte). The replay fails on zero files; a broken invariant
+# or a sanitizer report aborts it.
+add_executable(loader_fuzz_replay fuzz/loader_fuzzer.cpp fuzz/replay_main.cpp)
+target_link_libraries(loader_fuzz_replay PRIVATE pwmesh_loader)
+add_executable(mesh_reader_fuzz_replay fuzz/mesh_reader_fuzzer.cpp fuzz/replay_main.cpp)
+target_link_libraries(mesh_reader_fuzz_replay PRIVATE pwmesh_converter)
+foreach(t loader_fuzz_replay mesh_reader_fuzz_replay)
+  pwmesh_target_defaults(${t})
+endforeach()
+# Progressive GLBs to replay, converted from bundled meshes.
+set(PWMESH_FUZZ_SEED_DIR ${PROJECT_BINARY_DIR})
+add_test(NAME fuzz_replay_seed_quad
+  COMMAND pwmesh convert ${PROJECT_SOURCE_DIR}/tests/data/quad_uv_normal.obj ${PWMESH_FUZZ_SEED_DIR}/fuzz_seed_quad.glb)
+add_test(NAME fuzz_replay_seed_spot
+  COMMAND pwmesh convert ${PROJECT_SOURCE_DIR}/samples/spot.obj ${PWMESH_FUZZ_SEED_DIR}/fuzz_seed_spot.glb --fallback none)
+set_tests_properties(fuzz_replay_seed_quad fuzz_replay_seed_spot PROPERTIES FIXTURES_SETUP fuzz_seeds TIMEOUT 300)
+file(GLOB PWMESH_FUZZ_GOLDENS ${PROJECT_SOURCE_DIR}/tests/golden/v8/*.pwm)
+file(GLOB PWMESH_FUZZ_LOADER_REGRESSIONS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/fuzz/loader/*)
+add_test(NAME loader_fuzz_replay
+  COMMAND loader_fuzz_replay --modes 5 ${PWMESH_FUZZ_GOLDENS} ${PROJECT_SOURCE_DIR}/samples/BoxTextured.glb
+          ${PWMESH_FUZZ_SEED_DIR}/fuzz_seed_quad.glb ${PWMESH_FUZZ_SEED_DIR}/fuzz_seed_spot.glb --modes 0 ${PWMESH_FUZZ_LOADER_REGRESSIONS})
+set_tests_properties(loader_fuzz_replay PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 300)
+file(GLOB PWMESH_FUZZ_READER_SEEDS ${PROJECT_SOURCE_DIR}/tests/data/*.obj ${PROJECT_SOURCE_DIR}/tests/data/*.ply
+     ${PROJECT_SOURCE_DIR}/tests/data/*.off ${PROJECT_SOURCE_DIR}/tests/data/*.coff)
+file(GLOB PWMESH_FUZZ_READER_REGRESSIONS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/fuzz/readers/*)
+add_test(NAME mesh_reader_fuzz_replay
+  COMMAND mesh_reader_fuzz_replay --modes 5 ${PWMESH_FUZZ_READER_SEEDS} ${PROJECT_SOURCE_DIR}/samples/BoxTextured.glb
+          ${PWMESH_FUZZ_SEED_DIR}/fuzz_seed_quad.glb --modes 0 ${PWMESH_FUZZ_READER_REGRESSIONS})
+set_tests_properties(mesh_reader_fuzz_replay PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 300)
