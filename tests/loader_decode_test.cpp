@@ -301,6 +301,46 @@ TEST(LoaderDecode, OutputBuffersComeFromTheAllocatorAndAreSizedForTheTarget) {
 // Without an allocator the index buffer is the decoder's own, with one a copy
 // in its memory: the same indices at every level either way, and the copy
 // shows in memoryBytes().
+// decodeTo sizes the output for its target before decoding, which may move the
+// attribute buffers; if a level then fails, the view must still point at the
+// buffers the mesh holds, not at the ones freed (found by tests/fuzz/loader_fuzzer).
+TEST(LoaderDecode, AFailedLevelAfterTheOutputGrewKeepsTheViewOnLiveBuffers) {
+  Streams s;
+  const std::vector<uint8_t> good = test::makeTestAsset({{0, &s.attributed}}).glb();
+  int failures = 0;
+  for (OutputFormat format : {OutputFormat::Float32, OutputFormat::Quantized}) {
+    Result<ProgressiveAsset> reference = assetOf(good);
+    ASSERT_TRUE(reference.isOk());
+    const LevelInfo& level1 = reference->primitives()[0].levels.at(1);
+    for (uint64_t where : {uint64_t(0), level1.byteLength / 3, level1.byteLength / 2, level1.byteLength - 1}) {
+      std::vector<uint8_t> glb = good;
+      glb.at(size_t(level1.byteOffset + where)) ^= 0x5A;
+      CountingAllocator counter;
+      LoaderOptions options;
+      options.allocator = counter.allocator();
+      options.outputFormat = format;
+      Result<ProgressiveAsset> asset = assetOf(glb, options);
+      ASSERT_TRUE(asset.isOk());
+      Result<ProgressiveMesh> mesh = asset->createMesh(0);
+      ASSERT_TRUE(mesh.isOk());
+      ASSERT_TRUE(mesh->decodeTo(0).isOk());
+      if (mesh->decodeTo(mesh->levelCount() - 1).isOk()) continue;
+      ++failures;
+      ASSERT_EQ(mesh->decodedLevels(), 1u);
+      const MeshView v = mesh->view();
+      ASSERT_GT(v.attributeCount, 0u);
+      auto live = [&](const void* p) { return counter.blocks.count(const_cast<void*>(p)) == 1; };
+      for (size_t a = 0; a < v.attributeCount; ++a) {
+        SCOPED_TRACE(std::string(v.attributes[a].name));
+        EXPECT_TRUE(live(format == OutputFormat::Float32 ? static_cast<const void*>(v.attributes[a].data) : v.attributes[a].quantized.data));
+      }
+      EXPECT_TRUE(live(format == OutputFormat::Float32 ? static_cast<const void*>(v.positions) : v.quantizedPositions.data));
+      EXPECT_TRUE(live(v.indices));
+    }
+  }
+  EXPECT_GT(failures, 0) << "some flips must be detected";
+}
+
 TEST(LoaderDecode, IndicesAreSharedWithoutAnAllocatorAndCopiedWithOne) {
   Streams s;
   for (const EncodedStream* stream : {&s.plain, &s.attributed}) {

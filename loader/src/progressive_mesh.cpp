@@ -65,6 +65,9 @@ struct ProgressiveMesh::State {
       for (size_t a = 0; a < attributes.size(); ++a) {
         const size_t n = decoder.header().attributes[a].components;
         PWMESH_RETURN_IF_ERROR(attributes[a].reserve(n * vertices, n * limitVertices));
+        // reserve may have moved the buffer: the view must follow it now, not
+        // at the next updateOutput, which a level that fails never reaches.
+        attributeViews[a].data = attributes[a].data();
       }
     } else {
       const size_t p = positionLayout.vertexBytes();
@@ -72,6 +75,7 @@ struct ProgressiveMesh::State {
       for (size_t a = 0; a < quantizedAttributes.size(); ++a) {
         const size_t n = attributeViews[a].quantized.vertexBytes();
         PWMESH_RETURN_IF_ERROR(quantizedAttributes[a].reserve(n * vertices, n * limitVertices));
+        attributeViews[a].quantized.data = quantizedAttributes[a].data();  // as above
       }
     }
     return Status::ok();
