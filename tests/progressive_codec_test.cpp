@@ -367,6 +367,39 @@ TEST(ProgressiveCodec, LiftingNeedsUniformPrecision) {
   EXPECT_EQ(s.status().code(), StatusCode::InvalidArgument);
 }
 
+// Finite positions whose extent overflows a float, or is so small that grid
+// units per mesh unit overflow, are refused instead of quantized through inf
+// (undefined float-to-int; found by tests/fuzz/mesh_reader_fuzzer).
+TEST(ProgressiveCodec, PositionsAGridCannotHoldAreRefused) {
+  const TestMesh sphere = test::makeSphere(8, 12);  // a unit sphere: encodes
+  ASSERT_TRUE(encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount()).isOk());
+  for (float scale : {3e38f, 1e-40f}) {  // extent 6e38 (inf as a float); 2e-40 (4095 / extent overflows)
+    std::vector<float> positions = sphere.positions;
+    for (float& x : positions) x *= scale;
+    auto s = encodeMesh(positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount());
+    ASSERT_FALSE(s.isOk()) << scale;
+    EXPECT_EQ(s.status().code(), StatusCode::InvalidArgument);
+    EXPECT_NE(s.status().message().find("cannot quantize"), std::string::npos) << s.status().message();
+  }
+}
+
+// A direction coded octahedrally needs x, y, z: a NORMAL of two components is
+// refused, not read past its values (found by tests/fuzz/mesh_reader_fuzzer).
+TEST(ProgressiveCodec, AnOctahedralAttributeOfTwoComponentsIsRefused) {
+  const TestMesh sphere = test::makeSphere(8, 12);
+  const std::vector<float> normals(2 * size_t(sphere.vertexCount()), 0.5f);
+  AttributeInput normal;
+  normal.descriptor.name = "NORMAL";
+  normal.descriptor.kind = codec::AttributeKind::Octahedral;
+  normal.descriptor.components = 2;
+  normal.descriptor.bits = 10;
+  normal.values = normals.data();
+  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), {}, {normal});
+  ASSERT_FALSE(s.isOk());
+  EXPECT_EQ(s.status().code(), StatusCode::InvalidArgument);
+  EXPECT_NE(s.status().message().find("a direction needs 3 or 4"), std::string::npos) << s.status().message();
+}
+
 // A lifted level that fails (bad bytes) after moving its coarse vertices back
 // must put them where they were: the mesh of the last good level stays intact.
 TEST(ProgressiveCodec, FailedLiftedLevelLeavesTheMeshAlone) {

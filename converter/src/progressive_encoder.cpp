@@ -255,6 +255,11 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     for (AttributeInput a : attributes) {
       if (a.descriptor.components < 1 || a.descriptor.components > 4 || !a.values)
         return Status(StatusCode::InvalidArgument, "attribute " + a.descriptor.name + " is malformed");
+      // An octahedral vector is read as x, y, z (and w): fewer components
+      // (a NORMAL stored as VEC2) would read past the values.
+      if (a.descriptor.kind == codec::AttributeKind::Octahedral && a.descriptor.components < 3)
+        return Status(StatusCode::InvalidArgument, "attribute " + a.descriptor.name + " has " +
+                                                       std::to_string(a.descriptor.components) + " components; a direction needs 3 or 4");
       stride += a.descriptor.codedComponents();
     }
     std::vector<int32_t> coded(size_t(vertexCount) * size_t(stride));
@@ -288,6 +293,12 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   }
   const uint32_t geometryCount = static_cast<uint32_t>(geometry.size() / 3);
   out.grid = computeQuantGrid(geometry.data(), geometryCount, options.quantBits);
+  // Finite positions can still span more than a float holds (range inf), or so
+  // little that grid units per mesh unit overflow: quantizing would then turn
+  // inf or NaN into integers (undefined). Such a mesh cannot be put on a grid.
+  if (!std::isfinite(out.grid.range) || !std::isfinite(static_cast<float>(out.grid.maxValue()) / out.grid.range))
+    return Status(StatusCode::InvalidArgument, "the positions span a range of " + std::to_string(out.grid.range) +
+                                                   ", which a float grid cannot quantize");
   std::vector<int32_t> grid = quantizePositions(geometry.data(), geometryCount, out.grid);
   // Adaptive precision: every vertex is coded (and analysed) at the centre of its coarse cell.
   // With neighbours from each vertex's own level, that waits for the analysis,
