@@ -400,6 +400,24 @@ TEST(ProgressiveCodec, AnOctahedralAttributeOfTwoComponentsIsRefused) {
   EXPECT_NE(s.status().message().find("a direction needs 3 or 4"), std::string::npos) << s.status().message();
 }
 
+// The same for a quantized attribute whose values span more than a float holds.
+TEST(ProgressiveCodec, AnAttributeRangeTooWideToQuantizeIsRefused) {
+  const TestMesh sphere = test::makeSphere(8, 12);
+  std::vector<float> uvs(2 * size_t(sphere.vertexCount()), 0.0f);
+  uvs[0] = -3e38f;
+  uvs[2] = 3e38f;
+  AttributeInput uv;
+  uv.descriptor.name = "TEXCOORD_0";
+  uv.descriptor.kind = codec::AttributeKind::Quantized;
+  uv.descriptor.components = 2;
+  uv.descriptor.bits = 12;
+  uv.values = uvs.data();
+  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), {}, {uv});
+  ASSERT_FALSE(s.isOk());
+  EXPECT_EQ(s.status().code(), StatusCode::InvalidArgument);
+  EXPECT_NE(s.status().message().find("cannot be quantized"), std::string::npos) << s.status().message();
+}
+
 // A lifted level that fails (bad bytes) after moving its coarse vertices back
 // must put them where they were: the mesh of the last good level stays intact.
 TEST(ProgressiveCodec, FailedLiftedLevelLeavesTheMeshAlone) {
