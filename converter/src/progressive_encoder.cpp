@@ -268,6 +268,11 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     for (AttributeInput a : attributes) {
       if (a.descriptor.components < 1 || a.descriptor.components > 4 || !a.values)
         return Status(StatusCode::InvalidArgument, "attribute " + a.descriptor.name + " is malformed");
+      // An octahedral vector is read as x, y, z (and w): fewer components
+      // (a NORMAL stored as VEC2) would read past the values.
+      if (a.descriptor.kind == codec::AttributeKind::Octahedral && a.descriptor.components < 3)
+        return Status(StatusCode::InvalidArgument, "attribute " + a.descriptor.name + " has " +
+                                                       std::to_string(a.descriptor.components) + " components; a direction needs 3 or 4");
       stride += a.descriptor.codedComponents();
     }
     std::vector<int32_t> coded(size_t(vertexCount) * size_t(stride));
@@ -276,6 +281,20 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       codec::AttributeDescriptor d = a.descriptor;
       for (size_t i = 0; i < size_t(vertexCount) * d.components; ++i)
         if (!std::isfinite(a.values[i])) return Status(StatusCode::InvalidArgument, "attribute " + d.name + " has a value that is not finite");
+      if (d.kind == codec::AttributeKind::Quantized && vertexCount > 0) {
+        // As for positions: finite values whose range overflows a float, or
+        // so small a range that steps per unit overflow, cannot be quantized.
+        float range = 0;
+        for (int c = 0; c < d.components; ++c) {
+          float lo = a.values[size_t(c)], hi = lo;
+          for (size_t i = size_t(c); i < size_t(vertexCount) * d.components; i += d.components)
+            lo = std::min(lo, a.values[i]), hi = std::max(hi, a.values[i]);
+          range = std::max(range, hi - lo);
+        }
+        if (!std::isfinite(range) || (range > 0 && !std::isfinite(static_cast<float>((1u << d.bits) - 1u) / range)))
+          return Status(StatusCode::InvalidArgument, "attribute " + d.name + " spans a range of " + std::to_string(range) +
+                                                         ", which cannot be quantized");
+      }
       quantizeAttribute(d, a.values, vertexCount, coded.data() + offset, stride);
       offset += d.codedComponents();
       out.attributes.push_back(d);
@@ -301,6 +320,12 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   }
   const uint32_t geometryCount = static_cast<uint32_t>(geometry.size() / 3);
   out.grid = computeQuantGrid(geometry.data(), geometryCount, options.quantBits);
+  // Finite positions can still span more than a float holds (range inf), or so
+  // little that grid units per mesh unit overflow: quantizing would then turn
+  // inf or NaN into integers (undefined). Such a mesh cannot be put on a grid.
+  if (!std::isfinite(out.grid.range) || !std::isfinite(static_cast<float>(out.grid.maxValue()) / out.grid.range))
+    return Status(StatusCode::InvalidArgument, "the positions span a range of " + std::to_string(out.grid.range) +
+                                                   ", which a float grid cannot quantize");
   std::vector<int32_t> grid = quantizePositions(geometry.data(), geometryCount, out.grid);
   // Adaptive precision: every vertex is coded (and analysed) at the centre of its coarse cell.
   // With neighbours from each vertex's own level, that waits for the analysis,
