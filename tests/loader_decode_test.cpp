@@ -298,9 +298,6 @@ TEST(LoaderDecode, OutputBuffersComeFromTheAllocatorAndAreSizedForTheTarget) {
   EXPECT_EQ(halfAsset->createMesh(0).status().code(), StatusCode::InvalidArgument);
 }
 
-// Without an allocator the index buffer is the decoder's own, with one a copy
-// in its memory: the same indices at every level either way, and the copy
-// shows in memoryBytes().
 // decodeTo sizes the output for its target before decoding, which may move the
 // attribute buffers; if a level then fails, the view must still point at the
 // buffers the mesh holds, not at the ones freed (found by tests/fuzz/loader_fuzzer).
@@ -341,6 +338,9 @@ TEST(LoaderDecode, AFailedLevelAfterTheOutputGrewKeepsTheViewOnLiveBuffers) {
   EXPECT_GT(failures, 0) << "some flips must be detected";
 }
 
+// Without an allocator the index buffer is the decoder's own, with one a copy
+// in its memory: the same indices at every level either way, and the copy
+// shows in memoryBytes().
 TEST(LoaderDecode, IndicesAreSharedWithoutAnAllocatorAndCopiedWithOne) {
   Streams s;
   for (const EncodedStream* stream : {&s.plain, &s.attributed}) {
