@@ -57,10 +57,14 @@ inline int64_t roundedDivision(int64_t n, int64_t d) {
 inline int64_t planeCorrection(const int64_t normal[3], const int order[3], int64_t second, int64_t third, int w) {
   const int64_t largest = normal[order[0]] < 0 ? -normal[order[0]] : normal[order[0]];
   if (w == 0 || largest == 0) return 0;
-  int cut = 0;
-  while ((largest >> cut) >= (int64_t(1) << 20)) ++cut;
-  auto reduced = [&](int64_t v) { return floorDivide(v, int64_t(1) << cut); };
-  const int64_t n0 = reduced(normal[order[0]]), n1 = reduced(normal[order[1]]), n2 = reduced(normal[order[2]]);
+  int64_t n0 = normal[order[0]], n1 = normal[order[1]], n2 = normal[order[2]];
+  if (largest >= (int64_t(1) << 20)) {  // most normals are smaller: nothing to cut
+    int cut = 0;
+    while ((largest >> cut) >= (int64_t(1) << 20)) ++cut;
+    n0 = floorDivide(n0, int64_t(1) << cut);
+    n1 = floorDivide(n1, int64_t(1) << cut);
+    n2 = floorDivide(n2, int64_t(1) << cut);
+  }
   return roundedDivision(-w * (n1 * second + n2 * third), 4 * n0);
 }
 
@@ -99,6 +103,11 @@ struct VertexFrame {
   int64_t normal[3] = {0, 0, 0};
 };
 
+// Inlined into both callers on GCC and Clang: out of line, it cost the decoder
+// 2% more instructions on feline (callgrind), as gatherPredictionInputs did.
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
 inline void vertexFrame(const MeshState& mesh, const RefinementScratch& s, const SplitRecord& r, bool predict, int weightT,
                         int weightU, int32_t maxValue, VertexFrame& f, SplitSides* sidesOut = nullptr) {
   const uint32_t a = mesh.from(r.firstHalfEdge), b = mesh.to(r.firstHalfEdge);
