@@ -213,6 +213,10 @@ TEST(LoaderDecode, DecodeToMatchesLevelByLevelAndItsDeltaCoversEveryLevel) {
   std::vector<uint8_t> listed(before.size() / 3, 0);
   for (uint32_t i = 0; i < d.rewrittenTriangleCount; ++i) {
     ASSERT_LT(d.rewrittenTriangles[i], listed.size());
+    // Ascending and each slot once, though later levels rewrite slots again.
+    if (i > 0) {
+      ASSERT_LT(d.rewrittenTriangles[i - 1], d.rewrittenTriangles[i]);
+    }
     listed[d.rewrittenTriangles[i]] = 1;
   }
   for (size_t t = 0; t < listed.size(); ++t)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <new>
 
+#include "ascending_set.h"
 #include "extension_json.h"
 #include "output_buffer.h"
 #include "quantized_output.h"
@@ -34,7 +35,8 @@ struct ProgressiveMesh::State {
   uint32_t vertexCount = 0, triangleCount = 0;  // of the output
 
   MeshDelta delta;
-  std::vector<uint32_t> rewritten;
+  std::vector<uint32_t> rewritten;  // this delta's rewritten old triangle slots, ascending (from rewrittenSet)
+  AscendingSet rewrittenSet;
   std::vector<uint32_t> changed;     // old output vertices a lifted level moved, this delta (then sorted, unique)
   std::vector<uint8_t> movedMark;    // collectMovedOutput's scratch, per vertex
 
@@ -219,12 +221,12 @@ struct ProgressiveMesh::State {
     delta.appendedVertices.first = vertexCount;
     delta.appendedTriangles.first = triangleCount;
     rewritten.clear();
+    rewrittenSet.reset(triangleCount);
     changed.clear();
   }
 
   void endDelta() {
-    std::sort(rewritten.begin(), rewritten.end());
-    rewritten.erase(std::unique(rewritten.begin(), rewritten.end()), rewritten.end());
+    rewrittenSet.drainInto(rewritten);
     delta.appendedVertices.count = vertexCount - delta.appendedVertices.first;
     delta.appendedTriangles.count = triangleCount - delta.appendedTriangles.first;
     // Only vertices that existed before this delta count as changed; later
@@ -275,8 +277,7 @@ struct ProgressiveMesh::State {
         }
         const std::vector<uint32_t>& slots = decoder.rewrittenTriangles();
         updateOutput(slots);
-        for (uint32_t t : slots)
-          if (t < delta.appendedTriangles.first) rewritten.push_back(t);
+        for (uint32_t t : slots) rewrittenSet.insert(t);  // the slots appended in this delta are not "rewritten"
       }
     } catch (const std::bad_alloc&) {
       broken = true;
@@ -406,7 +407,8 @@ size_t ProgressiveMesh::memoryBytes() const {
   size_t n = s.positions.capacityBytes() + s.quantizedPositions.capacityBytes() + s.indices.capacityBytes();
   for (const auto& a : s.attributes) n += a.capacityBytes();
   for (const auto& a : s.quantizedAttributes) n += a.capacityBytes();
-  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity() + 4 * s.changed.capacity();
+  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity() + s.rewrittenSet.memoryBytes() +
+         4 * s.changed.capacity();
 }
 
 const AttributeView* MeshView::findAttribute(std::string_view name) const {
