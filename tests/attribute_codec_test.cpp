@@ -10,6 +10,7 @@
 #include "pwmesh/encoder.h"
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/position_quantizer.h"
+#include "attribute_inputs.h"
 #include "test_meshes.h"
 
 namespace pwmesh {
@@ -96,19 +97,7 @@ GltfLikeMesh makeSeamedSubdivision(int levels) {
 }
 
 std::vector<AttributeInput> inputsOf(const GltfLikeMesh& m) {
-  AttributeInput normal;
-  normal.descriptor.name = "NORMAL";
-  normal.descriptor.kind = codec::AttributeKind::Octahedral;
-  normal.descriptor.components = 3;
-  normal.descriptor.bits = 10;
-  normal.values = m.normals.data();
-  AttributeInput uv;
-  uv.descriptor.name = "TEXCOORD_0";
-  uv.descriptor.kind = codec::AttributeKind::Quantized;
-  uv.descriptor.components = 2;
-  uv.descriptor.bits = 12;
-  uv.values = m.uvs.data();
-  return {normal, uv};
+  return {test::normalInput(m.normals.data()), test::texcoordInput(m.uvs.data())};
 }
 
 // The source as the codec should reproduce it: welded positions on the grid, quantized attributes.

@@ -12,6 +12,7 @@
 #include "pwmesh/encoder.h"
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/position_quantizer.h"
+#include "attribute_inputs.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -68,28 +69,18 @@ std::vector<float> planarTexcoords(const test::TestMesh& mesh) {
   return uvs;
 }
 
-AttributeInput texcoordInput(const std::vector<float>& uvs) {
-  AttributeInput uv;
-  uv.descriptor.name = "TEXCOORD_0";
-  uv.descriptor.kind = codec::AttributeKind::Quantized;
-  uv.descriptor.components = 2;
-  uv.descriptor.bits = 12;
-  uv.values = uvs.data();
-  return uv;
-}
-
 TEST(GoldenStream, TorusWithTexcoords) {
   const test::TestMesh torus = test::makeTorus(24, 12);
   const std::vector<float> uvs = planarTexcoords(torus);
-  checkGolden("torus_texcoord_q12.pwm", torus, {}, {texcoordInput(uvs)});
+  checkGolden("torus_texcoord_q12.pwm", torus, {}, {test::texcoordInput(uvs.data())});
 }
 
 // A subdivision level through the wedge path.
 TEST(GoldenStream, SubdividedIcosahedronWithTexcoords) {
   const test::TestMesh mesh = test::makeSubdividedIcosahedron(3);
   const std::vector<float> uvs = planarTexcoords(mesh);
-  checkGolden("icosahedron_subdivided_texcoord_q12.pwm", mesh, {}, {texcoordInput(uvs)});
-  auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), {}, {texcoordInput(uvs)});
+  checkGolden("icosahedron_subdivided_texcoord_q12.pwm", mesh, {}, {test::texcoordInput(uvs.data())});
+  auto encoded = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.indices.data(), mesh.triangleCount(), {}, {test::texcoordInput(uvs.data())});
   ASSERT_TRUE(encoded.isOk());
   EXPECT_TRUE(encoded->levels.back().subdivision) << "the stream no longer ends with a subdivision level";
 }
@@ -111,7 +102,7 @@ TEST(GoldenStream, LiftedTorusWithTexcoords) {
   const test::TestMesh torus = test::makeTorus(24, 12);
   const std::vector<float> uvs = planarTexcoords(torus);
   bool lifted = false;
-  checkGolden("torus_texcoord_lifted_q12.pwm", torus, options, {texcoordInput(uvs)}, &lifted);
+  checkGolden("torus_texcoord_lifted_q12.pwm", torus, options, {test::texcoordInput(uvs.data())}, &lifted);
   EXPECT_TRUE(lifted) << "no level of the torus lifts any more";
 }
 

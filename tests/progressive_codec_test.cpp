@@ -9,6 +9,7 @@
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/position_quantizer.h"
 #include "pwmesh/scene_reader.h"
+#include "attribute_inputs.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -388,13 +389,8 @@ TEST(ProgressiveCodec, PositionsAGridCannotHoldAreRefused) {
 TEST(ProgressiveCodec, AnOctahedralAttributeOfTwoComponentsIsRefused) {
   const TestMesh sphere = test::makeSphere(8, 12);
   const std::vector<float> normals(2 * size_t(sphere.vertexCount()), 0.5f);
-  AttributeInput normal;
-  normal.descriptor.name = "NORMAL";
-  normal.descriptor.kind = codec::AttributeKind::Octahedral;
-  normal.descriptor.components = 2;
-  normal.descriptor.bits = 10;
-  normal.values = normals.data();
-  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), {}, {normal});
+  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), {},
+                      {test::normalInput(normals.data(), 2)});
   ASSERT_FALSE(s.isOk());
   EXPECT_EQ(s.status().code(), StatusCode::InvalidArgument);
   EXPECT_NE(s.status().message().find("a direction needs 3 or 4"), std::string::npos) << s.status().message();
@@ -406,13 +402,8 @@ TEST(ProgressiveCodec, AnAttributeRangeTooWideToQuantizeIsRefused) {
   std::vector<float> uvs(2 * size_t(sphere.vertexCount()), 0.0f);
   uvs[0] = -3e38f;
   uvs[2] = 3e38f;
-  AttributeInput uv;
-  uv.descriptor.name = "TEXCOORD_0";
-  uv.descriptor.kind = codec::AttributeKind::Quantized;
-  uv.descriptor.components = 2;
-  uv.descriptor.bits = 12;
-  uv.values = uvs.data();
-  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), {}, {uv});
+  auto s = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), {},
+                      {test::texcoordInput(uvs.data())});
   ASSERT_FALSE(s.isOk());
   EXPECT_EQ(s.status().code(), StatusCode::InvalidArgument);
   EXPECT_NE(s.status().message().find("cannot be quantized"), std::string::npos) << s.status().message();
