@@ -116,8 +116,8 @@ WedgeGridMesh sourceOf(const GltfLikeMesh& m, const EncodedStream& s) {
   out.stride = 4;
   out.wedgeValues.resize(size_t(m.vertexCount()) * 4);
   codec::AttributeDescriptor normal = s.attributes[0], uv = s.attributes[1];
-  quantizeAttribute(normal, m.normals.data(), m.vertexCount(), out.wedgeValues.data(), 4);
-  quantizeAttribute(uv, m.uvs.data(), m.vertexCount(), out.wedgeValues.data() + 2, 4);
+  EXPECT_TRUE(quantizeAttribute(normal, m.normals.data(), m.vertexCount(), out.wedgeValues.data(), 4).isOk());
+  EXPECT_TRUE(quantizeAttribute(uv, m.uvs.data(), m.vertexCount(), out.wedgeValues.data() + 2, 4).isOk());
   out.triangles = m.indices;
   return out;
 }

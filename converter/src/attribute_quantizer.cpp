@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "pwmesh/codec/attribute_coding.h"
 
 namespace pwmesh {
 
-void quantizeAttribute(codec::AttributeDescriptor& d, const float* values, size_t count, int32_t* out, int stride) {
+Status quantizeAttribute(codec::AttributeDescriptor& d, const float* values, size_t count, int32_t* out, int stride) {
   const int n = d.components;
   switch (d.kind) {
     case codec::AttributeKind::Quantized: {
@@ -25,6 +26,9 @@ void quantizeAttribute(codec::AttributeDescriptor& d, const float* values, size_
       }
       d.range = range > 0 ? range : 1.0f;
       const float inverseDelta = static_cast<float>((1u << d.bits) - 1u) / d.range;
+      if (!std::isfinite(range) || !std::isfinite(inverseDelta))
+        return Status(StatusCode::InvalidArgument, "attribute " + d.name + " spans a range of " + std::to_string(range) +
+                                                       ", which cannot be quantized");
       for (size_t v = 0; v < count; ++v)
         for (int c = 0; c < n; ++c)
           out[v * size_t(stride) + size_t(c)] =
@@ -51,6 +55,7 @@ void quantizeAttribute(codec::AttributeDescriptor& d, const float* values, size_
         for (int c = 0; c < n; ++c) out[v * size_t(stride) + size_t(c)] = static_cast<int32_t>(std::lround(values[v * size_t(n) + size_t(c)]));
       break;
   }
+  return Status::ok();
 }
 
 }  // namespace pwmesh

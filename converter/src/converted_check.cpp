@@ -67,7 +67,11 @@ WedgeGridMesh originalOnGrid(const Primitive& p, const codec::StreamHeader& head
       *status = differs("the stream has an attribute " + d.name + " the original does not");
       return s;
     }
-    quantizeAttribute(d, a->values.data(), p.vertexCount(), s.wedgeValues.data() + offset, s.stride);
+    const Status quantized = quantizeAttribute(d, a->values.data(), p.vertexCount(), s.wedgeValues.data() + offset, s.stride);
+    if (!quantized) {
+      *status = quantized;
+      return s;
+    }
     offset += d.codedComponents();
   }
   if (header.attributes.size() != p.attributes.size())

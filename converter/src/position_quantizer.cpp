@@ -24,6 +24,10 @@ codec::QuantGrid computeQuantGrid(const float* positions, size_t vertexCount, in
   return grid;
 }
 
+bool isQuantizable(const codec::QuantGrid& grid) {
+  return std::isfinite(grid.range) && std::isfinite(static_cast<float>(grid.maxValue()) / grid.range);
+}
+
 std::vector<int32_t> quantizePositions(const float* positions, size_t vertexCount, const codec::QuantGrid& grid) {
   std::vector<int32_t> q(3 * vertexCount);
   const float inverseDelta = static_cast<float>(grid.maxValue()) / grid.range;

@@ -281,21 +281,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       codec::AttributeDescriptor d = a.descriptor;
       for (size_t i = 0; i < size_t(vertexCount) * d.components; ++i)
         if (!std::isfinite(a.values[i])) return Status(StatusCode::InvalidArgument, "attribute " + d.name + " has a value that is not finite");
-      if (d.kind == codec::AttributeKind::Quantized && vertexCount > 0) {
-        // As for positions: finite values whose range overflows a float, or
-        // so small a range that steps per unit overflow, cannot be quantized.
-        float range = 0;
-        for (int c = 0; c < d.components; ++c) {
-          float lo = a.values[size_t(c)], hi = lo;
-          for (size_t i = size_t(c); i < size_t(vertexCount) * d.components; i += d.components)
-            lo = std::min(lo, a.values[i]), hi = std::max(hi, a.values[i]);
-          range = std::max(range, hi - lo);
-        }
-        if (!std::isfinite(range) || (range > 0 && !std::isfinite(static_cast<float>((1u << d.bits) - 1u) / range)))
-          return Status(StatusCode::InvalidArgument, "attribute " + d.name + " spans a range of " + std::to_string(range) +
-                                                         ", which cannot be quantized");
-      }
-      quantizeAttribute(d, a.values, vertexCount, coded.data() + offset, stride);
+      PWMESH_RETURN_IF_ERROR(quantizeAttribute(d, a.values, vertexCount, coded.data() + offset, stride));
       offset += d.codedComponents();
       out.attributes.push_back(d);
     }
@@ -320,10 +306,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   }
   const uint32_t geometryCount = static_cast<uint32_t>(geometry.size() / 3);
   out.grid = computeQuantGrid(geometry.data(), geometryCount, options.quantBits);
-  // Finite positions can still span more than a float holds (range inf), or so
-  // little that grid units per mesh unit overflow: quantizing would then turn
-  // inf or NaN into integers (undefined). Such a mesh cannot be put on a grid.
-  if (!std::isfinite(out.grid.range) || !std::isfinite(static_cast<float>(out.grid.maxValue()) / out.grid.range))
+  if (!isQuantizable(out.grid))
     return Status(StatusCode::InvalidArgument, "the positions span a range of " + std::to_string(out.grid.range) +
                                                    ", which a float grid cannot quantize");
   std::vector<int32_t> grid = quantizePositions(geometry.data(), geometryCount, out.grid);

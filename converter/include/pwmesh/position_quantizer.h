@@ -12,6 +12,10 @@
 namespace pwmesh {
 
 codec::QuantGrid computeQuantGrid(const float* positions, size_t vertexCount, int bits);
+// Whether points can be put on `grid`. Finite positions can still span more
+// than a float holds (range inf), or so little that grid steps per mesh unit
+// overflow; quantizing would then turn inf or NaN into integers (undefined).
+bool isQuantizable(const codec::QuantGrid& grid);
 std::vector<int32_t> quantizePositions(const float* positions, size_t vertexCount, const codec::QuantGrid& grid);
 
 }  // namespace pwmesh
