@@ -201,6 +201,47 @@ void expectPeakWithinThreeTimesTheFinalMesh(const EncodedStream& stream) {
   }
 }
 
+// Any heap allocation of a decode may fail. Each failure must come back as a
+// status, never as an exception through the API, whichever allocation it is:
+// allocation n fails, for every n up to the count a whole decode makes.
+TEST(LoaderHostileMemory, EachFailedAllocationIsAStatusNotAnException) {
+  Honest h = openHonest(test::encodeAttributedMesh(test::makeAttributedTorus(12, 8)));
+  ASSERT_TRUE(h.asset.isOk());
+  for (int streaming = 0; streaming < 2; ++streaming) {
+    SCOPED_TRACE(streaming ? "decodeNext" : "decodeTo");
+    // Decodes every level; false when a call reports a failure. (Opening the
+    // asset is left out: nlohmann::json's destructor allocates, so a failure
+    // there ends the process inside the library.)
+    auto decodeAll = [&]() {
+      Result<ProgressiveMesh> mesh = h.asset->createMesh(0);
+      if (!mesh) return false;
+      if (!streaming) return mesh->decodeTo(mesh->levelCount() - 1).isOk();
+      for (uint32_t k = 0; k < mesh->levelCount(); ++k)
+        if (!mesh->decodeNext(h.asset->levelBytes(0, k))) return false;
+      return true;
+    };
+    test::gAllocationCount = 0;
+    ASSERT_TRUE(decodeAll());
+    const size_t allocations = test::gAllocationCount.load();
+    ASSERT_GT(allocations, 10u);
+    size_t reported = 0;
+    for (size_t n = 1; n <= allocations; ++n) {
+      test::gAllocationCount = 0;
+      test::gFailAllocation = n;
+      bool threw = false, ok = false;
+      try {
+        ok = decodeAll();
+      } catch (...) {
+        threw = true;
+      }
+      test::gFailAllocation = 0;
+      ASSERT_FALSE(threw) << "an exception left the loader when allocation " << n << " of " << allocations << " failed";
+      reported += ok ? 0 : 1;
+    }
+    EXPECT_GT(reported, allocations / 2) << "most failed allocations must be reported";
+  }
+}
+
 TEST(LoaderHostileMemory, HonestPeakIsAtMostThreeTimesTheFinalMesh) {
   expectPeakWithinThreeTimesTheFinalMesh(test::encodeTestMesh(test::makeTorus(200, 100)));
 }

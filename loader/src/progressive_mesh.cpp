@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <new>
 
-#include "ascending_set.h"
+#include "bit_sorter.h"
 #include "extension_json.h"
 #include "output_buffer.h"
 #include "quantized_output.h"
@@ -35,8 +35,8 @@ struct ProgressiveMesh::State {
   uint32_t vertexCount = 0, triangleCount = 0;  // of the output
 
   MeshDelta delta;
-  std::vector<uint32_t> rewritten;  // this delta's rewritten old triangle slots, ascending (from rewrittenSet)
-  AscendingSet rewrittenSet;
+  std::vector<uint32_t> rewritten;   // old triangle slots the delta rewrote (then sorted, unique)
+  BitSorter rewrittenOrder;       // sorts them in endDelta
   std::vector<uint32_t> changed;     // old output vertices a lifted level moved, this delta (then sorted, unique)
   std::vector<uint8_t> movedMark;    // collectMovedOutput's scratch, per vertex
 
@@ -85,9 +85,15 @@ struct ProgressiveMesh::State {
 
   // decodeTo: the output and the decoder's own mesh, sized once for the target.
   // Who reserves what: reserveOutput the output buffers, StreamDecoder::reserveFor its mesh and scratch.
+  // Only capacity changes, so running out of memory here leaves the mesh as
+  // it was: a status, and the caller may try a nearer level.
   Status reserveTarget(uint32_t level) {
-    decoder.reserveFor(level);
-    return reserveOutput(level);
+    try {
+      decoder.reserveFor(level);
+      return reserveOutput(level);
+    } catch (const std::bad_alloc&) {
+      return Status(StatusCode::LimitExceeded, "out of memory reserving room for level " + std::to_string(level));
+    }
   }
 
   // Level 0's header must describe the same levels as the extension JSON.
@@ -221,12 +227,11 @@ struct ProgressiveMesh::State {
     delta.appendedVertices.first = vertexCount;
     delta.appendedTriangles.first = triangleCount;
     rewritten.clear();
-    rewrittenSet.reset(triangleCount);
     changed.clear();
   }
 
   void endDelta() {
-    rewrittenSet.drainInto(rewritten);
+    rewrittenOrder.sortUnique(rewritten);
     delta.appendedVertices.count = vertexCount - delta.appendedVertices.first;
     delta.appendedTriangles.count = triangleCount - delta.appendedTriangles.first;
     // Only vertices that existed before this delta count as changed; later
@@ -277,7 +282,9 @@ struct ProgressiveMesh::State {
         }
         const std::vector<uint32_t>& slots = decoder.rewrittenTriangles();
         updateOutput(slots);
-        for (uint32_t t : slots) rewrittenSet.insert(t);  // the slots appended in this delta are not "rewritten"
+        rewrittenOrder.cover(delta.appendedTriangles.first);
+        for (uint32_t t : slots)
+          if (t < delta.appendedTriangles.first) rewritten.push_back(t);
       }
     } catch (const std::bad_alloc&) {
       broken = true;
@@ -407,7 +414,7 @@ size_t ProgressiveMesh::memoryBytes() const {
   size_t n = s.positions.capacityBytes() + s.quantizedPositions.capacityBytes() + s.indices.capacityBytes();
   for (const auto& a : s.attributes) n += a.capacityBytes();
   for (const auto& a : s.quantizedAttributes) n += a.capacityBytes();
-  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity() + s.rewrittenSet.memoryBytes() +
+  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity() + s.rewrittenOrder.memoryBytes() +
          4 * s.changed.capacity();
 }
 
