@@ -23,8 +23,9 @@ namespace pwmesh::test {
 inline std::atomic<size_t> gLiveHeapBytes{0}, gPeakHeapBytes{0};
 // Failure injection: allocations are counted from 1, and allocation number
 // gFailAllocation fails (throws std::bad_alloc, or returns null for the
-// nothrow forms). 0: none fails.
+// nothrow forms), and every later one too while gFailLater is set. 0: none fails.
 inline std::atomic<size_t> gAllocationCount{0}, gFailAllocation{0};
+inline std::atomic<bool> gFailLater{false};
 
 // The heap's peak above what was live when the window opened.
 struct HeapWindow {
@@ -66,7 +67,8 @@ inline void untrack(void* p) {
   std::free(p);
 }
 inline void* alignedMalloc(size_t n, size_t alignment) {
-  if (++gAllocationCount == gFailAllocation.load()) return nullptr;
+  const size_t count = ++gAllocationCount, failAt = gFailAllocation.load();
+  if (failAt != 0 && (count == failAt || (count > failAt && gFailLater.load()))) return nullptr;
   if (alignment <= alignof(std::max_align_t)) return std::malloc(n ? n : 1);
   return std::aligned_alloc(alignment, (n + alignment - 1) / alignment * alignment);
 }

@@ -203,12 +203,14 @@ void expectPeakWithinThreeTimesTheFinalMesh(const EncodedStream& stream) {
 
 // Any heap allocation of a decode may fail. Each failure must come back as a
 // status, never as an exception through the API, whichever allocation it is:
-// allocation n fails, for every n up to the count a whole decode makes.
+// allocation n fails, for every n up to the count a whole decode makes, alone
+// or with every allocation after it (the heap is exhausted from there on).
 TEST(LoaderHostileMemory, EachFailedAllocationIsAStatusNotAnException) {
   Honest h = openHonest(test::encodeAttributedMesh(test::makeAttributedTorus(12, 8)));
   ASSERT_TRUE(h.asset.isOk());
-  for (int streaming = 0; streaming < 2; ++streaming) {
-    SCOPED_TRACE(streaming ? "decodeNext" : "decodeTo");
+  for (int mode = 0; mode < 4; ++mode) {
+    const bool streaming = mode % 2 == 1, exhausted = mode >= 2;
+    SCOPED_TRACE(std::string(streaming ? "decodeNext" : "decodeTo") + (exhausted ? ", heap exhausted" : ", one allocation"));
     // Decodes every level; false when a call reports a failure. (Opening the
     // asset is left out: nlohmann::json's destructor allocates, so a failure
     // there ends the process inside the library.)
@@ -227,6 +229,7 @@ TEST(LoaderHostileMemory, EachFailedAllocationIsAStatusNotAnException) {
     size_t reported = 0;
     for (size_t n = 1; n <= allocations; ++n) {
       test::gAllocationCount = 0;
+      test::gFailLater = exhausted;
       test::gFailAllocation = n;
       bool threw = false, ok = false;
       try {
@@ -235,6 +238,7 @@ TEST(LoaderHostileMemory, EachFailedAllocationIsAStatusNotAnException) {
         threw = true;
       }
       test::gFailAllocation = 0;
+      test::gFailLater = false;
       ASSERT_FALSE(threw) << "an exception left the loader when allocation " << n << " of " << allocations << " failed";
       reported += ok ? 0 : 1;
     }

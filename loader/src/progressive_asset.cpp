@@ -252,7 +252,7 @@ Result<ProgressiveAsset> ProgressiveAsset::openFile(const std::string& path, con
     PWMESH_RETURN_IF_ERROR(buildAsset(std::move(shared), directory.c_str(), *state).withContext(path));
     return ProgressiveAsset(std::move(state));
   } catch (const std::bad_alloc&) {
-    return Status(StatusCode::LimitExceeded, path + ": out of memory");
+    return outOfMemory(path);
   } catch (const std::exception& e) {
     return Status(StatusCode::Internal, path + ": unexpected failure: " + e.what());
   }
@@ -267,7 +267,7 @@ Result<ProgressiveAsset> ProgressiveAsset::fromBytes(const uint8_t* data, size_t
     PWMESH_RETURN_IF_ERROR(buildAsset(std::move(shared), nullptr, *state));
     return ProgressiveAsset(std::move(state));
   } catch (const std::bad_alloc&) {
-    return Status(StatusCode::LimitExceeded, "out of memory");
+    return outOfMemory();
   } catch (const std::exception& e) {
     return Status(StatusCode::Internal, std::string("unexpected failure: ") + e.what());
   }
@@ -276,10 +276,10 @@ Result<ProgressiveAsset> ProgressiveAsset::fromBytes(const uint8_t* data, size_t
 const std::vector<PrimitiveInfo>& ProgressiveAsset::primitives() const { return state_->primitives; }
 
 Result<ProgressiveMesh> ProgressiveAsset::createMesh(size_t index) const {
-  if (index >= state_->primitives.size())
-    return Status(StatusCode::InvalidArgument, "primitive " + std::to_string(index) + " does not exist (" +
-                                                   std::to_string(state_->primitives.size()) + " progressive primitives)");
   try {
+    if (index >= state_->primitives.size())
+      return Status(StatusCode::InvalidArgument, "primitive " + std::to_string(index) + " does not exist (" +
+                                                     std::to_string(state_->primitives.size()) + " progressive primitives)");
     std::vector<HeldLevel> held = state_->held[index];
     auto source = [held = std::move(held)](uint32_t level) -> ByteSpan {
       if (level >= held.size() || !held[level].complete) return {};
@@ -287,7 +287,7 @@ Result<ProgressiveMesh> ProgressiveAsset::createMesh(size_t index) const {
     };
     return ProgressiveMesh::create(state_->primitives[index], state_->options, std::move(source));
   } catch (const std::bad_alloc&) {
-    return Status(StatusCode::LimitExceeded, "out of memory");
+    return outOfMemory();
   }
 }
 

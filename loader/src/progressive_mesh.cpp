@@ -92,7 +92,7 @@ struct ProgressiveMesh::State {
       decoder.reserveFor(level);
       return reserveOutput(level);
     } catch (const std::bad_alloc&) {
-      return Status(StatusCode::LimitExceeded, "out of memory reserving room for level " + std::to_string(level));
+      return outOfMemory("reserving room for level " + std::to_string(level));
     }
   }
 
@@ -288,7 +288,7 @@ struct ProgressiveMesh::State {
       }
     } catch (const std::bad_alloc&) {
       broken = true;
-      return Status(StatusCode::LimitExceeded, name + ": out of memory");
+      return outOfMemory(name);
     }
     ++delta.levelsDecoded;
     return Status::ok();
@@ -317,7 +317,7 @@ Result<ProgressiveMesh> ProgressiveMesh::create(PrimitiveInfo info, const Loader
     state->endDelta();
     return ProgressiveMesh(std::move(state));
   } catch (const std::bad_alloc&) {
-    return Status(StatusCode::LimitExceeded, "out of memory");
+    return outOfMemory();
   }
 }
 
@@ -347,10 +347,17 @@ const LevelInfo& ProgressiveMesh::level(uint32_t index) const {
 }
 uint32_t ProgressiveMesh::decodedLevels() const { return state_->decoder.levelsDecoded(); }
 
+// Both decode calls catch what the level's own handler cannot: running out of
+// memory while building a message. No exception leaves the API.
 Status ProgressiveMesh::decodeNext(const uint8_t* data, size_t size) {
   State& s = *state_;
   s.beginDelta();
-  Status status = s.decodeLevel(data, size);
+  Status status;
+  try {
+    status = s.decodeLevel(data, size);
+  } catch (const std::bad_alloc&) {
+    status = outOfMemory();
+  }
   s.endDelta();
   return status;
 }
@@ -359,26 +366,30 @@ Status ProgressiveMesh::decodeTo(uint32_t target) {
   State& s = *state_;
   s.beginDelta();
   Status status;
-  if (target >= levelCount()) {
-    status = Status(StatusCode::InvalidArgument, "level " + std::to_string(target) + " does not exist (" +
-                                                     std::to_string(levelCount()) + " levels)");
-  } else if (!s.levelSource && decodedLevels() <= target) {
-    status = Status(StatusCode::InvalidArgument, "this mesh has no byte source: pass each level to decodeNext");
-  } else {
-    // Reserve the output for the target once, rather than growing per level.
-    if (decodedLevels() <= target && decodedLevels() > 0) status = s.reserveTarget(target);
-    while (status && decodedLevels() <= target) {
-      const uint32_t k = decodedLevels();
-      const ByteSpan bytes = s.levelSource(k);
-      if (bytes.size < s.info.levels[k].byteLength) {
-        const std::string& uri = s.info.levels[k].uri;
-        status = Status(StatusCode::Truncated, "level " + std::to_string(k) + (uri.empty() ? "" : " (" + uri + ")") + ": only " + std::to_string(bytes.size) + " of its " +
-                                                   std::to_string(s.info.levels[k].byteLength) + " bytes are available");
-        break;
+  try {
+    if (target >= levelCount()) {
+      status = Status(StatusCode::InvalidArgument, "level " + std::to_string(target) + " does not exist (" +
+                                                       std::to_string(levelCount()) + " levels)");
+    } else if (!s.levelSource && decodedLevels() <= target) {
+      status = Status(StatusCode::InvalidArgument, "this mesh has no byte source: pass each level to decodeNext");
+    } else {
+      // Reserve the output for the target once, rather than growing per level.
+      if (decodedLevels() <= target && decodedLevels() > 0) status = s.reserveTarget(target);
+      while (status && decodedLevels() <= target) {
+        const uint32_t k = decodedLevels();
+        const ByteSpan bytes = s.levelSource(k);
+        if (bytes.size < s.info.levels[k].byteLength) {
+          const std::string& uri = s.info.levels[k].uri;
+          status = Status(StatusCode::Truncated, "level " + std::to_string(k) + (uri.empty() ? "" : " (" + uri + ")") + ": only " + std::to_string(bytes.size) + " of its " +
+                                                     std::to_string(s.info.levels[k].byteLength) + " bytes are available");
+          break;
+        }
+        status = s.decodeLevel(bytes.data, static_cast<size_t>(s.info.levels[k].byteLength));
+        if (status && k == 0 && target > 0) status = s.reserveTarget(target);
       }
-      status = s.decodeLevel(bytes.data, static_cast<size_t>(s.info.levels[k].byteLength));
-      if (status && k == 0 && target > 0) status = s.reserveTarget(target);
     }
+  } catch (const std::bad_alloc&) {
+    status = outOfMemory();
   }
   s.endDelta();
   return status;

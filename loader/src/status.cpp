@@ -18,4 +18,12 @@ const char* statusCodeName(StatusCode code) noexcept {
   return "unknown";
 }
 
+Status outOfMemory(const std::string& context) noexcept {
+  try {
+    if (!context.empty()) return Status(StatusCode::LimitExceeded, context + ": out of memory");
+  } catch (...) {
+  }
+  return Status(StatusCode::LimitExceeded, "out of memory");  // within std::string's inline buffer
+}
+
 }  // namespace pwmesh

@@ -49,6 +49,10 @@ class [[nodiscard]] Status {
 
 inline Status errorStatus(StatusCode code, std::string message) { return Status(code, std::move(message)); }
 
+// LimitExceeded, "<context>: out of memory". When even that message cannot be
+// allocated, the context is left out: the short message needs no heap.
+Status outOfMemory(const std::string& context = std::string()) noexcept;
+
 // A value or the Status that explains why there is none.
 template <class T>
 class [[nodiscard]] Result {
