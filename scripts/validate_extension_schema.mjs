@@ -132,28 +132,57 @@ function readStreamHeader(bytes) {
     if (a.kind === 0) p += 4 * (a.components + 1);
     header.attributes.push(a);
   }
-  // Unsigned LEB128, at most 5 bytes, fitting 32 bits.
-  const varint = () => {
-    let value = 0;
-    for (let i = 0; i < 5; ++i) {
+  // Unsigned LEB128 of at most `maxBytes` bytes, as a BigInt; null when cut off or too long.
+  const leb = (maxBytes) => {
+    let value = 0n;
+    for (let i = 0; i < maxBytes; ++i) {
       if (p >= bytes.length) return null;
       const b = bytes[p++];
-      value += (b & 0x7f) * 2 ** (7 * i);
-      if (!(b & 0x80)) return value <= 0xffffffff ? value : null;
+      value |= BigInt(b & 0x7f) << BigInt(7 * i);
+      if (!(b & 0x80)) return value;
     }
     return null;
   };
+  // A var: at most 5 bytes, fitting 32 bits.
+  const varint = () => {
+    const v = leb(5);
+    return v !== null && v <= 0xffffffffn ? Number(v) : null;
+  };
+  const unzigzag = (z) => (z & 1n ? -(z >> 1n) - 1n : z >> 1n);
   const wedges = header.attributes.length > 0;
+  const malformed = { error: 'level table is cut off or malformed' };
+  // Entry 0 in full; later entries against the predictions of spec A.3 (version 10).
   for (let k = 0; k < levelCount; ++k) {
-    const a = varint(), b = varint(), w = wedges ? varint() : 0, n = varint();
-    if (a === null || b === null || w === null || n === null) return { error: 'level table is cut off or malformed' };
     if (k === 0) {
+      const a = varint(), b = varint(), w = wedges ? varint() : 0, n = varint();
+      if (a === null || b === null || w === null || n === null) return malformed;
       header.levels.push({ vertexCount: a, triangleCount: b, wedgeCount: a + w, payload: n });
-    } else {
-      const prev = header.levels[k - 1];
-      header.levels.push({ vertexCount: prev.vertexCount + a, triangleCount: prev.triangleCount + a + b,
-                           wedgeCount: prev.wedgeCount + a + w, byteLength: n });
+      continue;
     }
+    const prev = header.levels[k - 1];
+    const lastAdded = BigInt(k === 1 ? prev.vertexCount : prev.vertexCount - header.levels[k - 2].vertexCount);
+    const lastLength = BigInt(k === 1 ? prev.payload : prev.byteLength);
+    const growth = leb(9);
+    if (growth === null) return malformed;
+    const flagBits = wedges ? 2n : 1n;
+    const added = (3n * BigInt(prev.vertexCount) + 4n) / 8n + unzigzag(growth >> flagBits);
+    if (added < 1n || added > 0xffffffffn) return { error: `level ${k} adds no vertices or too many` };
+    const extraTriangles = growth & 1n ? added : (() => { const v = varint(); return v === null ? null : BigInt(v); })();
+    if (extraTriangles === null) return malformed;
+    let extraWedges = 0n;
+    if (wedges && !(growth & 2n)) {
+      const v = varint();
+      if (v === null) return malformed;
+      extraWedges = BigInt(v);
+    }
+    const residual = leb(9);
+    if (residual === null) return malformed;
+    const predicted = lastAdded === 0n ? 0n : (added * lastLength * 7n) / (8n * lastAdded);
+    const length = predicted + unzigzag(residual);
+    if (length < 0n || length > 0xffffffffn) return { error: `level ${k} byte length out of range` };
+    header.levels.push({ vertexCount: prev.vertexCount + Number(added),
+                         triangleCount: prev.triangleCount + Number(added + extraTriangles),
+                         wedgeCount: prev.wedgeCount + Number(added + extraWedges), byteLength: Number(length) });
   }
   header.headerBytes = p;
   header.levels[0].byteLength = p + header.levels[0].payload;

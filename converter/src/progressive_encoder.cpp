@@ -27,11 +27,12 @@
 namespace pwmesh {
 namespace {
 
-// A level costs about 7 bytes on top of its vertices (table entry, coder flush,
-// predictor), while a base vertex costs about 8 bytes: measured over the shared
-// models, stopping below 3 removals gives the smallest streams (8 was 0.3% larger
-// on average, up to 2% on meshes of a few hundred vertices).
-constexpr size_t kMinRemovedPerLevel = 3;
+// A level costs about 4 bytes on top of its vertices (table entry, coder flush,
+// predictor), while a base vertex costs about 5 bytes: measured over the shared
+// models at Q10, stopping below 2 removals gives the smallest streams (3 and 1
+// were 0.06% and 0.03% larger on average; with bitstream 9's larger table
+// entries, 3 was best, and 8 was 0.3% larger).
+constexpr size_t kMinRemovedPerLevel = 2;
 
 // General passes that take out a subdivision's misfits before the subdivision
 // level takes out the rest; past this, the subdivision is undone by general
@@ -60,6 +61,10 @@ struct BaseOracle {
   int32_t wedgeValue(uint32_t w, int c) { return wedgeValues[size_t(decodedWedgeToSource[w]) * size_t(stride) + size_t(c)]; }
   const std::vector<uint8_t>& shifts;  // per source vertex; empty in uniform mode
   int shift(uint32_t v) { return shifts.empty() ? 0 : shifts[decodedToSource[v]]; }
+  bool raw = false;
+  bool rawPositions() const { return raw; }
+  const std::vector<int64_t>* parentEdges = nullptr;  // per base triangle (breadthFirstBase)
+  int64_t parentEdge(uint32_t f) const { return (*parentEdges)[f]; }
 };
 
 struct LevelOracle {
@@ -200,14 +205,21 @@ bool sameTriangles(const std::vector<uint32_t>& input, const std::vector<uint32_
 }
 
 // Orders the base triangles breadth-first over shared edges, so that the
-// vertices a triangle refers to were introduced recently.
-std::vector<uint32_t> breadthFirstOrder(const std::vector<uint32_t>& triangles) {  // returns triangle indices
+// vertices a triangle refers to were introduced recently, and rotates each
+// triangle reached over an edge so that it starts with that edge (reversed):
+// the base mesh coder then codes only its third corner (base_mesh_coder.h).
+// Returns the triangles, and per triangle the half-edge (in the returned
+// numbering) of the earlier triangle it was reached from, or -1.
+std::vector<uint32_t> breadthFirstBase(const std::vector<uint32_t>& triangles, std::vector<int64_t>& parentEdge,
+                                       std::vector<uint32_t>& rotation, std::vector<uint32_t>& order) {
   codec::MeshState m;
   m.triangles = triangles;
   codec::buildTwins(m);
   const uint32_t F = m.triangleCount();
   std::vector<uint8_t> seen(F, 0);
-  std::vector<uint32_t> order;
+  std::vector<int64_t> reachedBy(F, -1);  // original half-edge of the parent
+  rotation.assign(F, 0);
+  order.clear();
   order.reserve(F);
   for (uint32_t seed = 0; seed < F; ++seed) {
     if (seen[seed]) continue;
@@ -216,18 +228,35 @@ std::vector<uint32_t> breadthFirstOrder(const std::vector<uint32_t>& triangles) 
     order.push_back(seed);
     while (head < order.size()) {
       const uint32_t f = order[head++];
-      for (uint32_t h = 3 * f; h < 3 * f + 3; ++h) {
+      // The half-edges of f in its rotated corner order, so that the parent
+      // edges' positions only grow.
+      for (uint32_t j = 0; j < 3; ++j) {
+        const uint32_t h = 3 * f + (j + rotation[f]) % 3;
         const int32_t t = m.twins[h];
         if (t < 0) continue;
         const uint32_t g = uint32_t(t) / 3;
         if (!seen[g]) {
           seen[g] = 1;
+          reachedBy[g] = h;
+          rotation[g] = uint32_t(t) % 3;
           order.push_back(g);
         }
       }
     }
   }
-  return order;
+  std::vector<uint32_t> position(F, 0);
+  for (uint32_t i = 0; i < F; ++i) position[order[i]] = i;
+  std::vector<uint32_t> out;
+  out.reserve(triangles.size());
+  parentEdge.assign(F, -1);
+  for (uint32_t i = 0; i < F; ++i) {
+    const uint32_t f = order[i];
+    for (uint32_t j = 0; j < 3; ++j) out.push_back(triangles[3 * size_t(f) + (j + rotation[f]) % 3]);
+    if (reachedBy[f] < 0) continue;
+    const uint32_t p = uint32_t(reachedBy[f]) / 3, corner = uint32_t(reachedBy[f]) % 3;
+    parentEdge[i] = 3 * int64_t(position[p]) + (corner + 3 - rotation[p]) % 3;
+  }
+  return out;
 }
 
 // One encoding. With `midpointsFirst`, a mesh found to be a 1:4 subdivision
@@ -457,13 +486,12 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     applyShifts();
   }
   // Base mesh: decoder numbering by first use, then the isolated vertices.
-  std::vector<uint32_t> order = breadthFirstOrder(triangles);
-  std::vector<uint32_t> baseTriangles, baseWedges;
-  baseTriangles.reserve(triangles.size());
-  for (uint32_t f : order) {
-    baseTriangles.insert(baseTriangles.end(), &triangles[3 * size_t(f)], &triangles[3 * size_t(f)] + 3);
-    if (withWedges) baseWedges.insert(baseWedges.end(), &cornerWedges[3 * size_t(f)], &cornerWedges[3 * size_t(f)] + 3);
-  }
+  std::vector<int64_t> baseParentEdge;
+  std::vector<uint32_t> baseRotation, order, baseWedges;
+  std::vector<uint32_t> baseTriangles = breadthFirstBase(triangles, baseParentEdge, baseRotation, order);
+  if (withWedges)
+    for (uint32_t f : order)
+      for (uint32_t j = 0; j < 3; ++j) baseWedges.push_back(cornerWedges[3 * size_t(f) + (j + baseRotation[f]) % 3]);
   std::vector<int64_t> geometryToDecoded(geometryCount, -1);
   std::vector<uint32_t> decodedToGeometry;
   decodedToGeometry.reserve(geometryCount);
@@ -508,17 +536,36 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   codec::MeshState mesh;
   std::vector<std::vector<uint8_t>> payloads;
   {
-    codec::RangeEncoder coder;
-    BaseOracle oracle{baseTriangles, baseWedges, lifting ? lifted : grid, decodedToGeometry, isolatedWedge, wedgeValues, stride,
-                      wedgeToDecoded, decodedWedgeToSource, shifts};
-    codec::BaseMeshModels models;
-    PWMESH_RETURN_IF_ERROR(codeBaseMesh(coder, oracle, models, mesh, header.levels[0], out.grid, maxima, options.adaptive, lifting,
-                                        passes.empty()));
+    // The base is coded both ways, predicted and as plain coordinates
+    // (base_mesh_coder.h), and the shorter kept. The oracle's wedge maps are
+    // rebuilt by each coding, and come out the same.
+    const std::vector<int64_t> wedgeToDecodedBefore = wedgeToDecoded;
+    const std::vector<uint32_t> decodedWedgeToSourceBefore = decodedWedgeToSource;
+    auto codeBase = [&](bool raw, codec::RangeEncoder& coder, codec::MeshState& state) -> Status {
+      wedgeToDecoded = wedgeToDecodedBefore;
+      decodedWedgeToSource = decodedWedgeToSourceBefore;
+      BaseOracle oracle{baseTriangles, baseWedges, lifting ? lifted : grid, decodedToGeometry, isolatedWedge, wedgeValues, stride,
+                        wedgeToDecoded, decodedWedgeToSource, shifts};
+      oracle.raw = raw;
+      oracle.parentEdges = &baseParentEdge;
+      codec::BaseMeshModels models;
+      return codeBaseMesh(coder, oracle, models, state, header.levels[0], out.grid, maxima, options.adaptive, lifting, passes.empty());
+    };
+    codec::RangeEncoder predicted, plain;
+    codec::MeshState plainMesh;
+    PWMESH_RETURN_IF_ERROR(codeBase(false, predicted, mesh));
+    PWMESH_RETURN_IF_ERROR(codeBase(true, plain, plainMesh));
+    std::vector<uint8_t> payload = predicted.finish(), plainPayload = plain.finish();
     EncodedLevel level;
+    level.geometryBits = predicted.cost();  // the base's split is not tracked; reported as geometry
+    if (plainPayload.size() < payload.size()) {
+      payload.swap(plainPayload);
+      mesh = std::move(plainMesh);
+      level.geometryBits = plain.cost();
+    }
     level.vertices = mesh.vertexCount();
     level.triangles = mesh.triangleCount();
-    level.geometryBits = coder.cost();  // the base's split is not tracked; reported as geometry
-    payloads.push_back(coder.finish());
+    payloads.push_back(std::move(payload));
     out.levels.push_back(level);
   }
 

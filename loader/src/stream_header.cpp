@@ -7,6 +7,15 @@
 namespace pwmesh::codec {
 namespace {
 
+// The level table's predictions. A level adds about 3/8 of the vertices it
+// starts from, and costs about 7/8 of the previous level's bytes per new vertex.
+uint32_t predictedAdded(uint32_t vertices) { return static_cast<uint32_t>((3 * uint64_t(vertices) + 4) / 8); }
+uint64_t predictedBytes(uint32_t added, uint32_t previousAdded, uint32_t previousBytes) {
+  if (previousAdded == 0) return 0;
+  const unsigned __int128 n = static_cast<unsigned __int128>(added) * previousBytes * 7;
+  return static_cast<uint64_t>(n / (uint64_t(8) * previousAdded));
+}
+
 void putU32(std::vector<uint8_t>& out, uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
 }
@@ -23,6 +32,10 @@ void putVarint(std::vector<uint8_t>& out, uint64_t v) {
   }
   out.push_back(static_cast<uint8_t>(v));
 }
+// Signed integers as unsigned varints: 0, -1, 1, -2, ... as 0, 1, 2, 3, ...
+uint64_t zigzag(int64_t v) { return v < 0 ? (uint64_t(-(v + 1)) << 1) | 1u : uint64_t(v) << 1; }
+int64_t unzigzag(uint64_t z) { return (z & 1u) ? -int64_t(z >> 1) - 1 : int64_t(z >> 1); }
+
 uint32_t getU32(const uint8_t* p) {
   return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
 }
@@ -43,13 +56,19 @@ struct Cursor {
   // A varint of at most 5 bytes that fits 32 bits.
   bool varint(uint32_t& out) {
     uint64_t v = 0;
-    for (int shift = 0; shift < 35; shift += 7) {
+    if (!varint64(v, 5) || v > UINT32_MAX) return false;
+    out = static_cast<uint32_t>(v);
+    return true;
+  }
+  // A varint of at most `maxBytes` bytes (<= 9, so that it fits 63 bits).
+  bool varint64(uint64_t& out, int maxBytes = 9) {
+    uint64_t v = 0;
+    for (int shift = 0; shift < 7 * maxBytes; shift += 7) {
       if (p >= end) return false;
       const uint8_t b = *p++;
       v |= uint64_t(b & 0x7F) << shift;
       if (!(b & 0x80)) {
-        if (v > UINT32_MAX) return false;
-        out = static_cast<uint32_t>(v);
+        out = v;
         return true;
       }
     }
@@ -81,7 +100,8 @@ std::vector<uint8_t> serialize(const StreamHeader& h, size_t basePayload) {
       putF32(out, a.range);
     }
   }
-  // Level table: level 0 in full, later levels as growth over the previous one.
+  // Level table: level 0 in full, later levels as growth over the previous
+  // one, against predictions (levelPrediction).
   const bool wedges = !h.attributes.empty();
   for (size_t i = 0; i < h.levels.size(); ++i) {
     const LevelEntry& e = h.levels[i];
@@ -93,10 +113,15 @@ std::vector<uint8_t> serialize(const StreamHeader& h, size_t basePayload) {
     } else {
       const LevelEntry& p = h.levels[i - 1];
       const uint32_t added = e.vertexCount - p.vertexCount;
-      putVarint(out, added);
-      putVarint(out, e.triangleCount - p.triangleCount - added);
-      if (wedges) putVarint(out, e.wedgeCount - p.wedgeCount - added);
-      putVarint(out, e.byteLength);
+      const uint32_t extraTriangles = e.triangleCount - p.triangleCount - added, extraWedges = e.wedgeCount - p.wedgeCount - added;
+      const bool closed = extraTriangles == added, seamless = !wedges || extraWedges == 0;
+      const uint32_t previousBytes = i == 1 ? static_cast<uint32_t>(basePayload) : p.byteLength;
+      const uint32_t previousAdded = i == 1 ? p.vertexCount : p.vertexCount - h.levels[i - 2].vertexCount;
+      const uint64_t flags = (closed ? 1u : 0u) | (wedges && seamless ? 2u : 0u);
+      putVarint(out, (zigzag(int64_t(added) - int64_t(predictedAdded(p.vertexCount))) << (wedges ? 2 : 1)) | flags);
+      if (!closed) putVarint(out, extraTriangles);
+      if (!seamless) putVarint(out, extraWedges);
+      putVarint(out, zigzag(int64_t(e.byteLength) - int64_t(predictedBytes(added, previousAdded, previousBytes))));
     }
   }
   return out;
@@ -183,16 +208,31 @@ Result<StreamHeader> readStreamHeader(const uint8_t* data, size_t size, const De
   for (uint32_t i = 0; i < levelCount; ++i) {
     LevelEntry& e = h.levels[i];
     uint32_t a = 0, b = 0, w = 0, bytes = 0;
-    if (!c.varint(a) || !c.varint(b) || (wedges && !c.varint(w)) || !c.varint(bytes)) return truncated("level table is cut off or malformed");
     if (i == 0) {
+      if (!c.varint(a) || !c.varint(b) || (wedges && !c.varint(w)) || !c.varint(bytes)) return truncated("level table is cut off or malformed");
       e.vertexCount = a;
       e.triangleCount = b;
       e.wedgeCount = uint64_t(a) + w > UINT32_MAX ? UINT32_MAX : a + w;
       basePayload = bytes;
     } else {
+      const LevelEntry& p = h.levels[i - 1];
+      const uint32_t previousBytes = i == 1 ? basePayload : p.byteLength;
+      const uint32_t previousAdded = i == 1 ? p.vertexCount : p.vertexCount - h.levels[i - 2].vertexCount;
+      uint64_t first = 0, byteResidual = 0;
+      const int flagBits = wedges ? 2 : 1;
+      if (!c.varint64(first)) return truncated("level table is cut off or malformed");
+      const int64_t added = int64_t(predictedAdded(p.vertexCount)) + unzigzag(first >> flagBits);
+      if (added < 1 || added > int64_t(UINT32_MAX)) return corrupt("level " + std::to_string(i) + " adds no vertices or too many");
+      a = static_cast<uint32_t>(added);
+      b = a;
+      if (!(first & 1u) && !c.varint(b)) return truncated("level table is cut off or malformed");
+      if (wedges && !(first & 2u) && !c.varint(w)) return truncated("level table is cut off or malformed");
+      if (!c.varint64(byteResidual)) return truncated("level table is cut off or malformed");
+      const int64_t length = int64_t(predictedBytes(a, previousAdded, previousBytes)) + unzigzag(byteResidual);
+      if (length < 0 || length > int64_t(UINT32_MAX)) return corrupt("level " + std::to_string(i) + " byte length out of range");
+      bytes = static_cast<uint32_t>(length);
       // A refinement adds n vertices, each replacing one or two triangles by two
       // or three (n..2n more triangles) and bringing one or two wedges.
-      const LevelEntry& p = h.levels[i - 1];
       if (a == 0 || b > a || w > a || a > 3ull * p.triangleCount)
         return corrupt("level " + std::to_string(i) + " counts are inconsistent with level " + std::to_string(i - 1));
       const uint64_t v = uint64_t(p.vertexCount) + a, t = uint64_t(p.triangleCount) + a + b, wc = uint64_t(p.wedgeCount) + a + w;

@@ -28,7 +28,10 @@
 namespace pwmesh::codec {
 
 struct BaseMeshModels {
-  BitModel newVertex[3];
+  BitModel rawPositions;
+  BitModel newVertex[4];  // by corner; 3: the third corner of an attached triangle
+  BitModel attached;
+  IntegerModel parentOffset;
   IntegerModel reference;
   IntegerModel coordinate[2][3];  // [first corner of a triangle or not][axis]
   BitModel newWedge;
@@ -48,6 +51,10 @@ struct NoBaseOracle {
   void wedgeCreated(uint32_t /*triangle*/, int /*k*/, uint32_t /*vertex*/, uint32_t /*wedge*/) {}
   int32_t wedgeValue(uint32_t /*wedge*/, int /*component*/) { return 0; }
   int shift(uint32_t /*vertex*/) { return 0; }
+  bool rawPositions() { return false; }
+  // The half-edge of an earlier triangle that triangle f is attached to (its
+  // first two corners are that edge reversed), or -1.
+  int64_t parentEdge(uint32_t /*f*/) { return -1; }
 };
 
 template <class Coder, class Oracle>
@@ -78,6 +85,9 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
   mesh.lifting = lifting;
   bool ok = true;
   uint32_t next = 0;
+  // A small base's vertices lie far apart, and their predictions are worse
+  // than no prediction: the encoder may send them as plain grid coordinates.
+  const bool raw = coder.codeBit(models.rawPositions, Coder::kIsEncoder && oracle.rawPositions() ? 1 : 0) != 0;
 
   // With adaptive precision the vertex is sent without its `shift` low bits
   // and rebuilt at the centre of its cell, as in refinement.h.
@@ -89,12 +99,23 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
       if (shift > maxShift) return false;
       mesh.precisionShift[v] = static_cast<uint8_t>(shift);
     }
+    const int64_t low = bounds.low >> shift, high = bounds.high >> shift;
+    if (raw) {
+      const int bits = bitLength(static_cast<uint32_t>(high - low));
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t target = Coder::kIsEncoder ? static_cast<uint32_t>((oracle.position(v, k) >> shift) - low) : 0;
+        const int64_t value = low + coder.codeDirect(bits, target);
+        if (value > high) return false;
+        mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>(cellCentre(value, shift));
+      }
+      return true;
+    }
     for (int k = 0; k < 3; ++k) {
       const int32_t p = static_cast<int32_t>(prediction[k] >> shift);
       const int32_t target = Coder::kIsEncoder ? (oracle.position(v, k) >> shift) : 0;
       const int32_t d = codeInteger(coder, models.coordinate[kind][k], target - p, ok);
       const int64_t value = int64_t(p) + d;
-      if (!ok || value < (bounds.low >> shift) || value > (bounds.high >> shift)) return false;
+      if (!ok || value < low || value > high) return false;
       mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>(cellCentre(value, shift));
     }
     return true;
@@ -122,13 +143,32 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
     return w;
   };
 
+  setExponentPrior(models.parentOffset, 2);  // offsets are mostly 0 to 5
+  uint32_t parent = 0;  // the triangle the last attached one was attached to; they only grow
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t* tri = &mesh.triangles[3 * size_t(f)];
+    // A triangle attached to an edge of an earlier one starts with that edge,
+    // reversed, which is coded as its offset from the last parent's first half-edge.
+    int known = 0;
+    if (f > 0) {
+      const int64_t want = Coder::kIsEncoder ? oracle.parentEdge(f) : -1;
+      if (coder.codeBit(models.attached, want >= 0 ? 1 : 0)) {
+        const int32_t offset = codeInteger(coder, models.parentOffset, Coder::kIsEncoder ? static_cast<int32_t>(want - 3 * int64_t(parent)) : 0, ok);
+        const int64_t e = 3 * int64_t(parent) + offset;
+        if (!ok || offset < 0 || e >= 3 * int64_t(f)) return Status(StatusCode::Corrupt, "base triangle " + std::to_string(f) + " attaches to an edge not yet decoded");
+        parent = static_cast<uint32_t>(e / 3);
+        tri[0] = mesh.triangles[nextHalfEdge(static_cast<uint32_t>(e))];
+        tri[1] = mesh.triangles[static_cast<uint32_t>(e)];
+        known = 2;
+      }
+    }
     for (int k = 0; k < 3; ++k) {
       const uint32_t want = Coder::kIsEncoder ? oracle.corner(f, k) : 0;
       uint32_t v;
       bool fresh = false;
-      if (coder.codeBit(models.newVertex[k], want == next ? 1 : 0)) {
+      if (k < known) {
+        v = tri[k];
+      } else if (coder.codeBit(models.newVertex[known == 2 ? 3 : k], want == next ? 1 : 0)) {
         if (next >= V) return Status(StatusCode::Corrupt, "base mesh uses more vertices than it declares");
         v = next++;
         fresh = true;
@@ -148,6 +188,7 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
         if (!ok || back < 0 || uint32_t(back) >= next) return Status(StatusCode::Corrupt, "base mesh refers to a vertex not yet defined");
         v = next - 1 - static_cast<uint32_t>(back);
       }
+      if (Coder::kIsEncoder && v != want) return Status(StatusCode::Internal, "base corner does not match its attachment");
       tri[k] = v;
       if (stride == 0) continue;
       // The corner's wedge.

@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 9: the constants and the level table. The
+// The pwmesh bitstream, version 10: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -25,8 +25,11 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // the axes in order of the normal estimate, and the first one's sign predicts
 // the others' (level_geometry.h, axesByNormal); 8: a level may be a
 // subdivision level, which undoes a 1:4 subdivision at once (subdivision_level.h);
-// 9: each level weighs a plane correction of the first coefficient (level_geometry.h, planeCorrection).
-constexpr uint8_t kVersionMajor = 9;
+// 9: each level weighs a plane correction of the first coefficient (level_geometry.h, planeCorrection);
+// 10: the level table codes its counts and lengths against predictions, and the
+// base mesh may send plain coordinates and attaches triangles to earlier edges
+// (base_mesh_coder.h).
+constexpr uint8_t kVersionMajor = 10;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision
