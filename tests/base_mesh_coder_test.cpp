@@ -57,7 +57,6 @@ TEST(BaseMeshCoder, ALargeDenseBaseIsPredicted) {
 std::vector<uint8_t> handWrittenBase(int32_t offset, const int32_t positions[4][3]) {
   codec::RangeEncoder coder;
   codec::BaseMeshModels models;  // fresh, as the decoder starts
-  codec::setExponentPrior(models.parentOffset, 2);
   bool ok = true;
   coder.codeBit(models.rawPositions, 1);
   auto newVertex = [&](int context, int v) {

@@ -208,18 +208,18 @@ bool sameTriangles(const std::vector<uint32_t>& input, const std::vector<uint32_
 // vertices a triangle refers to were introduced recently, and rotates each
 // triangle reached over an edge so that it starts with that edge (reversed):
 // the base mesh coder then codes only its third corner (base_mesh_coder.h).
-// Returns the triangles, and per triangle the half-edge (in the returned
-// numbering) of the earlier triangle it was reached from, or -1.
-std::vector<uint32_t> breadthFirstBase(const std::vector<uint32_t>& triangles, std::vector<int64_t>& parentEdge,
-                                       std::vector<uint32_t>& rotation, std::vector<uint32_t>& order) {
+// Returns the triangles, their corner wedges in `wedgesOut` (when
+// `cornerWedges` is not empty), and per triangle the half-edge (in the
+// returned numbering) of the earlier triangle it was reached from, or -1.
+std::vector<uint32_t> breadthFirstBase(const std::vector<uint32_t>& triangles, const std::vector<uint32_t>& cornerWedges,
+                                       std::vector<uint32_t>& wedgesOut, std::vector<int64_t>& parentEdge) {
   codec::MeshState m;
   m.triangles = triangles;
   codec::buildTwins(m);
   const uint32_t F = m.triangleCount();
   std::vector<uint8_t> seen(F, 0);
   std::vector<int64_t> reachedBy(F, -1);  // original half-edge of the parent
-  rotation.assign(F, 0);
-  order.clear();
+  std::vector<uint32_t> rotation(F, 0), order;
   order.reserve(F);
   for (uint32_t seed = 0; seed < F; ++seed) {
     if (seen[seed]) continue;
@@ -248,10 +248,15 @@ std::vector<uint32_t> breadthFirstBase(const std::vector<uint32_t>& triangles, s
   for (uint32_t i = 0; i < F; ++i) position[order[i]] = i;
   std::vector<uint32_t> out;
   out.reserve(triangles.size());
+  wedgesOut.clear();
   parentEdge.assign(F, -1);
   for (uint32_t i = 0; i < F; ++i) {
     const uint32_t f = order[i];
-    for (uint32_t j = 0; j < 3; ++j) out.push_back(triangles[3 * size_t(f) + (j + rotation[f]) % 3]);
+    for (uint32_t j = 0; j < 3; ++j) {
+      const size_t corner = 3 * size_t(f) + (j + rotation[f]) % 3;
+      out.push_back(triangles[corner]);
+      if (!cornerWedges.empty()) wedgesOut.push_back(cornerWedges[corner]);
+    }
     if (reachedBy[f] < 0) continue;
     const uint32_t p = uint32_t(reachedBy[f]) / 3, corner = uint32_t(reachedBy[f]) % 3;
     parentEdge[i] = 3 * int64_t(position[p]) + (corner + 3 - rotation[p]) % 3;
@@ -487,11 +492,8 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   }
   // Base mesh: decoder numbering by first use, then the isolated vertices.
   std::vector<int64_t> baseParentEdge;
-  std::vector<uint32_t> baseRotation, order, baseWedges;
-  std::vector<uint32_t> baseTriangles = breadthFirstBase(triangles, baseParentEdge, baseRotation, order);
-  if (withWedges)
-    for (uint32_t f : order)
-      for (uint32_t j = 0; j < 3; ++j) baseWedges.push_back(cornerWedges[3 * size_t(f) + (j + baseRotation[f]) % 3]);
+  std::vector<uint32_t> baseWedges;
+  std::vector<uint32_t> baseTriangles = breadthFirstBase(triangles, cornerWedges, baseWedges, baseParentEdge);  // cornerWedges is empty without attributes
   std::vector<int64_t> geometryToDecoded(geometryCount, -1);
   std::vector<uint32_t> decodedToGeometry;
   decodedToGeometry.reserve(geometryCount);

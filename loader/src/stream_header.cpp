@@ -7,14 +7,25 @@
 namespace pwmesh::codec {
 namespace {
 
-// The level table's predictions. A level adds about 3/8 of the vertices it
-// starts from, and costs about 7/8 of the previous level's bytes per new vertex.
-uint32_t predictedAdded(uint32_t vertices) { return static_cast<uint32_t>((3 * uint64_t(vertices) + 4) / 8); }
-uint64_t predictedBytes(uint32_t added, uint32_t previousAdded, uint32_t previousBytes) {
-  if (previousAdded == 0) return 0;
-  const unsigned __int128 n = static_cast<unsigned __int128>(added) * previousBytes * 7;
-  return static_cast<uint64_t>(n / (uint64_t(8) * previousAdded));
-}
+// What entry i >= 1 of the level table is coded against (spec A.3), from the
+// entries before it: a level adds about 3/8 of the vertices it starts from,
+// and costs about 7/8 of the previous level's bytes per new vertex (level 0's
+// payload per base vertex, for level 1).
+struct LevelPrediction {
+  uint32_t added = 0;
+  uint32_t lastAdded = 0, lastLength = 0;
+  LevelPrediction(const std::vector<LevelEntry>& levels, size_t i, uint32_t basePayload) {
+    const LevelEntry& p = levels[i - 1];
+    added = static_cast<uint32_t>((3 * uint64_t(p.vertexCount) + 4) / 8);
+    lastAdded = i == 1 ? p.vertexCount : p.vertexCount - levels[i - 2].vertexCount;
+    lastLength = i == 1 ? basePayload : p.byteLength;
+  }
+  uint64_t bytes(uint32_t addedVertices) const {
+    if (lastAdded == 0) return 0;
+    const unsigned __int128 n = static_cast<unsigned __int128>(addedVertices) * lastLength * 7;
+    return static_cast<uint64_t>(n / (uint64_t(8) * lastAdded));
+  }
+};
 
 void putU32(std::vector<uint8_t>& out, uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
@@ -101,7 +112,7 @@ std::vector<uint8_t> serialize(const StreamHeader& h, size_t basePayload) {
     }
   }
   // Level table: level 0 in full, later levels as growth over the previous
-  // one, against predictions (levelPrediction).
+  // one, against predictions (LevelPrediction).
   const bool wedges = !h.attributes.empty();
   for (size_t i = 0; i < h.levels.size(); ++i) {
     const LevelEntry& e = h.levels[i];
@@ -115,13 +126,12 @@ std::vector<uint8_t> serialize(const StreamHeader& h, size_t basePayload) {
       const uint32_t added = e.vertexCount - p.vertexCount;
       const uint32_t extraTriangles = e.triangleCount - p.triangleCount - added, extraWedges = e.wedgeCount - p.wedgeCount - added;
       const bool closed = extraTriangles == added, seamless = !wedges || extraWedges == 0;
-      const uint32_t previousBytes = i == 1 ? static_cast<uint32_t>(basePayload) : p.byteLength;
-      const uint32_t previousAdded = i == 1 ? p.vertexCount : p.vertexCount - h.levels[i - 2].vertexCount;
+      const LevelPrediction predicted(h.levels, i, static_cast<uint32_t>(basePayload));
       const uint64_t flags = (closed ? 1u : 0u) | (wedges && seamless ? 2u : 0u);
-      putVarint(out, (zigzag(int64_t(added) - int64_t(predictedAdded(p.vertexCount))) << (wedges ? 2 : 1)) | flags);
+      putVarint(out, (zigzag(int64_t(added) - int64_t(predicted.added)) << (wedges ? 2 : 1)) | flags);
       if (!closed) putVarint(out, extraTriangles);
       if (!seamless) putVarint(out, extraWedges);
-      putVarint(out, zigzag(int64_t(e.byteLength) - int64_t(predictedBytes(added, previousAdded, previousBytes))));
+      putVarint(out, zigzag(int64_t(e.byteLength) - int64_t(predicted.bytes(added))));
     }
   }
   return out;
@@ -216,19 +226,18 @@ Result<StreamHeader> readStreamHeader(const uint8_t* data, size_t size, const De
       basePayload = bytes;
     } else {
       const LevelEntry& p = h.levels[i - 1];
-      const uint32_t previousBytes = i == 1 ? basePayload : p.byteLength;
-      const uint32_t previousAdded = i == 1 ? p.vertexCount : p.vertexCount - h.levels[i - 2].vertexCount;
+      const LevelPrediction predicted(h.levels, i, basePayload);
       uint64_t first = 0, byteResidual = 0;
       const int flagBits = wedges ? 2 : 1;
       if (!c.varint64(first)) return truncated("level table is cut off or malformed");
-      const int64_t added = int64_t(predictedAdded(p.vertexCount)) + unzigzag(first >> flagBits);
+      const int64_t added = int64_t(predicted.added) + unzigzag(first >> flagBits);
       if (added < 1 || added > int64_t(UINT32_MAX)) return corrupt("level " + std::to_string(i) + " adds no vertices or too many");
       a = static_cast<uint32_t>(added);
       b = a;
       if (!(first & 1u) && !c.varint(b)) return truncated("level table is cut off or malformed");
       if (wedges && !(first & 2u) && !c.varint(w)) return truncated("level table is cut off or malformed");
       if (!c.varint64(byteResidual)) return truncated("level table is cut off or malformed");
-      const int64_t length = int64_t(predictedBytes(a, previousAdded, previousBytes)) + unzigzag(byteResidual);
+      const int64_t length = int64_t(predicted.bytes(a)) + unzigzag(byteResidual);
       if (length < 0 || length > int64_t(UINT32_MAX)) return corrupt("level " + std::to_string(i) + " byte length out of range");
       bytes = static_cast<uint32_t>(length);
       // A refinement adds n vertices, each replacing one or two triangles by two

@@ -38,6 +38,8 @@ struct BaseMeshModels {
   IntegerModel wedgeReference;
   std::vector<IntegerModel> attribute;  // one per coded attribute integer
   std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
+
+  BaseMeshModels() { setExponentPrior(parentOffset, 2); }  // offsets are mostly 0 to 5
 };
 
 // The decoder's oracle; the encoder supplies the real answers.
@@ -100,21 +102,16 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
       mesh.precisionShift[v] = static_cast<uint8_t>(shift);
     }
     const int64_t low = bounds.low >> shift, high = bounds.high >> shift;
-    if (raw) {
-      const int bits = bitLength(static_cast<uint32_t>(high - low));
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t target = Coder::kIsEncoder ? static_cast<uint32_t>((oracle.position(v, k) >> shift) - low) : 0;
-        const int64_t value = low + coder.codeDirect(bits, target);
-        if (value > high) return false;
-        mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>(cellCentre(value, shift));
-      }
-      return true;
-    }
+    const int plainBits = bitLength(static_cast<uint32_t>(high - low));
     for (int k = 0; k < 3; ++k) {
-      const int32_t p = static_cast<int32_t>(prediction[k] >> shift);
       const int32_t target = Coder::kIsEncoder ? (oracle.position(v, k) >> shift) : 0;
-      const int32_t d = codeInteger(coder, models.coordinate[kind][k], target - p, ok);
-      const int64_t value = int64_t(p) + d;
+      int64_t value;
+      if (raw) {
+        value = low + coder.codeDirect(plainBits, static_cast<uint32_t>(target - low));
+      } else {
+        const int32_t p = static_cast<int32_t>(prediction[k] >> shift);
+        value = int64_t(p) + codeInteger(coder, models.coordinate[kind][k], target - p, ok);
+      }
       if (!ok || value < low || value > high) return false;
       mesh.positions[3 * size_t(v) + k] = static_cast<int32_t>(cellCentre(value, shift));
     }
@@ -143,7 +140,6 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
     return w;
   };
 
-  setExponentPrior(models.parentOffset, 2);  // offsets are mostly 0 to 5
   uint32_t parent = 0;  // the triangle the last attached one was attached to; they only grow
   for (uint32_t f = 0; f < F; ++f) {
     uint32_t* tri = &mesh.triangles[3 * size_t(f)];
