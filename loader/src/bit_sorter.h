@@ -1,7 +1,8 @@
 // Sorting a list of indices below a bound, without repeats, through one bit
-// per index. A delta's rewritten triangle slots arrive in split order, with
-// repeats when several levels share a delta; std::sort cost the decoder 5% of
-// its instructions on feline (callgrind), a scan of the bits far less.
+// per index. A delta's rewritten triangle slots (and a lifted delta's moved
+// vertices) arrive in split order, with repeats when several levels share a
+// delta; std::sort cost the decoder 5% of its instructions on feline
+// (callgrind), a scan of the bits far less.
 #pragma once
 
 #include <algorithm>
@@ -39,7 +40,9 @@ class BitSorter {
       lowest = std::min(lowest, v);
       highest = std::max(highest, v);
     }
-    if (size_t(highest) >= 64 * words_.size()) {  // not covered: the plain way (no allocation either)
+    // The loader covers every value it sorts; this guard keeps a caller that
+    // forgot from writing past the bits (the plain way allocates nothing either).
+    if (size_t(highest) >= 64 * words_.size()) {
       std::sort(values.begin(), values.end());
       values.erase(std::unique(values.begin(), values.end()), values.end());
       return;

@@ -38,6 +38,7 @@ struct ProgressiveMesh::State {
   std::vector<uint32_t> rewritten;   // old triangle slots the delta rewrote (then sorted, unique)
   BitSorter rewrittenOrder;       // sorts them in endDelta
   std::vector<uint32_t> changed;     // old output vertices a lifted level moved, this delta (then sorted, unique)
+  BitSorter changedOrder;            // sorts them in endDelta
   std::vector<uint8_t> movedMark;    // collectMovedOutput's scratch, per vertex
 
   explicit State(const LoaderOptions& o)
@@ -87,6 +88,8 @@ struct ProgressiveMesh::State {
   // Who reserves what: reserveOutput the output buffers, StreamDecoder::reserveFor its mesh and scratch.
   // Only capacity changes, so running out of memory here leaves the mesh as
   // it was: a status, and the caller may try a nearer level.
+  // Its own handler only names the level in the message; building that
+  // message can itself run out of memory, which decodeTo's handler takes.
   Status reserveTarget(uint32_t level) {
     try {
       decoder.reserveFor(level);
@@ -237,8 +240,7 @@ struct ProgressiveMesh::State {
     // Only vertices that existed before this delta count as changed; later
     // ones are in appendedVertices whatever happened to them.
     changed.erase(std::remove_if(changed.begin(), changed.end(), [&](uint32_t w) { return w >= delta.appendedVertices.first; }), changed.end());
-    std::sort(changed.begin(), changed.end());
-    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    changedOrder.sortUnique(changed);
     delta.changedVertexList = changed.empty() ? nullptr : changed.data();
     delta.changedVertexCount = static_cast<uint32_t>(changed.size());
     delta.changedVertices = changed.empty() ? IndexRange{} : IndexRange{changed.front(), changed.back() + 1 - changed.front()};
@@ -283,6 +285,7 @@ struct ProgressiveMesh::State {
         const std::vector<uint32_t>& slots = decoder.rewrittenTriangles();
         updateOutput(slots);
         rewrittenOrder.cover(delta.appendedTriangles.first);
+        if (decoder.mesh().lifting) changedOrder.cover(delta.appendedVertices.first);  // only lifting moves old vertices
         for (uint32_t t : slots)
           if (t < delta.appendedTriangles.first) rewritten.push_back(t);
       }
@@ -425,7 +428,7 @@ size_t ProgressiveMesh::memoryBytes() const {
   size_t n = s.positions.capacityBytes() + s.quantizedPositions.capacityBytes() + s.indices.capacityBytes();
   for (const auto& a : s.attributes) n += a.capacityBytes();
   for (const auto& a : s.quantizedAttributes) n += a.capacityBytes();
-  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity() + s.rewrittenOrder.memoryBytes() +
+  return n + s.decoder.memoryBytes() + 4 * s.rewritten.capacity() + s.rewrittenOrder.memoryBytes() + s.changedOrder.memoryBytes() +
          4 * s.changed.capacity();
 }
 
