@@ -34,11 +34,13 @@ struct BitModel {
   // Both outcomes are computed and one is kept, so that the decoder has no
   // branch on the bit here (see RangeDecoder::codeBit).
   void update(int bit) {
-    const int s = shift();
+    // Most bits go to models that have settled (uses saturated, shift 6): a
+    // well-predicted branch skips the count and the table for them.
+    const int s = uses == 31 ? 6 : shift();
     const uint32_t toZero = p + ((kProbOne - p) >> s), toOne = p - (p >> s);
     const uint32_t mask = 0u - static_cast<uint32_t>(bit);
     p = static_cast<uint16_t>((toZero & ~mask) | (toOne & mask));
-    uses = static_cast<uint8_t>(uses + (uses < 31 ? 1 : 0));
+    if (uses < 31) ++uses;
   }
 };
 

@@ -76,20 +76,20 @@ inline void apexLengths(const MeshState& m, uint32_t e, int64_t& next, int64_t& 
 // span the vertex that was removed), is it on the boundary, does a
 // neighbouring triangle already belong to a hole, and how long is it against
 // the other edges of its triangles. `lengths` are those of h's triangle (see triangleLengths).
+// Neither triangle is in a hole, so the one across h is not: a triangle
+// marked kBesideHole has a hole across one of its other two edges.
 inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const int64_t lengths[3], uint32_t h, int32_t twin) {
   const int c = static_cast<int>(h % 3);
   const int64_t self = lengths[c];
   int64_t others = 0;
   int count = 0, longest = 0;
   bool nearHole = false;
-  const int32_t* twins = mesh.twins.data();
   // The triangle of half-edge e, whose other two edges are ln and lp long.
   auto addTriangle = [&](uint32_t e, int64_t ln, int64_t lp) {
     others += ln + lp;
     count += 2;
     longest += (self > ln && self > lp) ? 1 : 0;
-    const int32_t tn = twins[nextHalfEdge(e)], tp = twins[prevHalfEdge(e)];
-    nearHole |= (tn >= 0 && consumed[static_cast<uint32_t>(tn) / 3]) || (tp >= 0 && consumed[static_cast<uint32_t>(tp) / 3]);
+    nearHole |= (consumed[e / 3] & kBesideHole) != 0;
   };
   addTriangle(h, lengths[(c + 1) % 3], lengths[(c + 2) % 3]);
   if (twin >= 0) {
@@ -149,10 +149,18 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   int nf = 0, nb = 0, nfo = 0, nbo = 0;
   const bool wedges = mesh.hasWedges();
 
+  // Puts triangle t in the hole and marks the triangles beside it.
+  auto consume = [&](uint32_t t) {
+    s.holeFaces.push_back(t);
+    s.consumed[t] |= kInHole;
+    for (uint32_t e = 3 * t; e < 3 * t + 3; ++e) {
+      const int32_t across = mesh.twins[e];
+      if (across >= 0) s.consumed[static_cast<uint32_t>(across) / 3] |= kBesideHole;
+    }
+  };
   uint32_t current = start / 3;
-  if (s.consumed[current]) return 0;
-  s.holeFaces.push_back(current);
-  s.consumed[current] = 1;
+  if (s.consumed[current] & kInHole) return 0;
+  consume(current);
   const uint32_t startNext = nextHalfEdge(start), startPrev = prevHalfEdge(start);
   back[nb] = mesh.triangles[start];
   backWedge[nb++] = wedges ? mesh.cornerWedges[start] : 0;
@@ -171,7 +179,7 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
   int m = 1;
   for (;; ++m) {
     const int32_t t = mesh.twins[crossing];
-    if (m >= kMaxSideVertices || t < 0 || s.consumed[static_cast<uint32_t>(t) / 3]) break;
+    if (m >= kMaxSideVertices || t < 0 || (s.consumed[static_cast<uint32_t>(t) / 3] & kInHole)) break;
     const uint32_t entry = static_cast<uint32_t>(t);
     const int c = static_cast<int>(crossing % 3);
     const int64_t crossed[3] = {lengths[c], lengths[(c + 1) % 3], lengths[(c + 2) % 3]};
@@ -185,8 +193,7 @@ int walkSide(Coder& coder, RefinementModels& models, const MeshState& mesh, Refi
     lengths[(e + 1) % 3] = beyond[0];
     lengths[(e + 2) % 3] = beyond[1];
     current = entry / 3;
-    s.holeFaces.push_back(current);
-    s.consumed[current] = 1;
+    consume(current);
     const uint32_t entryNext = nextHalfEdge(entry), entryPrev = prevHalfEdge(entry);
     const uint32_t z = mesh.triangles[entryPrev];
     const uint32_t zWedge = wedges ? mesh.cornerWedges[entryPrev] : 0;
@@ -235,7 +242,7 @@ inline void linkFanTwins(RefinementScratch& s, MeshState& mesh, uint32_t F0) {
   const std::vector<uint32_t>& fanSlots = s.holeFaces;
   // An outer edge whose old twin was in a hole too now meets that twin's replacement.
   for (int32_t& old : s.outerTwins)
-    if (old >= 0 && s.consumed[static_cast<uint32_t>(old) / 3]) old = mesh.twins[static_cast<uint32_t>(old)];
+    if (old >= 0 && (s.consumed[static_cast<uint32_t>(old) / 3] & kInHole)) old = mesh.twins[static_cast<uint32_t>(old)];
   size_t holeCursor = 0, outerCursor = 0;
   uint32_t appended = F0;
   for (const SplitRecord& r : s.splits) {
@@ -294,8 +301,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   auto corrupt = [](const std::string& what) { return Status(StatusCode::Corrupt, what); };
 
   // Clear what the previous level (or a failed attempt at this one) marked.
-  for (uint32_t t : s.holeFaces)
-    if (t < s.consumed.size()) s.consumed[t] = 0;
+  std::fill(s.consumed.begin(), s.consumed.end(), uint8_t(0));
   s.splits.clear();
   s.polygon.clear();
   s.polygonWedges.clear();
@@ -352,14 +358,14 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
         detail::prefetch(&s.consumed[static_cast<uint32_t>(t) / 3]);
       }
     }
-    if (s.consumed[h / 3]) {
+    if (s.consumed[h / 3] & kInHole) {
       h = h - h % 3 + 2;  // the rest of this triangle is inside a hole too
       continue;
     }
     const int32_t twin = mesh.twins[h];
     if (twin == kNonManifold) continue;
     if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
-    if (twin >= 0 && s.consumed[static_cast<uint32_t>(twin) / 3]) continue;
+    if (twin >= 0 && (s.consumed[static_cast<uint32_t>(twin) / 3] & kInHole)) continue;
     if (h / 3 != lengthsOf) {
       lengthsOf = h / 3;
       detail::triangleLengths(mesh, lengthsOf, lengths);
@@ -405,7 +411,7 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   for (uint32_t h : s.outerEdges) s.consumed[h / 3] |= outerBit(h);
   for (uint32_t h : s.outerEdges) {
     const int32_t t = mesh.twins[h];
-    if (t >= 0 && s.consumed[static_cast<uint32_t>(t) / 3] && !(s.consumed[static_cast<uint32_t>(t) / 3] & outerBit(static_cast<uint32_t>(t))))
+    if (t >= 0 && (s.consumed[static_cast<uint32_t>(t) / 3] & kInHole) && !(s.consumed[static_cast<uint32_t>(t) / 3] & outerBit(static_cast<uint32_t>(t))))
       return corrupt("holes of one level overlap");
   }
 

@@ -103,6 +103,8 @@ struct SplitRecord {
 
 // Buffers reused from level to level so that refinement allocates only when the
 // mesh grows.
+constexpr uint8_t kInHole = 1, kBesideHole = 16;  // RefinementScratch::consumed's bits
+
 struct RefinementScratch {
   std::vector<SplitRecord> splits;
   std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
@@ -110,9 +112,10 @@ struct RefinementScratch {
   std::vector<uint32_t> holeFaces;     // per side: the m coarse triangles it replaces, in walk order
   std::vector<uint32_t> outerEdges;    // per side: the old half-edge of each polygon edge P(t)->P(t+1)
   std::vector<int32_t> outerTwins;     // per side: that half-edge's twin before the level
-  // Per coarse triangle: bit 0, replaced in this level; bit 1 + k, its half-edge
-  // k is an outer edge of its hole. All clear between levels except at the
-  // last level's holeFaces, and cleared there, not whole: a level costs what it changes.
+  // Per coarse triangle: bit 0 (kInHole), replaced in this level; bit 1 + k,
+  // its half-edge k is an outer edge of its hole; bit 4 (kBesideHole), a
+  // triangle across one of its edges is replaced. Cleared whole at the start
+  // of a level, which visits every coarse triangle anyway.
   std::vector<uint8_t> consumed;
   // Per vertex: 1 while the split being read uses it (the distinctness check).
   // All clear between splits; marksDirty says a failed level left some set.
