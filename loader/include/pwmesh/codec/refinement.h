@@ -102,10 +102,21 @@ inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const in
   // self / mean(others), in tenths, against thresholds 0.8, 1.0, ..., 2.7.
   static constexpr int kTenths[kSplitLengthBuckets - 1] = {8, 10, 12, 14, 16, 18, 20, 23, 27};
   const int64_t scaled = self * count * 10;
-  // The thresholds rise, so the bucket is how many of them `scaled` reaches
-  // (counted without branches).
-  int bucket = 0;
-  for (int i = 0; i < kSplitLengthBuckets - 1; ++i) bucket += scaled >= others * kTenths[i] ? 1 : 0;
+  // The bucket is how many thresholds k have scaled >= others * k. For whole
+  // k that is floor(scaled / others) >= k: one division and a table, not nine
+  // products (others == 0 reaches them all).
+  static constexpr uint8_t kBucketOf[kTenths[kSplitLengthBuckets - 2] + 1] = {
+      0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 7, 8, 8, 8, 8, 9};
+  static_assert([] {
+    for (int q = 0; q <= kTenths[kSplitLengthBuckets - 2]; ++q) {
+      int reached = 0;
+      for (int k : kTenths) reached += q >= k ? 1 : 0;
+      if (kBucketOf[q] != reached) return false;
+    }
+    return true;
+  }(), "kBucketOf must count the thresholds each quotient reaches");
+  const uint64_t q = others > 0 ? static_cast<uint64_t>(scaled) / static_cast<uint64_t>(others) : UINT64_MAX;
+  const int bucket = kBucketOf[std::min<uint64_t>(q, kTenths[kSplitLengthBuckets - 2])];
   return ((longest * 2 + (twin < 0 ? 1 : 0)) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
 }
 
@@ -117,7 +128,7 @@ inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const in
 // triangle on this side, `across` those of the triangle beyond's other two.
 inline int sideContext(int kind, int step, const int64_t crossing[3], const int64_t across[2], int64_t splitLength) {
   static constexpr int kTwentieths[kSideLengthBuckets - 1] = {5, 9, 14, 20};  // ratio of squared lengths
-  int bucket = 0;  // as in splitContext: the thresholds rise
+  int bucket = 0;  // the thresholds rise: how many `crossed` reaches, without branches
   const int64_t crossed = crossing[0] * 20;
   for (int i = 0; i < kSideLengthBuckets - 1; ++i) bucket += crossed >= splitLength * kTwentieths[i] ? 1 : 0;
   const bool crossingLongest = crossing[0] > crossing[1] && crossing[0] > crossing[2];
