@@ -24,23 +24,25 @@ struct BitModel {
   uint16_t p = kProbOne / 2;
   uint8_t uses = 0;
 
-  // shift = clamp(1 + floor(log2(uses + 1)), 2, 6), with uses saturating at 31;
-  // a table, since every coded bit asks.
+  static constexpr uint8_t kSettledUses = 31, kSettledShift = 6;  // where `uses` saturates, and its shift
+
+  // shift = clamp(1 + floor(log2(uses + 1)), 2, kSettledShift); a table,
+  // since every coded bit asks.
   int shift() const {
-    static constexpr uint8_t kShift[32] = {2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4, 5,
-                                           5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 6};
+    static constexpr uint8_t kShift[kSettledUses + 1] = {2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4, 5,
+                                                         5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, kSettledShift};
     return kShift[uses];
   }
   // Both outcomes are computed and one is kept, so that the decoder has no
   // branch on the bit here (see RangeDecoder::codeBit).
   void update(int bit) {
-    // Most bits go to models that have settled (uses saturated, shift 6): a
-    // well-predicted branch skips the count and the table for them.
-    const int s = uses == 31 ? 6 : shift();
+    // Most bits go to models that have settled: a well-predicted branch skips
+    // the count and the table for them.
+    const int s = uses == kSettledUses ? kSettledShift : shift();
     const uint32_t toZero = p + ((kProbOne - p) >> s), toOne = p - (p >> s);
     const uint32_t mask = 0u - static_cast<uint32_t>(bit);
     p = static_cast<uint16_t>((toZero & ~mask) | (toOne & mask));
-    if (uses < 31) ++uses;
+    if (uses < kSettledUses) ++uses;
   }
 };
 

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -105,16 +106,12 @@ inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const in
   // The bucket is how many thresholds k have scaled >= others * k. For whole
   // k that is floor(scaled / others) >= k: one division and a table, not nine
   // products (others == 0 reaches them all).
-  static constexpr uint8_t kBucketOf[kTenths[kSplitLengthBuckets - 2] + 1] = {
-      0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 7, 8, 8, 8, 8, 9};
-  static_assert([] {
-    for (int q = 0; q <= kTenths[kSplitLengthBuckets - 2]; ++q) {
-      int reached = 0;
-      for (int k : kTenths) reached += q >= k ? 1 : 0;
-      if (kBucketOf[q] != reached) return false;
-    }
-    return true;
-  }(), "kBucketOf must count the thresholds each quotient reaches");
+  static constexpr auto kBucketOf = [] {
+    std::array<uint8_t, kTenths[kSplitLengthBuckets - 2] + 1> bucketOf{};
+    for (size_t q = 0; q < bucketOf.size(); ++q)
+      for (int k : kTenths) bucketOf[q] += q >= size_t(k) ? 1 : 0;
+    return bucketOf;
+  }();
   const uint64_t q = others > 0 ? static_cast<uint64_t>(scaled) / static_cast<uint64_t>(others) : UINT64_MAX;
   const int bucket = kBucketOf[std::min<uint64_t>(q, kTenths[kSplitLengthBuckets - 2])];
   return ((longest * 2 + (twin < 0 ? 1 : 0)) * 2 + (nearHole ? 1 : 0)) * kSplitLengthBuckets + bucket;
@@ -418,11 +415,10 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   const uint32_t added = static_cast<uint32_t>(s.splits.size());
 
   // Every polygon edge whose twin lies in another hole must be on that hole's polygon too.
-  auto outerBit = [](uint32_t h) { return static_cast<uint8_t>(2u << (h % 3)); };
-  for (uint32_t h : s.outerEdges) s.consumed[h / 3] |= outerBit(h);
+  for (uint32_t h : s.outerEdges) s.consumed[h / 3] |= outerEdgeBit(h);
   for (uint32_t h : s.outerEdges) {
     const int32_t t = mesh.twins[h];
-    if (t >= 0 && (s.consumed[static_cast<uint32_t>(t) / 3] & kInHole) && !(s.consumed[static_cast<uint32_t>(t) / 3] & outerBit(static_cast<uint32_t>(t))))
+    if (t >= 0 && (s.consumed[static_cast<uint32_t>(t) / 3] & kInHole) && !(s.consumed[static_cast<uint32_t>(t) / 3] & outerEdgeBit(static_cast<uint32_t>(t))))
       return corrupt("holes of one level overlap");
   }
 

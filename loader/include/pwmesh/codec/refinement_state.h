@@ -101,10 +101,12 @@ struct SplitRecord {
   }
 };
 
+// RefinementScratch::consumed's bits (described there).
+constexpr uint8_t kInHole = 1, kBesideHole = 16;
+constexpr uint8_t outerEdgeBit(uint32_t h) { return static_cast<uint8_t>(2u << (h % 3)); }
+
 // Buffers reused from level to level so that refinement allocates only when the
 // mesh grows.
-constexpr uint8_t kInHole = 1, kBesideHole = 16;  // RefinementScratch::consumed's bits
-
 struct RefinementScratch {
   std::vector<SplitRecord> splits;
   std::vector<uint32_t> polygon;       // per side: m+2 vertices P0..P(m+1)
