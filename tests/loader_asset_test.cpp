@@ -159,6 +159,19 @@ TEST(LoaderAsset, MalformedJsonFailsCleanly) {
       {"huge vertexCount", [&](nlohmann::json& j) { j[nlohmann::json::json_pointer(ext + "/levels/0/vertexCount")] = 4000000000u; }, StatusCode::LimitExceeded},
       {"meshes not an array", [&](nlohmann::json& j) { j["meshes"] = "x"; }, StatusCode::ParseError},
       {"extension not an object", [&](nlohmann::json& j) { j[nlohmann::json::json_pointer(ext)] = 1; }, StatusCode::ParseError},
+      {"65 levels", [&](nlohmann::json& j) {
+         nlohmann::json& levels = j[nlohmann::json::json_pointer(ext + "/levels")];
+         while (levels.size() < 65) levels.push_back(levels[0]);
+       }, StatusCode::ParseError},
+      {"34 attributes", [&](nlohmann::json& j) {
+         for (int a = 0; a < 33; ++a) j[nlohmann::json::json_pointer(ext + "/attributes")]["_X" + std::to_string(a)] = 0;
+       }, StatusCode::ParseError},
+      {"a mesh without primitives", [&](nlohmann::json& j) { j["meshes"][0].erase("primitives"); }, StatusCode::ParseError},
+      {"primitives not an array", [&](nlohmann::json& j) { j["meshes"][0]["primitives"] = nlohmann::json::object(); }, StatusCode::ParseError},
+      {"a level's bufferView not an object", [&](nlohmann::json& j) { j["bufferViews"][1] = 7; }, StatusCode::ParseError},
+      {"a level's buffer not an object", [&](nlohmann::json& j) { j["buffers"][0] = nlohmann::json::array(); }, StatusCode::ParseError},
+      {"vertexCount an object", [&](nlohmann::json& j) { j[nlohmann::json::json_pointer(ext + "/levels/0/vertexCount")] = {{"a", 1}}; }, StatusCode::ParseError},
+      {"document an array", [&](nlohmann::json& j) { j = nlohmann::json::array({1}); }, StatusCode::ParseError},
   };
   for (const Edit& e : edits) {
     SCOPED_TRACE(e.what);

@@ -297,5 +297,44 @@ TEST(LoaderHostileMemory, DecodeNextGrowsGeometricallyUpToTheDeclaredSize) {
   EXPECT_EQ(counter.live, declaredOutputBytes(*header, levels - 1)) << "the last level fills the declared size exactly";
 }
 
+// The glTF JSON is never held as a whole tree: megabytes of values the loader
+// does not read, flat or deeply nested, at the top, in the extension object or
+// in a level's bufferView, cost it its own copy of the file plus the parser's
+// token buffer (nlohmann's lexer keeps the brackets between two strings or
+// numbers, up to twice the text): at most three times the file. A parsed
+// nlohmann::json tree of the same text took 20 to 40 times its size.
+TEST(LoaderHostileMemory, JsonTheLoaderDoesNotReadCostsNoTree) {
+  const EncodedStream s = test::encodeTestMesh(test::makeSphere(12, 16));
+  const test::TestAsset asset = test::makeTestAsset({{0, &s}});
+  const std::string text = asset.json.dump();
+  const size_t n = 400000;
+  std::string flat = "[";
+  for (size_t i = 0; i < n; ++i) flat += "[],";
+  flat += "{}]";
+  const std::string junk = "\"extras\":{\"flat\":" + flat + ",\"deep\":" + std::string(n, '[') + std::string(n, ']') + "},";
+  const std::string extension = std::string("\"") + kExtensionName + "\":{";
+  for (const std::string& after : {std::string("{"), extension, std::string("\"bufferViews\":[{")}) {
+    SCOPED_TRACE(after);
+    std::string edited = text;
+    const size_t at = edited.find(after);
+    ASSERT_NE(at, std::string::npos);
+    edited.insert(at + after.size(), junk);
+    const std::vector<uint8_t> glb = asset.glbWithJsonText(edited);
+    HeapWindow window;
+    {
+      Result<ProgressiveAsset> opened = ProgressiveAsset::fromBytes(glb.data(), glb.size());
+      ASSERT_TRUE(opened.isOk()) << opened.status().message();
+      ASSERT_EQ(opened->primitives().size(), 1u);
+      EXPECT_EQ(opened->primitives()[0].levels.size(), s.levels.size());
+      Result<ProgressiveMesh> mesh = opened->createMesh(0);
+      ASSERT_TRUE(mesh.isOk()) << mesh.status().message();
+      const Status decoded = mesh->decodeTo(uint32_t(s.levels.size() - 1));
+      ASSERT_TRUE(decoded.isOk()) << decoded.message();
+      EXPECT_EQ(mesh->view().triangleCount, s.levels.back().triangles);
+    }
+    EXPECT_LT(window.peak(), 3 * glb.size() + (1u << 20)) << "for a " << glb.size() << "-byte file";
+  }
+}
+
 }  // namespace
 }  // namespace pwmesh

@@ -114,8 +114,9 @@ struct TestAsset {
   std::vector<std::vector<uint8_t>> files;  // GltfSplitLevels: one per level, in buffer order
   std::vector<std::string> fileNames;
 
-  std::vector<uint8_t> glb() const {
-    std::string text = json.dump();
+  std::vector<uint8_t> glb() const { return glbWithJsonText(json.dump()); }
+  // The GLB with `text` as its JSON chunk instead of json's.
+  std::vector<uint8_t> glbWithJsonText(std::string text) const {
     while (text.size() % 4) text.push_back(' ');
     std::vector<uint8_t> binPadded = bin;
     while (binPadded.size() % 4) binPadded.push_back(0);

@@ -9,13 +9,6 @@ Status parseError(const std::string& where, const std::string& what) { return St
 
 }  // namespace
 
-Result<nlohmann::json> parseJsonText(const char* begin, const char* end, const std::string& where) {
-  // No exceptions from the parser itself: a bad text gives a "discarded" value.
-  nlohmann::json json = nlohmann::json::parse(begin, end, nullptr, /*allow_exceptions=*/false);
-  if (json.is_discarded()) return parseError(where, "not valid JSON");
-  return json;
-}
-
 Result<std::optional<uint64_t>> readUnsigned(const nlohmann::json& object, const char* key, uint64_t max, const std::string& where) {
   const auto it = object.find(key);
   if (it == object.end()) return std::optional<uint64_t>();
@@ -36,8 +29,9 @@ Status parseExtensionObject(const nlohmann::json& object, const std::string& whe
 
   const auto levels = object.find("levels");
   if (levels == object.end() || !levels->is_array()) return parseError(where, "has no levels array");
-  if (levels->empty() || levels->size() > codec::kMaxLevels)
-    return parseError(where, "has " + std::to_string(levels->size()) + " levels, not 1..64");
+  // gltf_json_scan.h keeps one level past the limit, so a longer list shows as that.
+  if (levels->empty()) return parseError(where, "has no levels, not 1..64");
+  if (levels->size() > codec::kMaxLevels) return parseError(where, "has more than 64 levels");
   out.levels.clear();
   for (size_t k = 0; k < levels->size(); ++k) {
     const nlohmann::json& entry = (*levels)[k];
@@ -77,6 +71,8 @@ Status parseExtensionObject(const nlohmann::json& object, const std::string& whe
   const auto attributes = object.find("attributes");
   if (attributes == object.end() || !attributes->is_object() || attributes->empty())
     return parseError(where, "has no attributes object");
+  // POSITION and at most kMaxAttributes more: a stream codes no more (gltf_json_scan.h keeps one past that).
+  if (attributes->size() > codec::kMaxAttributes + 1) return parseError(where, "has more than 33 attributes (POSITION and 32 more)");
   out.attributes.clear();
   for (auto it = attributes->begin(); it != attributes->end(); ++it) {
     if (!it->is_number_unsigned() || it->get<uint64_t>() >= UINT32_MAX)

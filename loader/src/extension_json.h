@@ -1,5 +1,6 @@
 // Reading the EXT_mesh_progressive_wavelet object of a primitive, and the
-// few other glTF JSON values the loader needs, from parsed JSON.
+// few other glTF JSON values the loader needs, from the parts of the JSON
+// that gltf_json_scan.h keeps.
 #pragma once
 
 #include <cstdint>
@@ -23,7 +24,5 @@ Status parseExtensionObject(const nlohmann::json& object, const std::string& whe
 // An error if present but not such a number.
 Result<std::optional<uint64_t>> readUnsigned(const nlohmann::json& object, const char* key, uint64_t max, const std::string& where);
 
-// Parses JSON text without exceptions; ParseError with `where` on bad text.
-Result<nlohmann::json> parseJsonText(const char* begin, const char* end, const std::string& where);
 
 }  // namespace pwmesh::detail

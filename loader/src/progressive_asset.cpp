@@ -8,6 +8,7 @@
 
 #include "extension_json.h"
 #include "glb_container.h"
+#include "gltf_json_scan.h"
 #include "pwmesh/loader.h"
 
 namespace pwmesh {
@@ -102,49 +103,63 @@ class AssetBuilder {
     } else if (size >= 3 && data[0] == 0xEF && data[1] == 0xBB && data[2] == 0xBF) {
       begin += 3;  // UTF-8 byte order mark
     }
-    Result<nlohmann::json> json = detail::parseJsonText(begin, end, "glTF JSON");
-    if (!json) return json.status();
-    if (!json->is_object()) return parseError("glTF JSON", "is not an object");
-    document_ = &*json;
-    const auto meshes = json->find("meshes");
-    if (meshes == json->end()) return Status::ok();
-    if (!meshes->is_array()) return parseError("meshes", "is not an array");
-    for (size_t m = 0; m < meshes->size(); ++m) {
-      const nlohmann::json& mesh = (*meshes)[m];
-      const auto primitives = mesh.is_object() ? mesh.find("primitives") : mesh.end();
-      if (!mesh.is_object() || primitives == mesh.end() || !primitives->is_array())
-        return parseError("meshes[" + std::to_string(m) + "]", "has no primitives array");
-      for (size_t p = 0; p < primitives->size(); ++p) {
-        const nlohmann::json& primitive = (*primitives)[p];
-        if (!primitive.is_object()) continue;
-        const auto extensions = primitive.find("extensions");
-        if (extensions == primitive.end() || !extensions->is_object()) continue;
-        const auto extension = extensions->find(kExtensionName);
-        if (extension == extensions->end()) continue;
-        const std::string where = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "].extensions." + kExtensionName;
-        PrimitiveInfo info;
-        info.mesh = static_cast<uint32_t>(m);
-        info.primitive = static_cast<uint32_t>(p);
-        PWMESH_RETURN_IF_ERROR(detail::parseExtensionObject(*extension, where, out_.options.limits, info));
-        std::vector<HeldLevel> held;
-        for (size_t k = 0; k < info.levels.size(); ++k) {
-          Result<HeldLevel> h = resolve(info.levels[k], where + ".levels[" + std::to_string(k) + "]");
-          if (!h) return h.status();
-          held.push_back(*h);
-        }
-        out_.primitives.push_back(std::move(info));
-        out_.held.push_back(std::move(held));
+    // Three streaming passes, no document tree (gltf_json_scan.h): the
+    // extension objects, then the bufferViews their levels name, then those
+    // views' buffers.
+    Result<std::vector<detail::FoundExtension>> found = detail::findExtensionObjects(begin, end, kExtensionName);
+    if (!found) return found.status();
+    std::vector<uint32_t> viewIndices;
+    for (const detail::FoundExtension& f : *found) {
+      PrimitiveInfo info;
+      info.mesh = f.mesh;
+      info.primitive = f.primitive;
+      PWMESH_RETURN_IF_ERROR(detail::parseExtensionObject(f.object, primitiveName(info), out_.options.limits, info));
+      for (const LevelInfo& l : info.levels) viewIndices.push_back(l.bufferView);
+      out_.primitives.push_back(std::move(info));
+    }
+    found->clear();
+    PWMESH_RETURN_IF_ERROR(findViewsAndBuffers(begin, end, viewIndices));
+    for (PrimitiveInfo& info : out_.primitives) {
+      const std::string where = primitiveName(info);
+      std::vector<HeldLevel> held;
+      for (size_t k = 0; k < info.levels.size(); ++k) {
+        Result<HeldLevel> h = resolve(info.levels[k], where + ".levels[" + std::to_string(k) + "]");
+        if (!h) return h.status();
+        held.push_back(*h);
       }
+      out_.held.push_back(std::move(held));
     }
     return Status::ok();
   }
 
  private:
+  // Keeps the bufferViews in viewIndices (any order, repeats allowed) and the buffers they name.
+  Status findViewsAndBuffers(const char* begin, const char* end, std::vector<uint32_t>& viewIndices) {
+    if (viewIndices.empty()) return Status::ok();
+    std::sort(viewIndices.begin(), viewIndices.end());
+    viewIndices.erase(std::unique(viewIndices.begin(), viewIndices.end()), viewIndices.end());
+    Result<std::map<uint32_t, nlohmann::json>> views =
+        detail::findArrayElements(begin, end, "bufferViews", viewIndices, {"buffer", "byteOffset", "byteLength"});
+    if (!views) return views.status();
+    bufferViews_ = std::move(*views);
+    std::vector<uint32_t> bufferIndices;
+    for (const auto& [index, view] : bufferViews_) {
+      const auto b = view.find("buffer");
+      if (b != view.end() && b->is_number_unsigned() && b->get<uint64_t>() <= UINT32_MAX) bufferIndices.push_back(b->get<uint32_t>());
+    }
+    std::sort(bufferIndices.begin(), bufferIndices.end());
+    bufferIndices.erase(std::unique(bufferIndices.begin(), bufferIndices.end()), bufferIndices.end());
+    Result<std::map<uint32_t, nlohmann::json>> buffers = detail::findArrayElements(begin, end, "buffers", bufferIndices, {"byteLength", "uri"});
+    if (!buffers) return buffers.status();
+    buffers_ = std::move(*buffers);
+    return Status::ok();
+  }
+
   // Finds level's bufferView and buffer, sets its uri and byteOffset, and says
   // whether its bytes are at hand.
   Result<HeldLevel> resolve(LevelInfo& level, const std::string& where) {
     const std::string viewName = "bufferViews[" + std::to_string(level.bufferView) + "]";
-    const nlohmann::json* view = element("bufferViews", level.bufferView);
+    const nlohmann::json* view = element(bufferViews_, level.bufferView);
     if (!view) return parseError(where, "bufferView " + std::to_string(level.bufferView) + " does not exist");
     Result<std::optional<uint64_t>> bufferIndex = detail::readUnsigned(*view, "buffer", UINT32_MAX, viewName);
     Result<std::optional<uint64_t>> offset = detail::readUnsigned(*view, "byteOffset", UINT64_MAX / 4, viewName);
@@ -157,7 +172,7 @@ class AssetBuilder {
     const uint64_t viewOffset = offset->value_or(0);
     const uint32_t b = static_cast<uint32_t>(**bufferIndex);
     const std::string bufferName = "buffers[" + std::to_string(b) + "]";
-    const nlohmann::json* buffer = element("buffers", b);
+    const nlohmann::json* buffer = element(buffers_, b);
     if (!buffer) return parseError(viewName, bufferName + " does not exist");
     Result<std::optional<uint64_t>> bufferLength = detail::readUnsigned(*buffer, "byteLength", UINT64_MAX / 4, bufferName);
     if (!bufferLength) return bufferLength.status();
@@ -196,11 +211,13 @@ class AssetBuilder {
     return held;
   }
 
-  const nlohmann::json* element(const char* array, uint32_t index) const {
-    const auto it = document_->find(array);
-    if (it == document_->end() || !it->is_array() || index >= it->size()) return nullptr;
-    const nlohmann::json& e = (*it)[index];
-    return e.is_object() ? &e : nullptr;
+  static const nlohmann::json* element(const std::map<uint32_t, nlohmann::json>& elements, uint32_t index) {
+    const auto it = elements.find(index);
+    return it == elements.end() ? nullptr : &it->second;
+  }
+
+  static std::string primitiveName(const PrimitiveInfo& info) {
+    return "meshes[" + std::to_string(info.mesh) + "].primitives[" + std::to_string(info.primitive) + "].extensions." + kExtensionName;
   }
 
   // A buffer's bytes from a data: URI or a file next to the document, read once.
@@ -222,7 +239,7 @@ class AssetBuilder {
   AssetContents& out_;
   bool isGlb_ = false;
   detail::GlbChunks glb_;
-  const nlohmann::json* document_ = nullptr;
+  std::map<uint32_t, nlohmann::json> bufferViews_, buffers_;  // those the levels name
   std::map<uint32_t, Result<Bytes>> cache_;
 };
 

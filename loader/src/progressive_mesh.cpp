@@ -6,6 +6,7 @@
 
 #include "bit_sorter.h"
 #include "extension_json.h"
+#include "gltf_json_scan.h"
 #include "output_buffer.h"
 #include "quantized_output.h"
 #include "pwmesh/codec/attribute_coding.h"
@@ -328,7 +329,7 @@ Result<ProgressiveMesh> ProgressiveMesh::fromExtensionJson(std::string_view exte
                                                            const LoaderOptions& options) {
   try {
     const std::string where = kExtensionName;
-    Result<nlohmann::json> json = detail::parseJsonText(extensionJson.data(), extensionJson.data() + extensionJson.size(), where);
+    Result<nlohmann::json> json = detail::parseExtensionText(extensionJson.data(), extensionJson.data() + extensionJson.size(), where);
     if (!json) return json.status();
     PrimitiveInfo info;
     PWMESH_RETURN_IF_ERROR(detail::parseExtensionObject(*json, where, options.limits, info));

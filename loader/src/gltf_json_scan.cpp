@@ -1,0 +1,314 @@
+#include "gltf_json_scan.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "pwmesh/codec/format.h"
+
+namespace pwmesh::detail {
+namespace {
+
+using json = nlohmann::json;
+
+Status parseError(const std::string& where, const std::string& what) { return Status(StatusCode::ParseError, where + ": " + what); }
+
+// What of a value to keep. The default keeps a number, string or literal, and
+// an array or object only as an empty one.
+struct KeepRule {
+  std::vector<std::pair<std::string, const KeepRule*>> members;  // kept object members, each with its rule
+  bool anyMember = false;            // every member kept (as by the default rule), up to maxEntries
+  const KeepRule* element = nullptr;  // the rule of an array's elements; none kept without one
+  size_t maxEntries = SIZE_MAX;       // members or elements past this many are not kept
+  const KeepRule* memberRule(const std::string& key) const;
+};
+
+const KeepRule kValue{};
+
+const KeepRule* KeepRule::memberRule(const std::string& key) const {
+  if (anyMember) return &kValue;
+  for (const auto& [name, rule] : members)
+    if (name == key) return rule;
+  return nullptr;
+}
+
+// The extension object as parseExtensionObject reads it: one entry past each
+// limit is kept so that going over it is still seen.
+const KeepRule kLevelEntry{{{"bufferView", &kValue}, {"vertexCount", &kValue}, {"triangleCount", &kValue}, {"byteLength", &kValue}, {"error", &kValue}}};
+const KeepRule kLevels{{}, false, &kLevelEntry, codec::kMaxLevels + 1};
+const KeepRule kAttributes{{}, true, nullptr, codec::kMaxAttributes + 2};  // POSITION and kMaxAttributes more, plus one
+const KeepRule kExtension{{{"version", &kValue}, {"levels", &kLevels}, {"attributes", &kAttributes}}};
+
+// Where a value sits on the way to the kept parts. Everything off that way is
+// skipped by depth alone, with no frame.
+enum class Place { Root, Meshes, Mesh, Primitives, Primitive, Extensions, Elements, Kept, Skip };
+
+struct Frame {
+  Frame(Place p, bool array) : place(p), isArray(array) {}
+  Place place;
+  bool isArray;
+  uint64_t count = 0;  // elements or members seen so far
+  std::string key;     // in an object: the member whose value comes next
+  bool hasPrimitives = false;  // Mesh: a primitives array was seen
+  json* target = nullptr;      // Kept: the container being filled
+  const KeepRule* rule = nullptr;
+};
+
+// What the scan looks for: the extension objects, or the elements of one
+// top-level array.
+struct Target {
+  const char* extensionName = nullptr;  // set: the extension objects
+  const char* array = nullptr;          // set: the elements of this array
+  const std::vector<uint32_t>* wanted = nullptr;
+  KeepRule element;                     // what is kept of each wanted element
+  const KeepRule* root = nullptr;       // set: the whole document is one kept value
+};
+
+class Scanner {
+ public:
+  explicit Scanner(const Target& target) : target_(target) {}
+
+  // nlohmann::json's SAX interface. Every handler returns true: a structural
+  // error is noted and the scan goes on, so that text that is not JSON is
+  // reported as that first, as a parsed tree would.
+  bool null() { return scalar(json(nullptr)); }
+  bool boolean(bool v) { return scalar(json(v)); }
+  bool number_integer(json::number_integer_t v) { return scalar(json(v)); }
+  bool number_unsigned(json::number_unsigned_t v) { return scalar(json(v)); }
+  bool number_float(json::number_float_t v, const json::string_t&) { return scalar(json(v)); }
+  bool string(json::string_t& v) { return scalar(json(std::move(v))); }
+  bool binary(json::binary_t&) { return scalar(json()); }
+  bool start_object(std::size_t) { return open(false); }
+  bool start_array(std::size_t) { return open(true); }
+  bool key(json::string_t& k) {
+    if (skipDepth_ == 0) frames_.back().key = std::move(k);
+    return true;
+  }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) {
+    notJson_ = true;
+    return false;
+  }
+
+  bool notJson() const { return notJson_; }
+  const Status& error() const { return error_; }
+  std::vector<FoundExtension>& extensions() { return extensions_; }
+  std::map<uint32_t, json>& elements() { return elements_; }
+  json& root() { return root_; }
+
+ private:
+  void fail(const std::string& where, const std::string& what) {
+    if (error_.isOk()) error_ = parseError(where, what);
+  }
+  std::string meshName() const { return "meshes[" + std::to_string(meshIndex_) + "]"; }
+
+  // Where the next value goes: its place, and for a kept value the rule.
+  Place childPlace(const KeepRule*& rule) {
+    Frame& f = frames_.back();
+    const uint64_t index = f.count++;
+    rule = nullptr;
+    switch (f.place) {
+      case Place::Root:
+        if (target_.extensionName && f.key == "meshes") return Place::Meshes;
+        if (target_.array && f.key == target_.array) return Place::Elements;
+        return Place::Skip;
+      case Place::Meshes:
+        if (index > UINT32_MAX) return Place::Skip;
+        meshIndex_ = static_cast<uint32_t>(index);
+        return Place::Mesh;
+      case Place::Mesh:
+        return f.key == "primitives" ? Place::Primitives : Place::Skip;
+      case Place::Primitives:
+        if (index > UINT32_MAX) return Place::Skip;
+        primitiveIndex_ = static_cast<uint32_t>(index);
+        return Place::Primitive;
+      case Place::Primitive:
+        return f.key == "extensions" ? Place::Extensions : Place::Skip;
+      case Place::Extensions:
+        if (f.key != target_.extensionName) return Place::Skip;
+        rule = &kExtension;
+        return Place::Kept;
+      case Place::Elements:
+        if (index > UINT32_MAX || !std::binary_search(target_.wanted->begin(), target_.wanted->end(), uint32_t(index)))
+          return Place::Skip;
+        elementIndex_ = static_cast<uint32_t>(index);
+        rule = &target_.element;
+        return Place::Kept;
+      case Place::Kept:
+        if (index >= f.rule->maxEntries) return Place::Skip;
+        rule = f.isArray ? f.rule->element : f.rule->memberRule(f.key);
+        return rule ? Place::Kept : Place::Skip;
+      case Place::Skip:
+        break;  // never a frame
+    }
+    return Place::Skip;
+  }
+
+  // A value that is not an array or object.
+  bool scalar(json&& v) {
+    if (skipDepth_ > 0) return true;
+    if (frames_.empty()) {
+      if (target_.root) root_ = std::move(v);
+      else fail("glTF JSON", "is not an object");
+      return true;
+    }
+    const KeepRule* rule = nullptr;
+    const Place place = childPlace(rule);
+    switch (place) {
+      case Place::Meshes: fail("meshes", "is not an array"); break;
+      case Place::Mesh: fail(meshName(), "has no primitives array"); break;
+      case Place::Primitives: fail(meshName(), "has no primitives array"); break;
+      case Place::Kept:
+        // An element that is not an object stays absent.
+        if (frames_.back().place != Place::Elements) insert(std::move(v));
+        break;
+      default: break;  // a primitive or extensions that is not an object: not progressive
+    }
+    return true;
+  }
+
+  // The value just classified as kept, put in its place; returns where it is.
+  json* insert(json&& v) {
+    Frame& f = frames_.back();
+    if (f.place == Place::Kept) {
+      if (f.isArray) {
+        f.target->push_back(std::move(v));
+        return &f.target->back();
+      }
+      json& slot = (*f.target)[f.key];
+      slot = std::move(v);
+      return &slot;
+    }
+    if (f.place == Place::Extensions) {
+      // A repeated key (glTF forbids them) replaces the primitive's earlier object.
+      if (extensions_.empty() || extensions_.back().mesh != meshIndex_ || extensions_.back().primitive != primitiveIndex_)
+        extensions_.push_back({meshIndex_, primitiveIndex_, json()});
+      extensions_.back().object = std::move(v);
+      return &extensions_.back().object;
+    }
+    json& slot = elements_[elementIndex_];  // Elements
+    slot = std::move(v);
+    return &slot;
+  }
+
+  bool open(bool isArray) {
+    if (skipDepth_ > 0) {
+      ++skipDepth_;
+      return true;
+    }
+    if (frames_.empty()) {
+      if (target_.root) {
+        root_ = isArray ? json::array() : json::object();
+        frames_.emplace_back(Place::Kept, isArray);
+        frames_.back().target = &root_;
+        frames_.back().rule = target_.root;
+      } else {
+        if (isArray) fail("glTF JSON", "is not an object");
+        frames_.emplace_back(Place::Root, isArray);
+      }
+      return true;
+    }
+    const KeepRule* rule = nullptr;
+    const Place place = childPlace(rule);
+    bool wanted = true;
+    switch (place) {
+      case Place::Meshes:
+        if (!isArray) fail("meshes", "is not an array");
+        wanted = isArray;
+        break;
+      case Place::Mesh:
+        if (isArray) fail(meshName(), "has no primitives array");
+        wanted = !isArray;
+        break;
+      case Place::Primitives:
+        if (!isArray) fail(meshName(), "has no primitives array");
+        else frames_.back().hasPrimitives = true;
+        wanted = isArray;
+        break;
+      case Place::Primitive:
+      case Place::Extensions:
+        wanted = !isArray;
+        break;
+      case Place::Elements:
+        if (isArray) elements_.clear();  // a repeated key: the last array is the one read, as in a parsed tree
+        wanted = isArray;
+        break;
+      case Place::Kept:
+        break;
+      case Place::Root:
+      case Place::Skip:
+        wanted = false;
+        break;
+    }
+    if (!wanted || (place == Place::Kept && frames_.back().place == Place::Elements && isArray)) {
+      skipDepth_ = 1;  // skipped whole, as is an element that is not an object
+      return true;
+    }
+    Frame f{place, isArray};
+    if (place == Place::Kept) {
+      f.rule = rule;
+      f.target = insert(isArray ? json::array() : json::object());
+    }
+    frames_.push_back(std::move(f));
+    return true;
+  }
+
+  bool close() {
+    if (skipDepth_ > 0) {
+      --skipDepth_;
+      return true;
+    }
+    const Frame f = std::move(frames_.back());
+    frames_.pop_back();
+    if (f.place == Place::Mesh && !f.hasPrimitives) fail(meshName(), "has no primitives array");
+    return true;
+  }
+
+  const Target& target_;
+  std::vector<Frame> frames_;
+  size_t skipDepth_ = 0;  // open containers inside a skipped value
+  uint32_t meshIndex_ = 0, primitiveIndex_ = 0, elementIndex_ = 0;
+  bool notJson_ = false;
+  Status error_;
+  std::vector<FoundExtension> extensions_;
+  std::map<uint32_t, json> elements_;
+  json root_;
+};
+
+// Runs the scan; the status says whether the text is JSON and the shape right.
+Status scan(Scanner& scanner, const char* begin, const char* end, const std::string& where) {
+  const bool parsed = json::sax_parse(begin, end, &scanner);
+  if (!parsed || scanner.notJson()) return parseError(where, "not valid JSON");
+  return scanner.error();
+}
+
+}  // namespace
+
+Result<std::vector<FoundExtension>> findExtensionObjects(const char* begin, const char* end, const char* extensionName) {
+  Target target;
+  target.extensionName = extensionName;
+  Scanner scanner(target);
+  PWMESH_RETURN_IF_ERROR(scan(scanner, begin, end, "glTF JSON"));
+  return std::move(scanner.extensions());
+}
+
+Result<std::map<uint32_t, json>> findArrayElements(const char* begin, const char* end, const char* array,
+                                                   const std::vector<uint32_t>& wanted, const std::vector<std::string>& keys) {
+  Target target;
+  target.array = array;
+  target.wanted = &wanted;
+  for (const std::string& k : keys) target.element.members.emplace_back(k, &kValue);
+  Scanner scanner(target);
+  PWMESH_RETURN_IF_ERROR(scan(scanner, begin, end, "glTF JSON"));
+  return std::move(scanner.elements());
+}
+
+Result<json> parseExtensionText(const char* begin, const char* end, const std::string& where) {
+  Target target;
+  target.root = &kExtension;
+  Scanner scanner(target);
+  PWMESH_RETURN_IF_ERROR(scan(scanner, begin, end, where));
+  return std::move(scanner.root());
+}
+
+}  // namespace pwmesh::detail
