@@ -201,25 +201,26 @@ void expectPeakWithinThreeTimesTheFinalMesh(const EncodedStream& stream) {
   }
 }
 
-// Any heap allocation of a decode may fail. Each failure must come back as a
-// status, never as an exception through the API, whichever allocation it is:
-// allocation n fails, for every n up to the count a whole decode makes, alone
-// or with every allocation after it (the heap is exhausted from there on).
+// Any heap allocation of opening an asset or of a decode may fail. Each failure
+// must come back as a status, never as an exception through the API nor an end
+// of the process, whichever allocation it is: allocation n fails, for every n
+// up to the count opening and a whole decode make, alone or with every
+// allocation after it (the heap is exhausted from there on).
 TEST(LoaderHostileMemory, EachFailedAllocationIsAStatusNotAnException) {
   Honest h = openHonest(test::encodeAttributedMesh(test::makeAttributedTorus(12, 8)));
   ASSERT_TRUE(h.asset.isOk());
   for (int mode = 0; mode < 4; ++mode) {
     const bool streaming = mode % 2 == 1, exhausted = mode >= 2;
     SCOPED_TRACE(std::string(streaming ? "decodeNext" : "decodeTo") + (exhausted ? ", heap exhausted" : ", one allocation"));
-    // Decodes every level; false when a call reports a failure. (Opening the
-    // asset is left out: nlohmann::json's destructor allocates, so a failure
-    // there ends the process inside the library.)
+    // Opens the asset and decodes every level; false when a call reports a failure.
     auto decodeAll = [&]() {
-      Result<ProgressiveMesh> mesh = h.asset->createMesh(0);
+      Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(h.glb.data(), h.glb.size());
+      if (!asset) return false;
+      Result<ProgressiveMesh> mesh = asset->createMesh(0);
       if (!mesh) return false;
       if (!streaming) return mesh->decodeTo(mesh->levelCount() - 1).isOk();
       for (uint32_t k = 0; k < mesh->levelCount(); ++k)
-        if (!mesh->decodeNext(h.asset->levelBytes(0, k))) return false;
+        if (!mesh->decodeNext(asset->levelBytes(0, k))) return false;
       return true;
     };
     test::gAllocationCount = 0;

@@ -1,5 +1,6 @@
 #include "extension_json.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pwmesh::detail {
@@ -9,34 +10,33 @@ Status parseError(const std::string& where, const std::string& what) { return St
 
 }  // namespace
 
-Result<std::optional<uint64_t>> readUnsigned(const nlohmann::json& object, const char* key, uint64_t max, const std::string& where) {
-  const auto it = object.find(key);
-  if (it == object.end()) return std::optional<uint64_t>();
-  if (!it->is_number_unsigned()) return parseError(where, std::string(key) + " is not a non-negative integer");
-  const uint64_t value = it->get<uint64_t>();
+Result<std::optional<uint64_t>> readUnsigned(const KeptJson& object, const char* key, uint64_t max, const std::string& where) {
+  const KeptJson* it = object.find(key);
+  if (!it) return std::optional<uint64_t>();
+  if (!it->isUnsigned()) return parseError(where, std::string(key) + " is not a non-negative integer");
+  const uint64_t value = it->unsignedValue;
   if (value > max) return parseError(where, std::string(key) + " = " + std::to_string(value) + " is out of range");
   return std::optional<uint64_t>(value);
 }
 
-Status parseExtensionObject(const nlohmann::json& object, const std::string& where, const DecodeLimits& limits,
-                            PrimitiveInfo& out) {
-  if (!object.is_object()) return parseError(where, "is not a JSON object");
+Status parseExtensionObject(const KeptJson& object, const std::string& where, const DecodeLimits& limits, PrimitiveInfo& out) {
+  if (!object.isObject()) return parseError(where, "is not a JSON object");
   Result<std::optional<uint64_t>> version = readUnsigned(object, "version", UINT32_MAX, where);
   if (!version) return version.status();
   if (!*version) return parseError(where, "has no version");
   out.version = static_cast<uint32_t>(**version);
   if (!out.supported()) return Status::ok();
 
-  const auto levels = object.find("levels");
-  if (levels == object.end() || !levels->is_array()) return parseError(where, "has no levels array");
+  const KeptJson* levels = object.find("levels");
+  if (!levels || !levels->isArray()) return parseError(where, "has no levels array");
   // gltf_json_scan.h keeps one level past the limit, so a longer list shows as that.
-  if (levels->empty()) return parseError(where, "has no levels, not 1..64");
+  if (levels->size() == 0) return parseError(where, "has no levels, not 1..64");
   if (levels->size() > codec::kMaxLevels) return parseError(where, "has more than 64 levels");
   out.levels.clear();
   for (size_t k = 0; k < levels->size(); ++k) {
-    const nlohmann::json& entry = (*levels)[k];
+    const KeptJson& entry = levels->elements[k];
     const std::string at = where + ".levels[" + std::to_string(k) + "]";
-    if (!entry.is_object()) return parseError(at, "is not a JSON object");
+    if (!entry.isObject()) return parseError(at, "is not a JSON object");
     LevelInfo level;
     struct Field {
       const char* key;
@@ -55,9 +55,9 @@ Status parseExtensionObject(const nlohmann::json& object, const std::string& whe
       return Status(StatusCode::LimitExceeded, at + ": declares " + std::to_string(vertexCount) + " vertices and " +
                                                    std::to_string(triangleCount) + " triangles, over the decoder's limits");
     if (byteLength == 0) return parseError(at, "byteLength is 0");
-    const auto error = entry.find("error");
-    if (error == entry.end() || !error->is_number()) return parseError(at, "has no numeric error");
-    const double e = error->get<double>();
+    const KeptJson* error = entry.find("error");
+    if (!error || !error->isNumber()) return parseError(at, "has no numeric error");
+    const double e = error->number();
     if (!std::isfinite(e) || e < 0) return parseError(at, "error is not a finite non-negative number");
     level.bufferView = static_cast<uint32_t>(bufferView);
     level.vertexCount = static_cast<uint32_t>(vertexCount);
@@ -68,17 +68,19 @@ Status parseExtensionObject(const nlohmann::json& object, const std::string& whe
     out.levels.push_back(level);
   }
 
-  const auto attributes = object.find("attributes");
-  if (attributes == object.end() || !attributes->is_object() || attributes->empty())
+  const KeptJson* attributes = object.find("attributes");
+  if (!attributes || !attributes->isObject() || attributes->size() == 0)
     return parseError(where, "has no attributes object");
   // POSITION and at most kMaxAttributes more: a stream codes no more (gltf_json_scan.h keeps one past that).
   if (attributes->size() > codec::kMaxAttributes + 1) return parseError(where, "has more than 33 attributes (POSITION and 32 more)");
   out.attributes.clear();
-  for (auto it = attributes->begin(); it != attributes->end(); ++it) {
-    if (!it->is_number_unsigned() || it->get<uint64_t>() >= UINT32_MAX)
-      return parseError(where, "attributes." + it.key() + " is not an accessor index");
-    out.attributes.emplace_back(it.key(), static_cast<uint32_t>(it->get<uint64_t>()));
+  for (size_t a = 0; a < attributes->size(); ++a) {
+    const KeptJson& index = attributes->elements[a];
+    const std::string& name = attributes->keys[a];
+    if (!index.isUnsigned() || index.unsignedValue >= UINT32_MAX) return parseError(where, "attributes." + name + " is not an accessor index");
+    out.attributes.emplace_back(name, static_cast<uint32_t>(index.unsignedValue));
   }
+  std::sort(out.attributes.begin(), out.attributes.end());  // by name, whatever the document's order
   return Status::ok();
 }
 

@@ -7,8 +7,7 @@
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "kept_json.h"
 #include "pwmesh/loader.h"
 
 namespace pwmesh::detail {
@@ -17,12 +16,10 @@ namespace pwmesh::detail {
 // extension object. `where` names the object in messages, e.g.
 // "meshes[0].primitives[1].extensions.EXT_mesh_progressive_wavelet". For an
 // unknown version only `version` is filled: its levels may mean anything.
-Status parseExtensionObject(const nlohmann::json& object, const std::string& where, const DecodeLimits& limits,
-                            PrimitiveInfo& out);
+Status parseExtensionObject(const KeptJson& object, const std::string& where, const DecodeLimits& limits, PrimitiveInfo& out);
 
 // object[key] as an unsigned integer that fits in `max`; nullopt if absent.
 // An error if present but not such a number.
-Result<std::optional<uint64_t>> readUnsigned(const nlohmann::json& object, const char* key, uint64_t max, const std::string& where);
-
+Result<std::optional<uint64_t>> readUnsigned(const KeptJson& object, const char* key, uint64_t max, const std::string& where);
 
 }  // namespace pwmesh::detail

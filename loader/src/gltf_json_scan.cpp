@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
 #include "pwmesh/codec/format.h"
 
 namespace pwmesh::detail {
 namespace {
 
-using json = nlohmann::json;
+using json = nlohmann::json;  // only for its SAX parser and number types
 
 Status parseError(const std::string& where, const std::string& what) { return Status(StatusCode::ParseError, where + ": " + what); }
 
@@ -49,7 +51,7 @@ struct Frame {
   uint64_t count = 0;  // elements or members seen so far
   std::string key;     // in an object: the member whose value comes next
   bool hasPrimitives = false;  // Mesh: a primitives array was seen
-  json* target = nullptr;      // Kept: the container being filled
+  KeptJson* target = nullptr;  // Kept: the container being filled
   const KeepRule* rule = nullptr;
 };
 
@@ -70,13 +72,39 @@ class Scanner {
   // nlohmann::json's SAX interface. Every handler returns true: a structural
   // error is noted and the scan goes on, so that text that is not JSON is
   // reported as that first, as a parsed tree would.
-  bool null() { return scalar(json(nullptr)); }
-  bool boolean(bool v) { return scalar(json(v)); }
-  bool number_integer(json::number_integer_t v) { return scalar(json(v)); }
-  bool number_unsigned(json::number_unsigned_t v) { return scalar(json(v)); }
-  bool number_float(json::number_float_t v, const json::string_t&) { return scalar(json(v)); }
-  bool string(json::string_t& v) { return scalar(json(std::move(v))); }
-  bool binary(json::binary_t&) { return scalar(json()); }
+  bool null() { return scalar(KeptJson()); }
+  bool boolean(bool v) {
+    KeptJson k;
+    k.type = KeptJson::Type::Boolean;
+    k.boolean = v;
+    return scalar(std::move(k));
+  }
+  bool number_integer(json::number_integer_t v) {
+    KeptJson k;
+    k.type = v < 0 ? KeptJson::Type::Negative : KeptJson::Type::Unsigned;  // nlohmann gives non-negative integers as unsigned anyway
+    k.negativeValue = v;
+    k.unsignedValue = v < 0 ? 0 : uint64_t(v);
+    return scalar(std::move(k));
+  }
+  bool number_unsigned(json::number_unsigned_t v) {
+    KeptJson k;
+    k.type = KeptJson::Type::Unsigned;
+    k.unsignedValue = v;
+    return scalar(std::move(k));
+  }
+  bool number_float(json::number_float_t v, const json::string_t&) {
+    KeptJson k;
+    k.type = KeptJson::Type::Float;
+    k.floatValue = v;
+    return scalar(std::move(k));
+  }
+  bool string(json::string_t& v) {
+    KeptJson k;
+    k.type = KeptJson::Type::String;
+    k.string = std::move(v);
+    return scalar(std::move(k));
+  }
+  bool binary(json::binary_t&) { return scalar(KeptJson()); }
   bool start_object(std::size_t) { return open(false); }
   bool start_array(std::size_t) { return open(true); }
   bool key(json::string_t& k) {
@@ -93,8 +121,8 @@ class Scanner {
   bool notJson() const { return notJson_; }
   const Status& error() const { return error_; }
   std::vector<FoundExtension>& extensions() { return extensions_; }
-  std::map<uint32_t, json>& elements() { return elements_; }
-  json& root() { return root_; }
+  std::map<uint32_t, KeptJson>& elements() { return elements_; }
+  KeptJson& root() { return root_; }
 
  private:
   void fail(const std::string& where, const std::string& what) {
@@ -145,7 +173,7 @@ class Scanner {
   }
 
   // A value that is not an array or object.
-  bool scalar(json&& v) {
+  bool scalar(KeptJson&& v) {
     if (skipDepth_ > 0) return true;
     if (frames_.empty()) {
       if (target_.root) root_ = std::move(v);
@@ -168,25 +196,21 @@ class Scanner {
   }
 
   // The value just classified as kept, put in its place; returns where it is.
-  json* insert(json&& v) {
+  KeptJson* insert(KeptJson&& v) {
     Frame& f = frames_.back();
     if (f.place == Place::Kept) {
-      if (f.isArray) {
-        f.target->push_back(std::move(v));
-        return &f.target->back();
-      }
-      json& slot = (*f.target)[f.key];
+      KeptJson& slot = f.isArray ? f.target->elements.emplace_back() : f.target->member(std::move(f.key));
       slot = std::move(v);
       return &slot;
     }
     if (f.place == Place::Extensions) {
       // A repeated key (glTF forbids them) replaces the primitive's earlier object.
       if (extensions_.empty() || extensions_.back().mesh != meshIndex_ || extensions_.back().primitive != primitiveIndex_)
-        extensions_.push_back({meshIndex_, primitiveIndex_, json()});
+        extensions_.push_back({meshIndex_, primitiveIndex_, KeptJson()});
       extensions_.back().object = std::move(v);
       return &extensions_.back().object;
     }
-    json& slot = elements_[elementIndex_];  // Elements
+    KeptJson& slot = elements_[elementIndex_];  // Elements
     slot = std::move(v);
     return &slot;
   }
@@ -198,7 +222,7 @@ class Scanner {
     }
     if (frames_.empty()) {
       if (target_.root) {
-        root_ = isArray ? json::array() : json::object();
+        root_.type = isArray ? KeptJson::Type::Array : KeptJson::Type::Object;
         frames_.emplace_back(Place::Kept, isArray);
         frames_.back().target = &root_;
         frames_.back().rule = target_.root;
@@ -247,7 +271,9 @@ class Scanner {
     Frame f{place, isArray};
     if (place == Place::Kept) {
       f.rule = rule;
-      f.target = insert(isArray ? json::array() : json::object());
+      KeptJson container;
+      container.type = isArray ? KeptJson::Type::Array : KeptJson::Type::Object;
+      f.target = insert(std::move(container));
     }
     frames_.push_back(std::move(f));
     return true;
@@ -271,8 +297,8 @@ class Scanner {
   bool notJson_ = false;
   Status error_;
   std::vector<FoundExtension> extensions_;
-  std::map<uint32_t, json> elements_;
-  json root_;
+  std::map<uint32_t, KeptJson> elements_;
+  KeptJson root_;
 };
 
 // Runs the scan; the status says whether the text is JSON and the shape right.
@@ -292,8 +318,8 @@ Result<std::vector<FoundExtension>> findExtensionObjects(const char* begin, cons
   return std::move(scanner.extensions());
 }
 
-Result<std::map<uint32_t, json>> findArrayElements(const char* begin, const char* end, const char* array,
-                                                   const std::vector<uint32_t>& wanted, const std::vector<std::string>& keys) {
+Result<std::map<uint32_t, KeptJson>> findArrayElements(const char* begin, const char* end, const char* array,
+                                                       const std::vector<uint32_t>& wanted, const std::vector<std::string>& keys) {
   Target target;
   target.array = array;
   target.wanted = &wanted;
@@ -303,7 +329,7 @@ Result<std::map<uint32_t, json>> findArrayElements(const char* begin, const char
   return std::move(scanner.elements());
 }
 
-Result<json> parseExtensionText(const char* begin, const char* end, const std::string& where) {
+Result<KeptJson> parseExtensionText(const char* begin, const char* end, const std::string& where) {
   Target target;
   target.root = &kExtension;
   Scanner scanner(target);

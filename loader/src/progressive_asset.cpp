@@ -138,18 +138,18 @@ class AssetBuilder {
     if (viewIndices.empty()) return Status::ok();
     std::sort(viewIndices.begin(), viewIndices.end());
     viewIndices.erase(std::unique(viewIndices.begin(), viewIndices.end()), viewIndices.end());
-    Result<std::map<uint32_t, nlohmann::json>> views =
+    Result<std::map<uint32_t, detail::KeptJson>> views =
         detail::findArrayElements(begin, end, "bufferViews", viewIndices, {"buffer", "byteOffset", "byteLength"});
     if (!views) return views.status();
     bufferViews_ = std::move(*views);
     std::vector<uint32_t> bufferIndices;
     for (const auto& [index, view] : bufferViews_) {
-      const auto b = view.find("buffer");
-      if (b != view.end() && b->is_number_unsigned() && b->get<uint64_t>() <= UINT32_MAX) bufferIndices.push_back(b->get<uint32_t>());
+      const detail::KeptJson* b = view.find("buffer");
+      if (b && b->isUnsigned() && b->unsignedValue <= UINT32_MAX) bufferIndices.push_back(static_cast<uint32_t>(b->unsignedValue));
     }
     std::sort(bufferIndices.begin(), bufferIndices.end());
     bufferIndices.erase(std::unique(bufferIndices.begin(), bufferIndices.end()), bufferIndices.end());
-    Result<std::map<uint32_t, nlohmann::json>> buffers = detail::findArrayElements(begin, end, "buffers", bufferIndices, {"byteLength", "uri"});
+    Result<std::map<uint32_t, detail::KeptJson>> buffers = detail::findArrayElements(begin, end, "buffers", bufferIndices, {"byteLength", "uri"});
     if (!buffers) return buffers.status();
     buffers_ = std::move(*buffers);
     return Status::ok();
@@ -159,7 +159,7 @@ class AssetBuilder {
   // whether its bytes are at hand.
   Result<HeldLevel> resolve(LevelInfo& level, const std::string& where) {
     const std::string viewName = "bufferViews[" + std::to_string(level.bufferView) + "]";
-    const nlohmann::json* view = element(bufferViews_, level.bufferView);
+    const detail::KeptJson* view = element(bufferViews_, level.bufferView);
     if (!view) return parseError(where, "bufferView " + std::to_string(level.bufferView) + " does not exist");
     Result<std::optional<uint64_t>> bufferIndex = detail::readUnsigned(*view, "buffer", UINT32_MAX, viewName);
     Result<std::optional<uint64_t>> offset = detail::readUnsigned(*view, "byteOffset", UINT64_MAX / 4, viewName);
@@ -172,15 +172,15 @@ class AssetBuilder {
     const uint64_t viewOffset = offset->value_or(0);
     const uint32_t b = static_cast<uint32_t>(**bufferIndex);
     const std::string bufferName = "buffers[" + std::to_string(b) + "]";
-    const nlohmann::json* buffer = element(buffers_, b);
+    const detail::KeptJson* buffer = element(buffers_, b);
     if (!buffer) return parseError(viewName, bufferName + " does not exist");
     Result<std::optional<uint64_t>> bufferLength = detail::readUnsigned(*buffer, "byteLength", UINT64_MAX / 4, bufferName);
     if (!bufferLength) return bufferLength.status();
     if (!*bufferLength || viewOffset + level.byteLength > **bufferLength) return parseError(viewName, "runs past the end of " + bufferName);
 
     HeldLevel held;
-    const auto uri = buffer->find("uri");
-    if (uri == buffer->end()) {
+    const detail::KeptJson* uri = buffer->find("uri");
+    if (!uri) {
       if (!isGlb_ || !glb_.hasBin || b != 0) return parseError(bufferName, "has no uri and is not a GLB's binary chunk");
       if (**bufferLength > glb_.binLength) return parseError(bufferName, "is longer than the GLB's binary chunk");
       level.uri.clear();
@@ -190,8 +190,8 @@ class AssetBuilder {
       held.complete = viewOffset + level.byteLength <= glb_.binAvailable;
       return held;
     }
-    if (!uri->is_string()) return parseError(bufferName, "uri is not a string");
-    const std::string& text = uri->get_ref<const std::string&>();
+    if (!uri->isString()) return parseError(bufferName, "uri is not a string");
+    const std::string& text = uri->string;
     level.byteOffset = viewOffset;
     if (text.rfind("data:", 0) == 0) {
       level.uri = "data:";
@@ -211,7 +211,7 @@ class AssetBuilder {
     return held;
   }
 
-  static const nlohmann::json* element(const std::map<uint32_t, nlohmann::json>& elements, uint32_t index) {
+  static const detail::KeptJson* element(const std::map<uint32_t, detail::KeptJson>& elements, uint32_t index) {
     const auto it = elements.find(index);
     return it == elements.end() ? nullptr : &it->second;
   }
@@ -239,7 +239,7 @@ class AssetBuilder {
   AssetContents& out_;
   bool isGlb_ = false;
   detail::GlbChunks glb_;
-  std::map<uint32_t, nlohmann::json> bufferViews_, buffers_;  // those the levels name
+  std::map<uint32_t, detail::KeptJson> bufferViews_, buffers_;  // those the levels name
   std::map<uint32_t, Result<Bytes>> cache_;
 };
 

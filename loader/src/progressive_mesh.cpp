@@ -329,7 +329,7 @@ Result<ProgressiveMesh> ProgressiveMesh::fromExtensionJson(std::string_view exte
                                                            const LoaderOptions& options) {
   try {
     const std::string where = kExtensionName;
-    Result<nlohmann::json> json = detail::parseExtensionText(extensionJson.data(), extensionJson.data() + extensionJson.size(), where);
+    Result<detail::KeptJson> json = detail::parseExtensionText(extensionJson.data(), extensionJson.data() + extensionJson.size(), where);
     if (!json) return json.status();
     PrimitiveInfo info;
     PWMESH_RETURN_IF_ERROR(detail::parseExtensionObject(*json, where, options.limits, info));
