@@ -84,11 +84,14 @@ TEST(Compare, ReportAgainstDracoOnATorus) {
   EXPECT_FALSE(r->lodChain.empty());
   EXPECT_GT(r->levelsBelowLodChain.compared, 0);
   EXPECT_LE(r->levelsBelowLodChain.below, r->levelsBelowLodChain.compared);
+  EXPECT_GT(r->adaptiveLevelsBelowLodChain.compared, 0);  // adaptive is on by default
+  EXPECT_LE(r->adaptiveLevelsBelowLodChain.below, r->adaptiveLevelsBelowLodChain.compared);
   EXPECT_GT(r->speed.oursDecodeMs, 0.0);
   const std::string svg = compareReportSvg(*r, "torus");
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"bdRateVsDraco\""), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"levelsBelowLodChain\""), std::string::npos);
+  EXPECT_NE(compareReportJson(*r, "torus").find("\"adaptiveLevelsBelowLodChain\""), std::string::npos);
   // The lifted curve: the same levels, the same last level (lossless), a finite BD-rate.
   ASSERT_EQ(r->oursLifted.size(), r->ours.size());
   for (size_t k = 0; k < r->ours.size(); ++k) EXPECT_EQ(r->oursLifted[k].vertices, r->ours[k].vertices);

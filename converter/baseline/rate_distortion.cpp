@@ -163,7 +163,10 @@ Result<CompareReport> compareMesh(const BareMesh& mesh, const CompareOptions& op
     }
   }
   r.bdRateVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.ours));
-  if (options.adaptive) r.bdRateAdaptiveVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.oursAdaptive));
+  if (options.adaptive) {
+    r.bdRateAdaptiveVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.oursAdaptive));
+    r.adaptiveLevelsBelowLodChain = pointsBelow(ratePoints(r.lodChain), ratePoints(r.oursAdaptive));
+  }
   r.levelsBelowLodChain = pointsBelow(ratePoints(r.lodChain), ratePoints(r.ours));
   if (options.lifting) {
     r.bdRateLiftedVsDraco = bdRatePercent(ratePoints(r.dracoCl10), ratePoints(r.oursLifted));
@@ -248,6 +251,7 @@ std::string compareReportJson(const CompareReport& r, const std::string& input) 
   j["bdRateLiftedVsDraco"] = optional(r.bdRateLiftedVsDraco);
   j["levelsBelowLodChain"] = {{"compared", r.levelsBelowLodChain.compared}, {"below", r.levelsBelowLodChain.below}};
   j["liftedLevelsBelowLodChain"] = {{"compared", r.liftedLevelsBelowLodChain.compared}, {"below", r.liftedLevelsBelowLodChain.below}};
+  j["adaptiveLevelsBelowLodChain"] = {{"compared", r.adaptiveLevelsBelowLodChain.compared}, {"below", r.adaptiveLevelsBelowLodChain.below}};
   j["bpvAtRmsDiag"] = {
       {"1e-3", {{"ours", reach(r.ours, 1e-3)}, {"oursLifted", reach(r.oursLifted, 1e-3)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-3)}, {"dracoCl10", reach(r.dracoCl10, 1e-3)}}},
       {"1e-4", {{"ours", reach(r.ours, 1e-4)}, {"oursLifted", reach(r.oursLifted, 1e-4)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-4)}, {"dracoCl10", reach(r.dracoCl10, 1e-4)}}}};

@@ -66,6 +66,9 @@ void printHuman(const CompareReport& r, const std::string& input) {
     std::printf("lifted levels below the LOD chain: %d of the %d in its range; BD-rate vs Draco cl10 %s\n",
                 r.liftedLevelsBelowLodChain.below, r.liftedLevelsBelowLodChain.compared,
                 r.bdRateLiftedVsDraco ? fmt("%+.1f%%", *r.bdRateLiftedVsDraco).c_str() : "n/a");
+  if (!r.oursAdaptive.empty())
+    std::printf("adaptive levels below the LOD chain: %d of the %d in its range\n", r.adaptiveLevelsBelowLodChain.below,
+                r.adaptiveLevelsBelowLodChain.compared);
   std::printf("BD-rate vs Draco cl10: %s (adaptive: %s)\n", r.bdRateVsDraco ? fmt("%+.1f%%", *r.bdRateVsDraco).c_str() : "n/a",
               r.bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r.bdRateAdaptiveVsDraco).c_str() : "n/a");
   const SpeedReport& s = r.speed;
@@ -116,11 +119,11 @@ void runAll(const CompareArgs& args, Context& ctx) {
                    "bounding-box diagonal. BD-rate: average rate difference against Draco cl10's qp sweep at equal RMS "
                    "(negative: pwmesh needs fewer bits). Below LOD chain: of pwmesh's levels within the cumulative rates of the discrete "
                    "LOD chain (meshoptimizer simplification at 1/16, 1/8, ..., 1, each LOD Draco cl10 at Q), those with less error "
-                   "than the chain at the same cumulative rate. Lifted: the same stream with the lifting update step (`--lifting`), "
+                   "than the chain at the same cumulative rate; adaptive: the same count for the adaptive stream. Lifted: the same stream with the lifting update step (`--lifting`), "
                    "its size against the unlifted one, its BD-rate and its levels below the LOD chain. Speeds are medians of this "
                    "run, single thread.\n\n"
-                   "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | below LOD chain | lifted: size | lifted: BD-rate | lifted: below LOD chain | decode Mtri/s | vs cl7 |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+                   "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | below LOD chain | adaptive: below LOD chain | lifted: size | lifted: BD-rate | lifted: below LOD chain | decode Mtri/s | vs cl7 |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const fs::path& file : files) {
     Result<BareMesh> mesh = loadMesh(file.string());
     if (!mesh) {
@@ -150,6 +153,10 @@ void runAll(const CompareArgs& args, Context& ctx) {
           (d10 ? fmt("%.2f", ours / d10->bpv) : "-") + " | " + (r->bdRateVsDraco ? fmt("%+.1f%%", *r->bdRateVsDraco) : "n/a") + " | " +
           (r->bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r->bdRateAdaptiveVsDraco) : "n/a") + " | " +
           std::to_string(r->levelsBelowLodChain.below) + " of " + std::to_string(r->levelsBelowLodChain.compared) + " | " +
+          (r->oursAdaptive.empty() ? std::string("-")
+                                   : std::to_string(r->adaptiveLevelsBelowLodChain.below) + " of " +
+                                         std::to_string(r->adaptiveLevelsBelowLodChain.compared)) +
+          " | " +
           (r->oursLifted.empty() ? std::string("- | - | -")
                                  : fmt("%+.1f%%", 100 * r->liftedBpvIncrease) + " | " +
                                        (r->bdRateLiftedVsDraco ? fmt("%+.1f%%", *r->bdRateLiftedVsDraco) : "n/a") + " | " +

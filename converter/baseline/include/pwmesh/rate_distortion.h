@@ -54,7 +54,8 @@ struct CompareReport {
   // Our levels (uniform) within the LOD chain's range of cumulative rates, and
   // those with less error than the chain at the same rate.
   CurveBelow levelsBelowLodChain;
-  CurveBelow liftedLevelsBelowLodChain;  // the same for the lifted stream
+  CurveBelow liftedLevelsBelowLodChain;    // the same for the lifted stream
+  CurveBelow adaptiveLevelsBelowLodChain;  // and for the adaptive one
   SpeedReport speed;
 };
 
