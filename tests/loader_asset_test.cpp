@@ -138,6 +138,40 @@ TEST(LoaderAsset, UnknownVersionIsListedButNotDecoded) {
   EXPECT_NE(mesh.status().message().find("fallback"), std::string::npos);
 }
 
+// The loader reads the document in streaming passes (loader/src/gltf_json_scan.h):
+// member order, brackets inside strings, unknown members and a repeated
+// bufferViews key (the last one counts, as in a parsed tree) must not change
+// what it finds.
+TEST(LoaderAsset, MemberOrderAndUnreadValuesDoNotMatter) {
+  Fixture f;
+  const test::TestAsset good = test::makeTestAsset(f.primitives());
+  nlohmann::json views = good.json["bufferViews"];
+  for (nlohmann::json& v : views) {
+    v["name"] = "]}[{\"";
+    v["extras"] = {{"buffer", nlohmann::json::array({1, 2})}, {"byteLength", {{"x", "]"}}}};
+  }
+  // Reverse member order: meshes before bufferViews and buffers; a decoy bufferViews first.
+  std::string text = "{\"bufferViews\":[{\"buffer\":7,\"byteLength\":1}]";
+  std::vector<std::string> members;
+  for (auto it = good.json.begin(); it != good.json.end(); ++it)
+    members.push_back("\"" + it.key() + "\":" + (it.key() == "bufferViews" ? views.dump() : it.value().dump()));
+  for (auto m = members.rbegin(); m != members.rend(); ++m) text += "," + *m;
+  text += ",\"extras\":{\"meshes\":[{\"primitives\":[]}],\"bufferViews\":[]}}";
+  ASSERT_TRUE(nlohmann::json::accept(text));
+  const std::vector<uint8_t> glb = good.glbWithJsonText(text);
+  Result<ProgressiveAsset> asset = ProgressiveAsset::fromBytes(glb.data(), glb.size());
+  ASSERT_TRUE(asset.isOk()) << asset.status().message();
+  ASSERT_EQ(asset->primitives().size(), 2u);
+  expectLevelsMatch(*asset, 0, f.sphere, true);
+  expectLevelsMatch(*asset, 1, f.torus, true);
+  // With the decoy last instead, the levels' bufferViews are gone.
+  const std::string decoyLast = text.substr(0, text.size() - 1) + ",\"bufferViews\":[{\"buffer\":7,\"byteLength\":1}]}";
+  const std::vector<uint8_t> bad = good.glbWithJsonText(decoyLast);
+  Result<ProgressiveAsset> badAsset = ProgressiveAsset::fromBytes(bad.data(), bad.size());
+  ASSERT_FALSE(badAsset.isOk());
+  EXPECT_NE(badAsset.status().message().find("does not exist"), std::string::npos) << badAsset.status().message();
+}
+
 // Each edit of the JSON breaks one rule; opening must fail with a message, not crash.
 TEST(LoaderAsset, MalformedJsonFailsCleanly) {
   Fixture f;

@@ -1,6 +1,7 @@
 #include "gltf_json_scan.h"
 
 #include <algorithm>
+#include <iterator>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -58,8 +59,8 @@ struct Frame {
 // What the scan looks for: the extension objects, or the elements of one
 // top-level array.
 struct Target {
-  const char* extensionName = nullptr;  // set: the extension objects
-  const char* array = nullptr;          // set: the elements of this array
+  const char* extensionName = nullptr;  // set: the extension objects, and where the two arrays are
+  bool elementsOfRoot = false;          // set: the text is one array, whose wanted elements are kept
   const std::vector<uint32_t>* wanted = nullptr;
   KeepRule element;                     // what is kept of each wanted element
   const KeepRule* root = nullptr;       // set: the whole document is one kept value
@@ -67,7 +68,8 @@ struct Target {
 
 class Scanner {
  public:
-  explicit Scanner(const Target& target) : target_(target) {}
+  // `at` is where the parser has read up to (TrackedIterator keeps it).
+  Scanner(const Target& target, const char* const* at) : target_(target), at_(at) {}
 
   // nlohmann::json's SAX interface. Every handler returns true: a structural
   // error is noted and the scan goes on, so that text that is not JSON is
@@ -108,7 +110,14 @@ class Scanner {
   bool start_object(std::size_t) { return open(false); }
   bool start_array(std::size_t) { return open(true); }
   bool key(json::string_t& k) {
-    if (skipDepth_ == 0) frames_.back().key = std::move(k);
+    if (skipDepth_ > 0) return true;
+    if (frames_.size() == 1 && frames_.back().place == Place::Root && (k == "bufferViews" || k == "buffers")) {
+      pendingRange_ = k == "bufferViews" ? &parts_.bufferViews : &parts_.buffers;
+      *pendingRange_ = TextRange();  // a repeated key: the last one is read, as in a parsed tree
+    } else if (frames_.size() == 1) {
+      pendingRange_ = nullptr;
+    }
+    frames_.back().key = std::move(k);
     return true;
   }
   bool end_object() { return close(); }
@@ -120,7 +129,7 @@ class Scanner {
 
   bool notJson() const { return notJson_; }
   const Status& error() const { return error_; }
-  std::vector<FoundExtension>& extensions() { return extensions_; }
+  GltfJsonParts& parts() { return parts_; }
   std::map<uint32_t, KeptJson>& elements() { return elements_; }
   KeptJson& root() { return root_; }
 
@@ -138,7 +147,6 @@ class Scanner {
     switch (f.place) {
       case Place::Root:
         if (target_.extensionName && f.key == "meshes") return Place::Meshes;
-        if (target_.array && f.key == target_.array) return Place::Elements;
         return Place::Skip;
       case Place::Meshes:
         if (index > UINT32_MAX) return Place::Skip;
@@ -205,10 +213,11 @@ class Scanner {
     }
     if (f.place == Place::Extensions) {
       // A repeated key (glTF forbids them) replaces the primitive's earlier object.
-      if (extensions_.empty() || extensions_.back().mesh != meshIndex_ || extensions_.back().primitive != primitiveIndex_)
-        extensions_.push_back({meshIndex_, primitiveIndex_, KeptJson()});
-      extensions_.back().object = std::move(v);
-      return &extensions_.back().object;
+      std::vector<FoundExtension>& found = parts_.extensions;
+      if (found.empty() || found.back().mesh != meshIndex_ || found.back().primitive != primitiveIndex_)
+        found.push_back({meshIndex_, primitiveIndex_, KeptJson()});
+      found.back().object = std::move(v);
+      return &found.back().object;
     }
     KeptJson& slot = elements_[elementIndex_];  // Elements
     slot = std::move(v);
@@ -226,12 +235,17 @@ class Scanner {
         frames_.emplace_back(Place::Kept, isArray);
         frames_.back().target = &root_;
         frames_.back().rule = target_.root;
+      } else if (target_.elementsOfRoot) {
+        if (isArray) frames_.emplace_back(Place::Elements, true);
+        else skipDepth_ = 1;
       } else {
         if (isArray) fail("glTF JSON", "is not an object");
         frames_.emplace_back(Place::Root, isArray);
       }
       return true;
     }
+    if (pendingRange_ && isArray && frames_.size() == 1) pendingRange_->begin = *at_ - 1;  // the parser has just read '['
+
     const KeepRule* rule = nullptr;
     const Place place = childPlace(rule);
     bool wanted = true;
@@ -281,7 +295,10 @@ class Scanner {
 
   bool close() {
     if (skipDepth_ > 0) {
-      --skipDepth_;
+      if (--skipDepth_ == 0 && pendingRange_ && pendingRange_->begin && frames_.size() == 1) {
+        pendingRange_->end = *at_;  // just past ']'
+        pendingRange_ = nullptr;
+      }
       return true;
     }
     const Frame f = std::move(frames_.back());
@@ -291,50 +308,76 @@ class Scanner {
   }
 
   const Target& target_;
+  const char* const* at_;
+  TextRange* pendingRange_ = nullptr;  // the top-level array whose text is being found
   std::vector<Frame> frames_;
   size_t skipDepth_ = 0;  // open containers inside a skipped value
   uint32_t meshIndex_ = 0, primitiveIndex_ = 0, elementIndex_ = 0;
   bool notJson_ = false;
   Status error_;
-  std::vector<FoundExtension> extensions_;
+  GltfJsonParts parts_;
   std::map<uint32_t, KeptJson> elements_;
   KeptJson root_;
 };
 
-// Runs the scan; the status says whether the text is JSON and the shape right.
-Status scan(Scanner& scanner, const char* begin, const char* end, const std::string& where) {
-  const bool parsed = json::sax_parse(begin, end, &scanner);
+// A pointer into the text that also tells the scanner how far the parser has
+// read, for the text ranges of the top-level arrays.
+struct TrackedIterator {
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+  const char* p;
+  const char** at;
+  reference operator*() const { return *p; }
+  TrackedIterator& operator++() {
+    *at = ++p;
+    return *this;
+  }
+  bool operator==(const TrackedIterator& o) const { return p == o.p; }
+  bool operator!=(const TrackedIterator& o) const { return p != o.p; }
+};
+
+// Scans the text; the status says whether it is JSON and the shape right.
+template <class Use>
+Status scan(const Target& target, const char* begin, const char* end, const std::string& where, Use use) {
+  const char* at = begin;
+  Scanner scanner(target, &at);
+  const bool parsed = json::sax_parse(TrackedIterator{begin, &at}, TrackedIterator{end, &at}, &scanner);
   if (!parsed || scanner.notJson()) return parseError(where, "not valid JSON");
-  return scanner.error();
+  PWMESH_RETURN_IF_ERROR(scanner.error());
+  use(scanner);
+  return Status::ok();
 }
 
 }  // namespace
 
-Result<std::vector<FoundExtension>> findExtensionObjects(const char* begin, const char* end, const char* extensionName) {
+Result<GltfJsonParts> findGltfJsonParts(const char* begin, const char* end, const char* extensionName) {
   Target target;
   target.extensionName = extensionName;
-  Scanner scanner(target);
-  PWMESH_RETURN_IF_ERROR(scan(scanner, begin, end, "glTF JSON"));
-  return std::move(scanner.extensions());
+  GltfJsonParts parts;
+  PWMESH_RETURN_IF_ERROR(scan(target, begin, end, "glTF JSON", [&](Scanner& s) { parts = std::move(s.parts()); }));
+  return parts;
 }
 
-Result<std::map<uint32_t, KeptJson>> findArrayElements(const char* begin, const char* end, const char* array,
-                                                       const std::vector<uint32_t>& wanted, const std::vector<std::string>& keys) {
+Result<std::map<uint32_t, KeptJson>> findArrayElements(TextRange array, const std::vector<uint32_t>& wanted, const std::vector<std::string>& keys) {
+  std::map<uint32_t, KeptJson> out;
+  if (!array.begin || wanted.empty()) return out;
   Target target;
-  target.array = array;
+  target.elementsOfRoot = true;
   target.wanted = &wanted;
   for (const std::string& k : keys) target.element.members.emplace_back(k, &kValue);
-  Scanner scanner(target);
-  PWMESH_RETURN_IF_ERROR(scan(scanner, begin, end, "glTF JSON"));
-  return std::move(scanner.elements());
+  PWMESH_RETURN_IF_ERROR(scan(target, array.begin, array.end, "glTF JSON", [&](Scanner& s) { out = std::move(s.elements()); }));
+  return out;
 }
 
 Result<KeptJson> parseExtensionText(const char* begin, const char* end, const std::string& where) {
   Target target;
   target.root = &kExtension;
-  Scanner scanner(target);
-  PWMESH_RETURN_IF_ERROR(scan(scanner, begin, end, where));
-  return std::move(scanner.root());
+  KeptJson out;
+  PWMESH_RETURN_IF_ERROR(scan(target, begin, end, where, [&](Scanner& s) { out = std::move(s.root()); }));
+  return out;
 }
 
 }  // namespace pwmesh::detail

@@ -1,5 +1,6 @@
-// The few parts of a glTF document the loader reads, found by streaming (SAX)
-// passes over the JSON text instead of a parsed tree of the whole document.
+// The few parts of a glTF document the loader reads, found by one streaming
+// (SAX) pass over the JSON text instead of a parsed tree of the whole document,
+// then one over each of the bufferViews and buffers arrays' text.
 //
 // Why: a parsed nlohmann::json tree takes 20 to 40 times its text (a
 // 21 MB array of empty arrays took 483 MB), so a hostile .gltf could make the
@@ -32,18 +33,31 @@ struct FoundExtension {
   KeptJson object;
 };
 
-// Every primitive's extension object named `extensionName`, in document order.
+// A span of the JSON text; empty (null) if absent.
+struct TextRange {
+  const char* begin = nullptr;
+  const char* end = nullptr;
+};
+
+// What one pass over a document finds: every primitive's extension object
+// named `extensionName`, in document order, and the text of the top-level
+// bufferViews and buffers arrays (empty if absent or not arrays), so that the
+// elements the levels name can be read from those alone.
+struct GltfJsonParts {
+  std::vector<FoundExtension> extensions;
+  TextRange bufferViews, buffers;
+};
+
 // Errors: text that is not JSON, a document that is not an object, a meshes
 // member that is not an array, a mesh without a primitives array.
-Result<std::vector<FoundExtension>> findExtensionObjects(const char* begin, const char* end, const char* extensionName);
+Result<GltfJsonParts> findGltfJsonParts(const char* begin, const char* end, const char* extensionName);
 
-// The elements of the document's top-level array `array` (for example
-// "bufferViews") whose indices are in `wanted` (sorted), each an object with
-// only `keys` kept. Elements that do not exist or are not objects are absent.
-Result<std::map<uint32_t, KeptJson>> findArrayElements(const char* begin, const char* end, const char* array,
-                                                       const std::vector<uint32_t>& wanted, const std::vector<std::string>& keys);
+// The elements of one array's text (a TextRange of GltfJsonParts) whose
+// indices are in `wanted` (sorted), each an object with only `keys` kept.
+// Elements that do not exist or are not objects are absent.
+Result<std::map<uint32_t, KeptJson>> findArrayElements(TextRange array, const std::vector<uint32_t>& wanted, const std::vector<std::string>& keys);
 
-// An extension object handed over as its own text, kept as findExtensionObjects
+// An extension object handed over as its own text, kept as findGltfJsonParts
 // keeps one. ParseError with `where` if the text is not JSON.
 Result<KeptJson> parseExtensionText(const char* begin, const char* end, const std::string& where);
 

@@ -103,13 +103,12 @@ class AssetBuilder {
     } else if (size >= 3 && data[0] == 0xEF && data[1] == 0xBB && data[2] == 0xBF) {
       begin += 3;  // UTF-8 byte order mark
     }
-    // Three streaming passes, no document tree (gltf_json_scan.h): the
-    // extension objects, then the bufferViews their levels name, then those
-    // views' buffers.
-    Result<std::vector<detail::FoundExtension>> found = detail::findExtensionObjects(begin, end, kExtensionName);
+    // Streaming passes, no document tree (gltf_json_scan.h): the extension
+    // objects, then the bufferViews their levels name, then those views' buffers.
+    Result<detail::GltfJsonParts> found = detail::findGltfJsonParts(begin, end, kExtensionName);
     if (!found) return found.status();
     std::vector<uint32_t> viewIndices;
-    for (const detail::FoundExtension& f : *found) {
+    for (const detail::FoundExtension& f : found->extensions) {
       PrimitiveInfo info;
       info.mesh = f.mesh;
       info.primitive = f.primitive;
@@ -117,8 +116,8 @@ class AssetBuilder {
       for (const LevelInfo& l : info.levels) viewIndices.push_back(l.bufferView);
       out_.primitives.push_back(std::move(info));
     }
-    found->clear();
-    PWMESH_RETURN_IF_ERROR(findViewsAndBuffers(begin, end, viewIndices));
+    found->extensions.clear();
+    PWMESH_RETURN_IF_ERROR(findViewsAndBuffers(*found, viewIndices));
     for (PrimitiveInfo& info : out_.primitives) {
       const std::string where = primitiveName(info);
       std::vector<HeldLevel> held;
@@ -134,12 +133,12 @@ class AssetBuilder {
 
  private:
   // Keeps the bufferViews in viewIndices (any order, repeats allowed) and the buffers they name.
-  Status findViewsAndBuffers(const char* begin, const char* end, std::vector<uint32_t>& viewIndices) {
+  Status findViewsAndBuffers(const detail::GltfJsonParts& parts, std::vector<uint32_t>& viewIndices) {
     if (viewIndices.empty()) return Status::ok();
     std::sort(viewIndices.begin(), viewIndices.end());
     viewIndices.erase(std::unique(viewIndices.begin(), viewIndices.end()), viewIndices.end());
     Result<std::map<uint32_t, detail::KeptJson>> views =
-        detail::findArrayElements(begin, end, "bufferViews", viewIndices, {"buffer", "byteOffset", "byteLength"});
+        detail::findArrayElements(parts.bufferViews, viewIndices, {"buffer", "byteOffset", "byteLength"});
     if (!views) return views.status();
     bufferViews_ = std::move(*views);
     std::vector<uint32_t> bufferIndices;
@@ -149,7 +148,7 @@ class AssetBuilder {
     }
     std::sort(bufferIndices.begin(), bufferIndices.end());
     bufferIndices.erase(std::unique(bufferIndices.begin(), bufferIndices.end()), bufferIndices.end());
-    Result<std::map<uint32_t, detail::KeptJson>> buffers = detail::findArrayElements(begin, end, "buffers", bufferIndices, {"byteLength", "uri"});
+    Result<std::map<uint32_t, detail::KeptJson>> buffers = detail::findArrayElements(parts.buffers, bufferIndices, {"byteLength", "uri"});
     if (!buffers) return buffers.status();
     buffers_ = std::move(*buffers);
     return Status::ok();
