@@ -56,8 +56,9 @@ struct Frame {
   const KeepRule* rule = nullptr;
 };
 
-// What the scan looks for: the extension objects, or the elements of one
-// top-level array.
+// What a scan looks for: in a document, the extension objects and where the
+// bufferViews and buffers arrays are; in one array's text, the wanted
+// elements; or, in an extension object's own text, that object.
 struct Target {
   const char* extensionName = nullptr;  // set: the extension objects, and where the two arrays are
   bool elementsOfRoot = false;          // set: the text is one array, whose wanted elements are kept
@@ -267,13 +268,10 @@ class Scanner {
       case Place::Extensions:
         wanted = !isArray;
         break;
-      case Place::Elements:
-        if (isArray) elements_.clear();  // a repeated key: the last array is the one read, as in a parsed tree
-        wanted = isArray;
-        break;
       case Place::Kept:
         break;
-      case Place::Root:
+      case Place::Root:      // only ever the first frame
+      case Place::Elements:  // likewise
       case Place::Skip:
         wanted = false;
         break;
