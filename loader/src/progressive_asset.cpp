@@ -56,6 +56,12 @@ std::string uriToPath(const std::string& uri) {
   return out;
 }
 
+// findArrayElements wants its indices sorted, once each.
+void sortUnique(std::vector<uint32_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
 Status parseError(const std::string& where, const std::string& what) { return Status(StatusCode::ParseError, where + ": " + what); }
 
 // Only plain relative references name level files: no scheme or drive (':'),
@@ -135,8 +141,7 @@ class AssetBuilder {
   // Keeps the bufferViews in viewIndices (any order, repeats allowed) and the buffers they name.
   Status findViewsAndBuffers(const detail::GltfJsonParts& parts, std::vector<uint32_t>& viewIndices) {
     if (viewIndices.empty()) return Status::ok();
-    std::sort(viewIndices.begin(), viewIndices.end());
-    viewIndices.erase(std::unique(viewIndices.begin(), viewIndices.end()), viewIndices.end());
+    sortUnique(viewIndices);
     Result<std::map<uint32_t, detail::KeptJson>> views =
         detail::findArrayElements(parts.bufferViews, viewIndices, {"buffer", "byteOffset", "byteLength"});
     if (!views) return views.status();
@@ -146,8 +151,7 @@ class AssetBuilder {
       const detail::KeptJson* b = view.find("buffer");
       if (b && b->isUnsigned() && b->unsignedValue <= UINT32_MAX) bufferIndices.push_back(static_cast<uint32_t>(b->unsignedValue));
     }
-    std::sort(bufferIndices.begin(), bufferIndices.end());
-    bufferIndices.erase(std::unique(bufferIndices.begin(), bufferIndices.end()), bufferIndices.end());
+    sortUnique(bufferIndices);
     Result<std::map<uint32_t, detail::KeptJson>> buffers = detail::findArrayElements(parts.buffers, bufferIndices, {"byteLength", "uri"});
     if (!buffers) return buffers.status();
     buffers_ = std::move(*buffers);
