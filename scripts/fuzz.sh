@@ -2,7 +2,7 @@
 # Coverage-guided fuzzing with libFuzzer, ASan and UBSan (clang only).
 #   scripts/fuzz.sh [loader|readers] [seconds]     (default: loader, 600 s)
 # Configures build/fuzz with clang and PWMESH_FUZZ=ON, builds the fuzzer and the
-# pwmesh tool, makes seeds (tests/golden/v10 streams, GLBs converted from the
+# pwmesh tool, makes seeds (tests/golden/v11 streams, GLBs converted from the
 # bundled meshes, the small files in tests/data and samples/), and runs one
 # fuzzer process on one core. The corpus grows in build/fuzz/corpus/<target>;
 # crashes land in build/fuzz/artifacts/<target>/. Minimize one with
@@ -41,7 +41,7 @@ if [ "$target" = loader ]; then
   for f in "$glbs"/*.glb samples/BoxTextured.glb; do
     for m in 0 1 2 130; do seed $m "$f"; done
   done
-  for f in tests/golden/v10/*.pwm tests/golden/v9/*.pwm; do seed 3 "$f"; done
+  for f in tests/golden/v11/*.pwm tests/golden/v10/*.pwm; do seed 3 "$f"; done
   printf '\004{"version":1,"levels":[{"bufferView":0,"vertexCount":3,"triangleCount":1,"error":0}],"attributes":{"POSITION":0}}' \
     >"$seeds/4_extension.json"
 else

@@ -151,7 +151,7 @@ function readStreamHeader(bytes) {
   const unzigzag = (z) => (z & 1n ? -(z >> 1n) - 1n : z >> 1n);
   const wedges = header.attributes.length > 0;
   const malformed = { error: 'level table is cut off or malformed' };
-  // Entry 0 in full; later entries against the predictions of spec A.3 (version 10).
+  // Entry 0 in full; later entries against the predictions of spec A.3 (version 10 and later).
   for (let k = 0; k < levelCount; ++k) {
     if (k === 0) {
       const a = varint(), b = varint(), w = wedges ? varint() : 0, n = varint();

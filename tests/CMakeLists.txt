@@ -58,7 +58,7 @@ add_test(NAME fuzz_replay_seed_quad
 add_test(NAME fuzz_replay_seed_spot
   COMMAND pwmesh convert ${PROJECT_SOURCE_DIR}/samples/spot.obj ${PWMESH_FUZZ_SEED_DIR}/fuzz_seed_spot.glb --fallback none)
 set_tests_properties(fuzz_replay_seed_quad fuzz_replay_seed_spot PROPERTIES FIXTURES_SETUP fuzz_seeds TIMEOUT 300)
-file(GLOB PWMESH_FUZZ_GOLDENS ${PROJECT_SOURCE_DIR}/tests/golden/v10/*.pwm)
+file(GLOB PWMESH_FUZZ_GOLDENS ${PROJECT_SOURCE_DIR}/tests/golden/v11/*.pwm)
 file(GLOB PWMESH_FUZZ_LOADER_REGRESSIONS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/fuzz/loader/*)
 add_test(NAME loader_fuzz_replay
   COMMAND loader_fuzz_replay --modes 5 ${PWMESH_FUZZ_GOLDENS} ${PROJECT_SOURCE_DIR}/samples/BoxTextured.glb

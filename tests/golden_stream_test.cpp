@@ -19,7 +19,7 @@
 namespace pwmesh {
 namespace {
 
-std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v10/" + name; }
+std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v11/" + name; }
 
 std::vector<uint8_t> readAll(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -128,10 +128,10 @@ TEST(GoldenStream, AdaptiveSphere) {
   EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
 }
 
-// Streams of older major versions stay in tests/golden/v1 to v9. This
+// Streams of older major versions stay in tests/golden/v1 to v10. This
 // decoder must refuse them as an unknown version, not as corrupt data or a crash.
 TEST(GoldenStream, OlderMajorVersionIsRefusedAsUnsupported) {
-  for (int major : {1, 2, 3, 4, 5, 6, 7, 8, 9}) {
+  for (int major : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}) {
     for (const char* name : {"torus_q12.pwm", "grid_q10_wgc.pwm", "sphere_adaptive.pwm"}) {
       SCOPED_TRACE(std::to_string(major) + "/" + name);
       const std::vector<uint8_t> old = readAll(test::sourceDir() + "/tests/golden/v" + std::to_string(major) + "/" + name);

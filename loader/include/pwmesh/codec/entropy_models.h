@@ -70,6 +70,12 @@ class FrequencyModel {
     }
     return size() - 1;
   }
+  // Starts the model from a guess: symbol s as if it had been seen `uses` times.
+  void favour(int s, uint32_t uses) {
+    if (s < 0 || s >= size()) return;
+    freq_[static_cast<size_t>(s)] += uses * kIncrement;
+    total_ += uses * kIncrement;
+  }
   void update(int s) {
     freq_[static_cast<size_t>(s)] += kIncrement;
     total_ += kIncrement;

@@ -1,4 +1,4 @@
-// The pwmesh bitstream, version 10: the constants and the level table. The
+// The pwmesh bitstream, version 11: the constants and the level table. The
 // extension spec's Appendix A describes the same layout in prose.
 //
 // A stream is a sequence of levels, each in its own contiguous byte range:
@@ -28,15 +28,18 @@ constexpr uint8_t kMagic[4] = {'P', 'W', 'M', 'W'};
 // 9: each level weighs a plane correction of the first coefficient (level_geometry.h, planeCorrection);
 // 10: the level table codes its counts and lengths against predictions, and the
 // base mesh may send plain coordinates and attaches triangles to earlier edges
-// (base_mesh_coder.h).
-constexpr uint8_t kVersionMajor = 10;
+// (base_mesh_coder.h); 11: a new vertex's precision shift is read in the
+// context of its ring's mean shift, with models that start from that guess
+// (level_geometry.h, ringShiftContext).
+constexpr uint8_t kVersionMajor = 11;
 constexpr uint8_t kVersionMinor = 0;  // minors only add things a decoder may ignore
 
 constexpr uint8_t kFlagAdaptive = 1;  // header flag: per-vertex adaptive precision
 constexpr uint8_t kFlagLifting = 2;   // header flag: each level codes a lifting weight (lifting.h)
 constexpr int kMinQuantBits = 4;
 constexpr int kMinAdaptiveBits = 4;    // a vertex keeps at least this many bits per coordinate
-constexpr int kShiftContexts = 8;
+constexpr int kShiftContexts = 8;      // base mesh: by the previous vertex's shift
+constexpr int kRingShiftContexts = 29; // refinements: 4 x the ring's mean shift, rounded, up to 7
 constexpr int kMaxQuantBits = 20;
 constexpr uint32_t kMaxLevels = 64;
 constexpr int kMaxSideVertices = 15;  // ring vertices on one side of a split edge

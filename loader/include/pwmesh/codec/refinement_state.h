@@ -34,6 +34,21 @@ constexpr int kSubdivisionSplitContexts = 2 * 15;
 constexpr int kDiagonalContexts = 3;  // which of a 1:3 quad's diagonals looks shorter, or neither
 constexpr uint32_t kNoMidpoint = UINT32_MAX;
 
+// The shift models start from their context's guess, the ring's mean shift
+// rounded (context / 4), as if seen four times and its neighbours once: a mesh
+// of a few thousand vertices codes too few shifts to learn 29 models from even
+// odds.
+inline std::vector<FrequencyModel> ringShiftModels() {
+  std::vector<FrequencyModel> models(kRingShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
+  for (int c = 0; c < kRingShiftContexts; ++c) {
+    const int guess = (c + 2) / 4;
+    models[size_t(c)].favour(guess, 4);
+    models[size_t(c)].favour(guess - 1, 1);
+    models[size_t(c)].favour(guess + 1, 1);
+  }
+  return models;
+}
+
 // Adaptive models of the refinement levels. They persist from level to level,
 // so decoding level k needs levels 0..k-1 first (as it must anyway).
 struct RefinementModels {
@@ -42,8 +57,9 @@ struct RefinementModels {
   BitModel sideMore[kSideContexts];
   IntegerModel coefficient[kCoefficientScaleBuckets * kCoefficientAxisContexts];
   std::vector<IntegerModel> attribute;  // per coded attribute integer x kAttributeScaleBuckets
-  // Adaptive precision: a new vertex's shift, by the smaller of its parents' shifts.
-  std::vector<FrequencyModel> shift = std::vector<FrequencyModel>(kShiftContexts, FrequencyModel(kMaxQuantBits - kMinAdaptiveBits + 1));
+  // Adaptive precision: a new vertex's shift, by its ring's mean shift
+  // (level_geometry.h, ringShiftContext).
+  std::vector<FrequencyModel> shift = ringShiftModels();
   // Each level's predictor (see vertex_predictor.h): the centroid's weight t,
   // and whether a curvature term follows.
   FrequencyModel predictorWeight = FrequencyModel(kPredictorWeights);
