@@ -172,6 +172,40 @@ TEST(LoaderAsset, MemberOrderAndUnreadValuesDoNotMatter) {
   EXPECT_NE(badAsset.status().message().find("does not exist"), std::string::npos) << badAsset.status().message();
 }
 
+// A repeated top-level meshes key (glTF forbids them) reads as a parsed tree
+// reads it: the last value alone counts, with its primitives and its errors.
+TEST(LoaderAsset, RepeatedMeshesKeyTheLastCounts) {
+  Fixture f;
+  const test::TestAsset good = test::makeTestAsset(f.primitives());
+  const std::string text = good.json.dump();
+  const std::string meshes = "\"meshes\":" + good.json["meshes"].dump();
+  auto open = [&](const std::string& json) {
+    EXPECT_TRUE(nlohmann::json::accept(json)) << json.substr(0, 200);
+    const std::vector<uint8_t> glb = good.glbWithJsonText(json);
+    return ProgressiveAsset::fromBytes(glb.data(), glb.size());
+  };
+  // An earlier meshes value that is broken, then the real one: it opens.
+  for (const char* decoy : {"5", "[{\"primitives\":3}]", "[{\"name\":\"none\"}]"}) {
+    SCOPED_TRACE(decoy);
+    Result<ProgressiveAsset> asset = open("{\"meshes\":" + std::string(decoy) + "," + text.substr(1));
+    ASSERT_TRUE(asset.isOk()) << asset.status().message();
+    ASSERT_EQ(asset->primitives().size(), 2u);
+    expectLevelsMatch(*asset, 0, f.sphere, true);
+  }
+  // The real meshes, then one without progressive primitives: nothing progressive is left.
+  Result<ProgressiveAsset> none = open(text.substr(0, text.size() - 1) + ",\"meshes\":[{\"primitives\":[{\"attributes\":{}}]}]}");
+  ASSERT_TRUE(none.isOk()) << none.status().message();
+  EXPECT_EQ(none->primitives().size(), 0u);
+  // The real meshes, then a broken value: the error is the broken one's.
+  Result<ProgressiveAsset> broken = open(text.substr(0, text.size() - 1) + ",\"meshes\":5}");
+  ASSERT_FALSE(broken.isOk());
+  EXPECT_NE(broken.status().message().find("meshes: is not an array"), std::string::npos) << broken.status().message();
+  // The same meshes twice are the same two primitives, not four.
+  Result<ProgressiveAsset> twice = open(text.substr(0, text.size() - 1) + "," + meshes + "}");
+  ASSERT_TRUE(twice.isOk()) << twice.status().message();
+  EXPECT_EQ(twice->primitives().size(), 2u);
+}
+
 // Each edit of the JSON breaks one rule; opening must fail with a message, not crash.
 TEST(LoaderAsset, MalformedJsonFailsCleanly) {
   Fixture f;

@@ -129,7 +129,7 @@ class Scanner {
   }
 
   bool notJson() const { return notJson_; }
-  const Status& error() const { return error_; }
+  const Status& error() const { return error_.isOk() ? meshesError_ : error_; }
   GltfJsonParts& parts() { return parts_; }
   std::map<uint32_t, KeptJson>& elements() { return elements_; }
   KeptJson& root() { return root_; }
@@ -137,6 +137,16 @@ class Scanner {
  private:
   void fail(const std::string& where, const std::string& what) {
     if (error_.isOk()) error_ = parseError(where, what);
+  }
+  // A failure inside the top-level meshes value, which a later meshes key replaces.
+  void failInMeshes(const std::string& where, const std::string& what) {
+    if (meshesError_.isOk()) meshesError_ = parseError(where, what);
+  }
+  // A top-level meshes value begins. A repeated key (glTF forbids them) is
+  // read as a parsed tree reads it: the last value alone counts.
+  void startMeshes() {
+    parts_.extensions.clear();
+    meshesError_ = Status::ok();
   }
   std::string meshName() const { return "meshes[" + std::to_string(meshIndex_) + "]"; }
 
@@ -192,9 +202,12 @@ class Scanner {
     const KeepRule* rule = nullptr;
     const Place place = childPlace(rule);
     switch (place) {
-      case Place::Meshes: fail("meshes", "is not an array"); break;
-      case Place::Mesh: fail(meshName(), "has no primitives array"); break;
-      case Place::Primitives: fail(meshName(), "has no primitives array"); break;
+      case Place::Meshes:
+        startMeshes();
+        failInMeshes("meshes", "is not an array");
+        break;
+      case Place::Mesh: failInMeshes(meshName(), "has no primitives array"); break;
+      case Place::Primitives: failInMeshes(meshName(), "has no primitives array"); break;
       case Place::Kept:
         // An element that is not an object stays absent.
         if (frames_.back().place != Place::Elements) insert(std::move(v));
@@ -252,15 +265,16 @@ class Scanner {
     bool wanted = true;
     switch (place) {
       case Place::Meshes:
-        if (!isArray) fail("meshes", "is not an array");
+        startMeshes();
+        if (!isArray) failInMeshes("meshes", "is not an array");
         wanted = isArray;
         break;
       case Place::Mesh:
-        if (isArray) fail(meshName(), "has no primitives array");
+        if (isArray) failInMeshes(meshName(), "has no primitives array");
         wanted = !isArray;
         break;
       case Place::Primitives:
-        if (!isArray) fail(meshName(), "has no primitives array");
+        if (!isArray) failInMeshes(meshName(), "has no primitives array");
         else frames_.back().hasPrimitives = true;
         wanted = isArray;
         break;
@@ -301,7 +315,7 @@ class Scanner {
     }
     const Frame f = std::move(frames_.back());
     frames_.pop_back();
-    if (f.place == Place::Mesh && !f.hasPrimitives) fail(meshName(), "has no primitives array");
+    if (f.place == Place::Mesh && !f.hasPrimitives) failInMeshes(meshName(), "has no primitives array");
     return true;
   }
 
@@ -312,7 +326,7 @@ class Scanner {
   size_t skipDepth_ = 0;  // open containers inside a skipped value
   uint32_t meshIndex_ = 0, primitiveIndex_ = 0, elementIndex_ = 0;
   bool notJson_ = false;
-  Status error_;
+  Status error_, meshesError_;
   GltfJsonParts parts_;
   std::map<uint32_t, KeptJson> elements_;
   KeptJson root_;
