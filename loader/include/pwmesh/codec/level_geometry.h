@@ -104,6 +104,8 @@ inline int ringShiftContext(const MeshState& mesh, const SplitSides& sides, cons
     for (int t = 0; t < m + 2; ++t) sum += mesh.precisionShift[sides.P[side][t]];
     count += static_cast<uint32_t>(m) + 2;
   }
+  // Side 0 always has a triangle (walkSide and the subdivision level see to
+  // it), so count >= 3.
   return static_cast<int>(std::min<uint32_t>((8 * sum + count) / (2 * count), kRingShiftContexts - 1));
 }
 
