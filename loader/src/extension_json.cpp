@@ -30,8 +30,9 @@ Status parseExtensionObject(const KeptJson& object, const std::string& where, co
   const KeptJson* levels = object.find("levels");
   if (!levels || !levels->isArray()) return parseError(where, "has no levels array");
   // gltf_json_scan.h keeps one level past the limit, so a longer list shows as that.
-  if (levels->size() == 0) return parseError(where, "has no levels, not 1..64");
-  if (levels->size() > codec::kMaxLevels) return parseError(where, "has more than 64 levels");
+  const std::string levelLimit = std::to_string(codec::kMaxLevels);
+  if (levels->size() == 0) return parseError(where, "has no levels, not 1.." + levelLimit);
+  if (levels->size() > codec::kMaxLevels) return parseError(where, "has more than " + levelLimit + " levels");
   out.levels.clear();
   for (size_t k = 0; k < levels->size(); ++k) {
     const KeptJson& entry = levels->elements[k];
@@ -71,8 +72,9 @@ Status parseExtensionObject(const KeptJson& object, const std::string& where, co
   const KeptJson* attributes = object.find("attributes");
   if (!attributes || !attributes->isObject() || attributes->size() == 0)
     return parseError(where, "has no attributes object");
-  // POSITION and at most kMaxAttributes more: a stream codes no more (gltf_json_scan.h keeps one past that).
-  if (attributes->size() > codec::kMaxAttributes + 1) return parseError(where, "has more than 33 attributes (POSITION and 32 more)");
+  if (attributes->size() > kMaxExtensionAttributes)
+    return parseError(where, "has more than " + std::to_string(kMaxExtensionAttributes) + " attributes (POSITION and " +
+                                 std::to_string(codec::kMaxAttributes) + " more)");
   out.attributes.clear();
   for (size_t a = 0; a < attributes->size(); ++a) {
     const KeptJson& index = attributes->elements[a];

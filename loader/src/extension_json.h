@@ -3,14 +3,21 @@
 // that gltf_json_scan.h keeps.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "kept_json.h"
+#include "pwmesh/codec/format.h"
 #include "pwmesh/loader.h"
 
 namespace pwmesh::detail {
+
+// The most attributes an extension object may name: POSITION and the at most
+// kMaxAttributes a stream codes. The scanner (gltf_json_scan.cpp) keeps one
+// past this and kMaxLevels, so that going over either shows.
+constexpr size_t kMaxExtensionAttributes = codec::kMaxAttributes + 1;
 
 // Fills version, levels (all but uri and byteOffset) and attributes from the
 // extension object. `where` names the object in messages, e.g.

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "extension_json.h"
 #include "pwmesh/codec/format.h"
 
 namespace pwmesh::detail {
@@ -35,10 +36,10 @@ const KeepRule* KeepRule::memberRule(const std::string& key) const {
 }
 
 // The extension object as parseExtensionObject reads it: one entry past each
-// limit is kept so that going over it is still seen.
+// limit (kMaxLevels, kMaxExtensionAttributes) is kept so that going over it is still seen.
 const KeepRule kLevelEntry{{{"bufferView", &kValue}, {"vertexCount", &kValue}, {"triangleCount", &kValue}, {"byteLength", &kValue}, {"error", &kValue}}};
 const KeepRule kLevels{{}, false, &kLevelEntry, codec::kMaxLevels + 1};
-const KeepRule kAttributes{{}, true, nullptr, codec::kMaxAttributes + 2};  // POSITION and kMaxAttributes more, plus one
+const KeepRule kAttributes{{}, true, nullptr, kMaxExtensionAttributes + 1};
 const KeepRule kExtension{{{"version", &kValue}, {"levels", &kLevels}, {"attributes", &kAttributes}}};
 
 // Where a value sits on the way to the kept parts. Everything off that way is
@@ -83,10 +84,10 @@ class Scanner {
     return scalar(std::move(k));
   }
   bool number_integer(json::number_integer_t v) {
+    if (v >= 0) return number_unsigned(static_cast<json::number_unsigned_t>(v));  // nlohmann sends these as unsigned anyway
     KeptJson k;
-    k.type = v < 0 ? KeptJson::Type::Negative : KeptJson::Type::Unsigned;  // nlohmann gives non-negative integers as unsigned anyway
+    k.type = KeptJson::Type::Negative;
     k.negativeValue = v;
-    k.unsignedValue = v < 0 ? 0 : uint64_t(v);
     return scalar(std::move(k));
   }
   bool number_unsigned(json::number_unsigned_t v) {
@@ -150,6 +151,32 @@ class Scanner {
   }
   std::string meshName() const { return "meshes[" + std::to_string(meshIndex_) + "]"; }
 
+  enum class Shape { Scalar, Array, Object };
+  // The way to the extension objects: meshes is an array, each mesh an object
+  // with a primitives array, each primitive and its extensions objects. Notes
+  // a value of the wrong shape there (a primitive or extensions that is not an
+  // object is only not progressive); returns whether to walk into the value.
+  bool onTheWay(Place place, Shape shape) {
+    switch (place) {
+      case Place::Meshes:
+        startMeshes();
+        if (shape != Shape::Array) failInMeshes("meshes", "is not an array");
+        return shape == Shape::Array;
+      case Place::Mesh:
+        if (shape != Shape::Object) failInMeshes(meshName(), "has no primitives array");
+        return shape == Shape::Object;
+      case Place::Primitives:
+        if (shape != Shape::Array) failInMeshes(meshName(), "has no primitives array");
+        else frames_.back().hasPrimitives = true;
+        return shape == Shape::Array;
+      case Place::Primitive:
+      case Place::Extensions:
+        return shape == Shape::Object;
+      default:
+        return false;
+    }
+  }
+
   // Where the next value goes: its place, and for a kept value the rule.
   Place childPlace(const KeepRule*& rule) {
     Frame& f = frames_.back();
@@ -201,19 +228,8 @@ class Scanner {
     }
     const KeepRule* rule = nullptr;
     const Place place = childPlace(rule);
-    switch (place) {
-      case Place::Meshes:
-        startMeshes();
-        failInMeshes("meshes", "is not an array");
-        break;
-      case Place::Mesh: failInMeshes(meshName(), "has no primitives array"); break;
-      case Place::Primitives: failInMeshes(meshName(), "has no primitives array"); break;
-      case Place::Kept:
-        // An element that is not an object stays absent.
-        if (frames_.back().place != Place::Elements) insert(std::move(v));
-        break;
-      default: break;  // a primitive or extensions that is not an object: not progressive
-    }
+    if (place != Place::Kept) onTheWay(place, Shape::Scalar);
+    else if (frames_.back().place != Place::Elements) insert(std::move(v));  // an element that is not an object stays absent
     return true;
   }
 
@@ -262,34 +278,8 @@ class Scanner {
 
     const KeepRule* rule = nullptr;
     const Place place = childPlace(rule);
-    bool wanted = true;
-    switch (place) {
-      case Place::Meshes:
-        startMeshes();
-        if (!isArray) failInMeshes("meshes", "is not an array");
-        wanted = isArray;
-        break;
-      case Place::Mesh:
-        if (isArray) failInMeshes(meshName(), "has no primitives array");
-        wanted = !isArray;
-        break;
-      case Place::Primitives:
-        if (!isArray) failInMeshes(meshName(), "has no primitives array");
-        else frames_.back().hasPrimitives = true;
-        wanted = isArray;
-        break;
-      case Place::Primitive:
-      case Place::Extensions:
-        wanted = !isArray;
-        break;
-      case Place::Kept:
-        break;
-      case Place::Root:      // only ever the first frame
-      case Place::Elements:  // likewise
-      case Place::Skip:
-        wanted = false;
-        break;
-    }
+    // Root and Elements are only ever the first frame, so onTheWay skips them as it skips Skip.
+    const bool wanted = place == Place::Kept || onTheWay(place, isArray ? Shape::Array : Shape::Object);
     if (!wanted || (place == Place::Kept && frames_.back().place == Place::Elements && isArray)) {
       skipDepth_ = 1;  // skipped whole, as is an element that is not an object
       return true;

@@ -70,7 +70,8 @@ class FrequencyModel {
     }
     return size() - 1;
   }
-  // Starts the model from a guess: symbol s as if it had been seen `uses` times.
+  // Starts the model from a guess: symbol s as if it had been seen `uses` times
+  // (nothing for an s outside the alphabet, so a guess's neighbours need no checks).
   void favour(int s, uint32_t uses) {
     if (s < 0 || s >= size()) return;
     freq_[static_cast<size_t>(s)] += uses * kIncrement;
