@@ -326,13 +326,13 @@ std::vector<RemovedVertex> Simplifier::run() {
 
   // The candidates: every vertex that has a way out, scored by how far its
   // removal moves the surface.
-  // Kept small (16 bytes): the heap moves them about on every pop. Each
-  // vertex's first option (its ring cannot change while it is free) waits in
-  // bestOption instead.
+  // Kept small (16 bytes): the sort moves them about. Each vertex's first
+  // option (its ring cannot change while it is free) waits in bestOption
+  // instead.
   struct Candidate {
     double score;
     uint32_t v;
-    int32_t freeNeighbours;  // candidates around it that are still free
+    int32_t neighbours;  // candidates around it
   };
   std::vector<Candidate> candidates;
   std::vector<uint8_t> isCandidate(vertexCount_, 0);
@@ -355,39 +355,31 @@ std::vector<RemovedVertex> Simplifier::run() {
     ringVertices.insert(ringVertices.end(), ring.v, ring.v + ring.size);
   }
   ringBegin[vertexCount_] = static_cast<uint32_t>(ringVertices.size());
-  auto freeNeighbours = [&](uint32_t v) {
-    int n = 0;
-    for (uint32_t j = ringBegin[v]; j < ringBegin[v + 1]; ++j) n += isCandidate[ringVertices[j]] && state_[ringVertices[j]] == 0 ? 1 : 0;
-    return n;
-  };
-  for (Candidate& c : candidates) c.freeNeighbours = freeNeighbours(c.v);
+  for (Candidate& c : candidates) {
+    c.neighbours = 0;
+    for (uint32_t j = ringBegin[c.v]; j < ringBegin[c.v + 1]; ++j) c.neighbours += isCandidate[ringVertices[j]];
+  }
 
-  // Greedy independent set, fewest free neighbours first (then the smallest
-  // score): removing a vertex locks its ring, so taking the least connected
-  // ones leaves the most for the rest. Against ordering by score alone this
-  // removes about 27% of the vertices per pass instead of 24%, which means
-  // fewer levels, fewer split bits and a faster decoder. The counts only
-  // fall, so a popped candidate whose count has fallen goes back in.
+  // Greedy independent set, fewest candidate neighbours first (then the
+  // smallest score): removing a vertex locks its ring, so taking the least
+  // connected ones leaves the most for the rest. Against ordering by score
+  // alone this removes about 27% of the vertices per pass instead of 24%,
+  // which means fewer levels, fewer split bits and a faster decoder.
+  // The counts are those before the pass, on purpose. Keeping them current as
+  // rings lock (the exact fewest-neighbours-first greedy) removes more,
+  // 29.8% of horse's vertices in its first pass against 27.2%, but gives a
+  // 5.7% larger stream (connectivity 4.59 bpv against 4.28, geometry 13.76
+  // against 13.07): within a count the score order keeps the vertices that
+  // their ring predicts well, and an exact greedy overrides it.
   // Undoing a subdivision, the coarse edges already fix which vertices can go
   // together, and the smallest score first saves 1 to 2% more (mannequin).
   const bool scoreFirst = options_.midpoints != nullptr;
-  auto later = [scoreFirst](const Candidate& a, const Candidate& b) {
-    if (!scoreFirst && a.freeNeighbours != b.freeNeighbours) return a.freeNeighbours > b.freeNeighbours;
-    return a.score != b.score ? a.score > b.score : a.v > b.v;
-  };
-  std::make_heap(candidates.begin(), candidates.end(), later);
-  while (!candidates.empty()) {
-    std::pop_heap(candidates.begin(), candidates.end(), later);
-    Candidate cand = candidates.back();
-    candidates.pop_back();
+  std::sort(candidates.begin(), candidates.end(), [scoreFirst](const Candidate& a, const Candidate& b) {
+    if (!scoreFirst && a.neighbours != b.neighbours) return a.neighbours < b.neighbours;
+    return a.score != b.score ? a.score < b.score : a.v < b.v;
+  });
+  for (const Candidate& cand : candidates) {
     if (state_[cand.v] != 0) continue;
-    const int now = scoreFirst ? cand.freeNeighbours : freeNeighbours(cand.v);
-    if (now < cand.freeNeighbours) {
-      cand.freeNeighbours = now;
-      candidates.push_back(cand);
-      std::push_heap(candidates.begin(), candidates.end(), later);
-      continue;
-    }
     ringOf(cand.v, ring);  // a candidate's ring walk succeeded before, on the same fans
     if (tryRemove(cand.v, ring, bestOption[cand.v]) || options_.midpoints) continue;
     // Rarely, an edge the best option needs was made by an earlier removal.
