@@ -20,10 +20,26 @@ namespace pwmesh {
 namespace {
 
 std::string goldenPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v11/" + name; }
+// Streams of the same format that an earlier encoder wrote (its choices, not
+// the format, changed): they must still decode to the same meshes.
+std::string earlierEncoderPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v11/earlier-encoder/" + name; }
 
 std::vector<uint8_t> readAll(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+// The frozen stream at `path` decodes, at this major version, to `mesh` on its grid.
+void expectDecodesTo(const std::string& path, const test::TestMesh& mesh) {
+  SCOPED_TRACE(path);
+  const std::vector<uint8_t> stream = readAll(path);
+  ASSERT_FALSE(stream.empty()) << "missing golden file";
+  codec::StreamDecoder decoder;
+  ASSERT_TRUE(decoder.decodeStream(stream.data(), stream.size()).isOk());
+  EXPECT_EQ(decoder.header().versionMajor, codec::kVersionMajor);
+  GridMesh source{quantizePositions(mesh.positions.data(), mesh.vertexCount(), decoder.header().grid), mesh.indices};
+  Status same = checkSameOnGrid(source, {decoder.mesh().positions, decoder.mesh().triangles});
+  EXPECT_TRUE(same.isOk()) << same.message();
 }
 
 // `lifted`, when given, says whether the encoder lifted the stream.
@@ -39,13 +55,7 @@ void checkGolden(const std::string& name, const test::TestMesh& mesh, const Enco
   const std::vector<uint8_t> golden = readAll(goldenPath(name));
   ASSERT_FALSE(golden.empty()) << "missing golden file " << goldenPath(name);
   EXPECT_EQ(encoded->bytes, golden) << "the encoder no longer writes the frozen bitstream";
-
-  codec::StreamDecoder decoder;
-  ASSERT_TRUE(decoder.decodeStream(golden.data(), golden.size()).isOk());
-  EXPECT_EQ(decoder.header().versionMajor, codec::kVersionMajor);
-  GridMesh source{quantizePositions(mesh.positions.data(), mesh.vertexCount(), decoder.header().grid), mesh.indices};
-  Status same = checkSameOnGrid(source, {decoder.mesh().positions, decoder.mesh().triangles});
-  EXPECT_TRUE(same.isOk()) << same.message();
+  expectDecodesTo(goldenPath(name), mesh);
 }
 
 TEST(GoldenStream, UniformTorus) { checkGolden("torus_q12.pwm", test::makeTorus(24, 12), {}); }
@@ -126,6 +136,29 @@ TEST(GoldenStream, AdaptiveSphere) {
     std::ofstream(goldenPath("sphere_adaptive.pwm"), std::ios::binary)
         .write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
   EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
+}
+
+// The streams of the encoder before the simplifier scored a chord by its
+// midpoint's distance (same format, different choices of vertices and chords).
+TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
+  const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
+  expectDecodesTo(earlierEncoderPath("torus_q12.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("torus_texcoord_q12.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("torus_texcoord_lifted_q12.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("icosahedron_subdivided_q12.pwm"), icosahedron);
+  expectDecodesTo(earlierEncoderPath("icosahedron_subdivided_texcoord_q12.pwm"), icosahedron);
+  expectDecodesTo(earlierEncoderPath("sphere_lifted_q12.pwm"), test::makeSphere(16, 24));
+  expectDecodesTo(earlierEncoderPath("grid_q10_wgc.pwm"), test::makeGrid(16));
+  // Adaptive precision is lossy, but a vertex's precision comes from its
+  // nearest neighbour in the final mesh, not from the analysis: the earlier
+  // stream decodes to the same mesh as the current one.
+  const std::vector<uint8_t> earlier = readAll(earlierEncoderPath("sphere_adaptive.pwm")), now = readAll(goldenPath("sphere_adaptive.pwm"));
+  codec::StreamDecoder a, b;
+  ASSERT_TRUE(a.decodeStream(earlier.data(), earlier.size()).isOk());
+  ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
+  EXPECT_NE(earlier, now);
+  Status same = checkSameOnGrid({b.mesh().positions, b.mesh().triangles}, {a.mesh().positions, a.mesh().triangles});
+  EXPECT_TRUE(same.isOk()) << same.message();
 }
 
 // Streams of older major versions stay in tests/golden/v1 to v10. This

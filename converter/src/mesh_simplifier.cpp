@@ -54,8 +54,8 @@ class Simplifier {
       return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
     }
   };
-  // The options, best first: splitOptions' midpoint scores plus the weighted
-  // surface error of each.
+  // The options, best first: splitOptions' midpoint distances plus the
+  // surface error of each (holeError), both in grid units.
   int options(uint32_t v, const Ring& ring, Option* out) const;
   int splitOptions(uint32_t v, const Ring& ring, Option* out) const;
   // The one option along v's coarse edge in options_.midpoints, if v has one
@@ -138,14 +138,14 @@ bool Simplifier::passesWgc(uint32_t v, uint32_t p1, uint32_t p2) const {
 
 int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
   const int n = splitOptions(v, ring, out);
-  if (options_.surfaceErrorWeight > 0 && n > 0) {
+  if (n > 0) {
     // The error only adds, so an option whose midpoint score alone is no
     // better than the best total so far cannot come first: its error is not
     // needed (it keeps its midpoint score, and so stays behind the best).
     double best = std::numeric_limits<double>::infinity();
     for (int j = 0; j < n; ++j) {
       if (out[j].score >= best) continue;
-      out[j].score += options_.surfaceErrorWeight * holeError(v, ring, out[j]);
+      out[j].score += holeError(v, ring, out[j]);
       best = std::min(best, out[j].score);
     }
     std::sort(out, out + n, Option::before);
@@ -194,12 +194,16 @@ int Simplifier::splitOptions(uint32_t v, const Ring& ring, Option* out) const {
   const int k = ring.size;
   int n = 0;
   const Vec3 c = point(v);
+  // How far v lies from the chord's midpoint, in grid units: its detail
+  // coefficients grow with that distance, so a chord whose midpoint is near v
+  // costs fewer bits. (The distance over the chord's length, which this
+  // replaced, favoured long chords far from v: the streams of the shared
+  // models were 1.7% larger on average, 1.9% at Q10.)
   auto score = [&](uint32_t p1, uint32_t p2) {
     const Vec3 a = point(p1), b = point(p2);
     const Vec3 w = sub(c, Vec3{(a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2});
     const Vec3 e = sub(a, b);
-    const double e2 = dot(e, e);
-    return e2 > 0 ? dot(w, w) / e2 : 1e30;
+    return dot(e, e) > 0 ? std::sqrt(dot(w, w)) : 1e30;
   };
   // Seams: the ring vertices t where the wedges change from fan triangle t-1 to t.
   int seams[kMaxRing];
@@ -348,8 +352,7 @@ std::vector<RemovedVertex> Simplifier::run() {
     if (fans_.isolated(v) || !ringOf(v, ring)) continue;
     const int n = options_.midpoints ? alongCoarseEdge(v, ring, opts) : options(v, ring, opts);
     if (n == 0) continue;
-    const double valencePenalty = 0.02 * std::abs(ring.size - (ring.boundary ? 4 : 6));
-    candidates.push_back({opts[0].score + valencePenalty, v, 0});
+    candidates.push_back({opts[0].score, v, 0});
     bestOption[v] = opts[0];
     isCandidate[v] = 1;
     ringVertices.insert(ringVertices.end(), ring.v, ring.v + ring.size);
@@ -367,8 +370,8 @@ std::vector<RemovedVertex> Simplifier::run() {
   // which means fewer levels, fewer split bits and a faster decoder.
   // The counts are those before the pass, on purpose. Keeping them current as
   // rings lock (the exact fewest-neighbours-first greedy) removes more,
-  // 29.8% of horse's vertices in its first pass against 27.2%, but gives a
-  // 5.7% larger stream (connectivity 4.59 bpv against 4.28, geometry 13.76
+  // 29.8% of horse's vertices in its first pass against 27.2%, but gave a
+  // 5.7% larger stream (with f65ab8f's chord score) (connectivity 4.59 bpv against 4.28, geometry 13.76
   // against 13.07): within a count the score order keeps the vertices that
   // their ring predicts well, and an exact greedy overrides it.
   // Undoing a subdivision, the coarse edges already fix which vertices can go

@@ -27,10 +27,6 @@ struct SimplifierOptions {
   bool wgc = false;             // Wavelet Geometric Criterion: keep sharp features
   double wgcThreshold = 0.25;   // |w x e| / |e|^2 must stay below this for sharp vertices
   double sharpThreshold = 0.3;  // |n1 x n2| above this marks an edge (and its ends) sharp
-  // Added to an option's score per grid unit of distance between the removed
-  // vertex and the triangles that fill its hole, so that the coarse levels
-  // keep to the surface (0: the split edge's midpoint alone decides).
-  double surfaceErrorWeight = 0;
   // When set: only the vertices with a coarse edge here are candidates, each
   // taken out along that edge (see subdivision_midpoints.h).
   const std::vector<CoarseEdge>* midpoints = nullptr;

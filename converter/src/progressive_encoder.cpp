@@ -165,25 +165,6 @@ struct LevelOracle {
   std::array<double, codec::kPlaneWeights> planeBits{};
 };
 
-// How much a removal's distance from the surface weighs against its midpoint
-// score: 0.3 per mean edge length of the input. Measured on the shared models,
-// this takes a fifth to a half off the coarse levels' error (fandisk, horse,
-// feline, cow) and changes the final size by -1.8% to +1.0% (-0.2% on average). In grid units it would favour either
-// dense or sparse meshes; in units of the mesh's own edge length it does not.
-double surfaceErrorWeight(const std::vector<int32_t>& grid, const std::vector<uint32_t>& triangles) {
-  double sum = 0;
-  size_t count = 0;
-  for (size_t t = 0; t + 2 < triangles.size(); t += 3)
-    for (int k = 0; k < 3; ++k) {
-      const int32_t* a = &grid[3 * size_t(triangles[t + size_t(k)])];
-      const int32_t* b = &grid[3 * size_t(triangles[t + size_t((k + 1) % 3)])];
-      const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-      sum += std::sqrt(dx * dx + dy * dy + dz * dz);
-      ++count;
-    }
-  return count > 0 && sum > 0 ? 0.3 * double(count) / sum : 0.0;
-}
-
 // Whether the decoded triangles (decoder numbering) are the input's (source
 // numbering), as oriented triangles: the analysis's passes must never lose
 // or change one.
@@ -393,7 +374,6 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   const std::vector<uint32_t> inputTriangles = triangles;  // for the check at the end
   SimplifierOptions simplifier;
   simplifier.wgc = options.wgc;
-  simplifier.surfaceErrorWeight = surfaceErrorWeight(grid, triangles);
   std::vector<CoarseEdge> midpoints;
   if (midpointsFirst) midpoints = findSubdivisionMidpoints(triangles, geometryCount);
   simplifier.midpoints = midpoints.empty() ? nullptr : &midpoints;
