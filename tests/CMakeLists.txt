@@ -6,7 +6,8 @@ file(GLOB PWMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_te
 foreach(src ${PWMESH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # converter/src too: a few tests check the encoder's internal steps.
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/converter/src)
   target_link_libraries(${name} PRIVATE pwmesh_converter TinyGLTF::TinyGLTF pwmesh_draco_baseline GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
     PWMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

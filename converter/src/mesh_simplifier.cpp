@@ -11,7 +11,19 @@
 #include "vertex_fans.h"
 
 namespace pwmesh {
+
+double roughnessCap(std::vector<double> roughness) {
+  if (roughness.empty()) return kRoughnessFloor;
+  const auto middle = roughness.begin() + std::ptrdiff_t(roughness.size() / 2);
+  std::nth_element(roughness.begin(), middle, roughness.end());
+  return std::max(kRoughnessFloor, kRoughnessMedians * *middle);
+}
+
 namespace {
+
+// Fewer candidates than this (a coarse mesh of a few dozen vertices) say too
+// little about their median: every one of them may go.
+constexpr size_t kMinCandidatesForCap = 20;
 
 struct Vec3 {
   double x, y, z;
@@ -50,6 +62,7 @@ class Simplifier {
   struct Option {
     double score;
     int i, s;
+    double error = 0;  // holeError's part of the score (options() fills it)
     static bool before(const Option& a, const Option& b) {
       return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
     }
@@ -71,6 +84,8 @@ class Simplifier {
   };
   void sidesOf(const Ring& ring, const Option& option, Sides& out) const;
   double holeError(uint32_t v, const Ring& ring, const Option& option) const;
+  // The mean distance from v to its ring's vertices (1 when they all coincide with v).
+  double meanSpoke(uint32_t v, const Ring& ring) const;
   bool tryRemove(uint32_t v, const Ring& ring, const Option& option);
 
   const std::vector<int32_t>& pos_;
@@ -145,7 +160,8 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
     double best = std::numeric_limits<double>::infinity();
     for (int j = 0; j < n; ++j) {
       if (out[j].score >= best) continue;
-      out[j].score += holeError(v, ring, out[j]);
+      out[j].error = holeError(v, ring, out[j]);
+      out[j].score += out[j].error;
       best = std::min(best, out[j].score);
     }
     std::sort(out, out + n, Option::before);
@@ -188,6 +204,16 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option)
   for (size_t t = 0; t < holeTriangles_.size(); t += 3)
     nearest = std::min(nearest, closestPointOnTriangle(c, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
   return std::sqrt(nearest);
+}
+
+double Simplifier::meanSpoke(uint32_t v, const Ring& ring) const {
+  const Vec3 c = point(v);
+  double sum = 0;
+  for (int t = 0; t < ring.size; ++t) {
+    const Vec3 d = sub(point(ring.v[t]), c);
+    sum += std::sqrt(dot(d, d));
+  }
+  return sum > 0 ? sum / ring.size : 1.0;
 }
 
 int Simplifier::splitOptions(uint32_t v, const Ring& ring, Option* out) const {
@@ -341,6 +367,7 @@ std::vector<RemovedVertex> Simplifier::run() {
   std::vector<Candidate> candidates;
   std::vector<uint8_t> isCandidate(vertexCount_, 0);
   std::vector<Option> bestOption(vertexCount_);
+  std::vector<double> roughness(vertexCount_, 0.0);  // of each candidate's best option
   // Each candidate's ring vertices, kept from its one walk (VertexFans::ringOf
   // was a sixth of the encode time when every count asked for it again); the
   // fine mesh does not change during the pass, so neither do they.
@@ -354,6 +381,7 @@ std::vector<RemovedVertex> Simplifier::run() {
     if (n == 0) continue;
     candidates.push_back({opts[0].score, v, 0});
     bestOption[v] = opts[0];
+    roughness[v] = opts[0].error / meanSpoke(v, ring);
     isCandidate[v] = 1;
     ringVertices.insert(ringVertices.end(), ring.v, ring.v + ring.size);
   }
@@ -376,6 +404,17 @@ std::vector<RemovedVertex> Simplifier::run() {
   // their ring predicts well, and an exact greedy overrides it.
   // Undoing a subdivision, the coarse edges already fix which vertices can go
   // together, and the smallest score first saves 1 to 2% more (mannequin).
+  // A vertex whose removal would leave the surface far from it, for the size
+  // of its ring, waits for a later pass (roughnessCap). Undoing a subdivision
+  // has no hole errors to weigh.
+  if (!options_.midpoints && candidates.size() > kMinCandidatesForCap) {
+    std::vector<double> values;
+    values.reserve(candidates.size());
+    for (const Candidate& c : candidates) values.push_back(roughness[c.v]);
+    const double cap = roughnessCap(std::move(values));
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [&](const Candidate& c) { return roughness[c.v] > cap; }),
+                     candidates.end());
+  }
   const bool scoreFirst = options_.midpoints != nullptr;
   std::sort(candidates.begin(), candidates.end(), [scoreFirst](const Candidate& a, const Candidate& b) {
     if (!scoreFirst && a.neighbours != b.neighbours) return a.neighbours < b.neighbours;

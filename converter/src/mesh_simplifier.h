@@ -41,6 +41,19 @@ struct SimplifierOptions {
 std::vector<RemovedVertex> simplifyOnce(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles,
                                         std::vector<uint32_t>& cornerWedges, const SimplifierOptions& options);
 
+// A candidate's roughness is the surface error its best removal leaves (its
+// hole error) over the mean distance to its ring's vertices. A pass takes out
+// only the candidates whose roughness is at most roughnessCap of them all:
+// kRoughnessMedians times their median, and never less than kRoughnessFloor.
+// The others (corners, and creases cut across) wait for a later pass, whose
+// coarser ring they fit better. Against no cap, at the same size on average
+// (-0.03% over the 30 uniform streams of the shared models), fandisk's BD-rate
+// against Draco cl10 goes from -31.0% to -45.4% at Q12, and its coarse levels'
+// error at the LOD chain's 1/8 point falls from 8.2 to 4.3 times the chain's.
+constexpr double kRoughnessFloor = 0.05;
+constexpr double kRoughnessMedians = 8.0;
+double roughnessCap(std::vector<double> roughness);
+
 // The zig-zag triangulation of polygon P[0..m+1] (counter-clockwise), whose
 // first triangle holds the closing edge P[m+1] -> P[0]. Appends m triangles,
 // and their corner wedges from W (parallel to P) when W is not null.
