@@ -139,7 +139,9 @@ TEST(GoldenStream, AdaptiveSphere) {
 }
 
 // The streams of the encoder before the simplifier scored a chord by its
-// midpoint's distance (same format, different choices of vertices and chords).
+// midpoint's distance (same format, different choices of vertices and chords),
+// and the grid of the one before the roughness cap (its other streams are the
+// current ones).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   expectDecodesTo(earlierEncoderPath("torus_q12.pwm"), torus);
@@ -149,6 +151,7 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   expectDecodesTo(earlierEncoderPath("icosahedron_subdivided_texcoord_q12.pwm"), icosahedron);
   expectDecodesTo(earlierEncoderPath("sphere_lifted_q12.pwm"), test::makeSphere(16, 24));
   expectDecodesTo(earlierEncoderPath("grid_q10_wgc.pwm"), test::makeGrid(16));
+  expectDecodesTo(earlierEncoderPath("grid_q10_wgc_chord_score.pwm"), test::makeGrid(16));
   // Adaptive precision is lossy, but a vertex's precision comes from its
   // nearest neighbour in the final mesh, not from the analysis: the earlier
   // stream decodes to the same mesh as the current one.
