@@ -367,7 +367,7 @@ std::vector<RemovedVertex> Simplifier::run() {
   std::vector<Candidate> candidates;
   std::vector<uint8_t> isCandidate(vertexCount_, 0);
   std::vector<Option> bestOption(vertexCount_);
-  std::vector<double> roughness(vertexCount_, 0.0);  // of each candidate's best option
+  std::vector<double> roughness;  // parallel to candidates: that of each one's best option (roughnessCap)
   // Each candidate's ring vertices, kept from its one walk (VertexFans::ringOf
   // was a sixth of the encode time when every count asked for it again); the
   // fine mesh does not change during the pass, so neither do they.
@@ -381,7 +381,7 @@ std::vector<RemovedVertex> Simplifier::run() {
     if (n == 0) continue;
     candidates.push_back({opts[0].score, v, 0});
     bestOption[v] = opts[0];
-    roughness[v] = opts[0].error / meanSpoke(v, ring);
+    if (!options_.midpoints) roughness.push_back(opts[0].error / meanSpoke(v, ring));
     isCandidate[v] = 1;
     ringVertices.insert(ringVertices.end(), ring.v, ring.v + ring.size);
   }
@@ -389,6 +389,17 @@ std::vector<RemovedVertex> Simplifier::run() {
   for (Candidate& c : candidates) {
     c.neighbours = 0;
     for (uint32_t j = ringBegin[c.v]; j < ringBegin[c.v + 1]; ++j) c.neighbours += isCandidate[ringVertices[j]];
+  }
+
+  // A vertex whose removal would leave the surface far from it, for the size
+  // of its ring, waits for a later pass (roughnessCap). Undoing a subdivision
+  // has no hole errors to weigh.
+  if (!options_.midpoints && candidates.size() > kMinCandidatesForCap) {
+    const double cap = roughnessCap(roughness);
+    size_t kept = 0;
+    for (size_t i = 0; i < candidates.size(); ++i)
+      if (roughness[i] <= cap) candidates[kept++] = candidates[i];
+    candidates.resize(kept);
   }
 
   // Greedy independent set, fewest candidate neighbours first (then the
@@ -399,22 +410,11 @@ std::vector<RemovedVertex> Simplifier::run() {
   // The counts are those before the pass, on purpose. Keeping them current as
   // rings lock (the exact fewest-neighbours-first greedy) removes more,
   // 29.8% of horse's vertices in its first pass against 27.2%, but gave a
-  // 5.7% larger stream (with f65ab8f's chord score) (connectivity 4.59 bpv against 4.28, geometry 13.76
+  // 5.7% larger stream (with f65ab8f's chord score: connectivity 4.59 bpv against 4.28, geometry 13.76
   // against 13.07): within a count the score order keeps the vertices that
   // their ring predicts well, and an exact greedy overrides it.
   // Undoing a subdivision, the coarse edges already fix which vertices can go
   // together, and the smallest score first saves 1 to 2% more (mannequin).
-  // A vertex whose removal would leave the surface far from it, for the size
-  // of its ring, waits for a later pass (roughnessCap). Undoing a subdivision
-  // has no hole errors to weigh.
-  if (!options_.midpoints && candidates.size() > kMinCandidatesForCap) {
-    std::vector<double> values;
-    values.reserve(candidates.size());
-    for (const Candidate& c : candidates) values.push_back(roughness[c.v]);
-    const double cap = roughnessCap(std::move(values));
-    candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [&](const Candidate& c) { return roughness[c.v] > cap; }),
-                     candidates.end());
-  }
   const bool scoreFirst = options_.midpoints != nullptr;
   std::sort(candidates.begin(), candidates.end(), [scoreFirst](const Candidate& a, const Candidate& b) {
     if (!scoreFirst && a.neighbours != b.neighbours) return a.neighbours < b.neighbours;
