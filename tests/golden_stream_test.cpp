@@ -138,30 +138,39 @@ TEST(GoldenStream, AdaptiveSphere) {
   EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
 }
 
-// The streams of the encoder before the simplifier scored a chord by its
-// midpoint's distance (same format, different choices of vertices and chords),
-// and the grid of the one before the roughness cap (its other streams are the
-// current ones).
+// Streams of earlier encoders (same format, different choices of vertices and
+// chords): those before the simplifier scored a chord by its midpoint's
+// distance, the grid of the one before the roughness cap, and every stream of
+// the one before the hole-error budget (suffix _roughness_cap).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
-  expectDecodesTo(earlierEncoderPath("torus_q12.pwm"), torus);
-  expectDecodesTo(earlierEncoderPath("torus_texcoord_q12.pwm"), torus);
-  expectDecodesTo(earlierEncoderPath("torus_texcoord_lifted_q12.pwm"), torus);
-  expectDecodesTo(earlierEncoderPath("icosahedron_subdivided_q12.pwm"), icosahedron);
-  expectDecodesTo(earlierEncoderPath("icosahedron_subdivided_texcoord_q12.pwm"), icosahedron);
-  expectDecodesTo(earlierEncoderPath("sphere_lifted_q12.pwm"), test::makeSphere(16, 24));
-  expectDecodesTo(earlierEncoderPath("grid_q10_wgc.pwm"), test::makeGrid(16));
-  expectDecodesTo(earlierEncoderPath("grid_q10_wgc_chord_score.pwm"), test::makeGrid(16));
+  const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
+  for (const char* suffix : {"", "_roughness_cap"}) {
+    auto path = [suffix](const std::string& stem) { return earlierEncoderPath(stem + suffix + ".pwm"); };
+    expectDecodesTo(path("torus_q12"), torus);
+    expectDecodesTo(path("torus_texcoord_q12"), torus);
+    expectDecodesTo(path("torus_texcoord_lifted_q12"), torus);
+    expectDecodesTo(path("icosahedron_subdivided_q12"), icosahedron);
+    expectDecodesTo(path("icosahedron_subdivided_texcoord_q12"), icosahedron);
+    expectDecodesTo(path("sphere_lifted_q12"), sphere);
+    expectDecodesTo(path("grid_q10_wgc"), grid);
+  }
+  expectDecodesTo(earlierEncoderPath("grid_q10_wgc_chord_score.pwm"), grid);
   // Adaptive precision is lossy, but a vertex's precision comes from its
   // nearest neighbour in the final mesh, not from the analysis: the earlier
-  // stream decodes to the same mesh as the current one.
-  const std::vector<uint8_t> earlier = readAll(earlierEncoderPath("sphere_adaptive.pwm")), now = readAll(goldenPath("sphere_adaptive.pwm"));
-  codec::StreamDecoder a, b;
-  ASSERT_TRUE(a.decodeStream(earlier.data(), earlier.size()).isOk());
+  // streams decode to the same mesh as the current one.
+  const std::vector<uint8_t> now = readAll(goldenPath("sphere_adaptive.pwm"));
+  codec::StreamDecoder b;
   ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
-  EXPECT_NE(earlier, now);
-  Status same = checkSameOnGrid({b.mesh().positions, b.mesh().triangles}, {a.mesh().positions, a.mesh().triangles});
-  EXPECT_TRUE(same.isOk()) << same.message();
+  for (const char* name : {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm"}) {
+    SCOPED_TRACE(name);
+    const std::vector<uint8_t> earlier = readAll(earlierEncoderPath(name));
+    codec::StreamDecoder a;
+    ASSERT_TRUE(a.decodeStream(earlier.data(), earlier.size()).isOk());
+    EXPECT_NE(earlier, now);
+    Status same = checkSameOnGrid({b.mesh().positions, b.mesh().triangles}, {a.mesh().positions, a.mesh().triangles});
+    EXPECT_TRUE(same.isOk()) << same.message();
+  }
 }
 
 // Streams of older major versions stay in tests/golden/v1 to v10. This

@@ -392,13 +392,13 @@ std::vector<RemovedVertex> Simplifier::run() {
   }
 
   // A vertex whose removal would leave the surface far from it, for the size
-  // of its ring, waits for a later pass (roughnessCap). Undoing a subdivision
-  // has no hole errors to weigh.
+  // of its ring (roughnessCap) or at all (maxHoleError), waits for a later
+  // pass. Undoing a subdivision has no hole errors to weigh.
   if (!options_.midpoints && candidates.size() > kMinCandidatesForCap) {
     const double cap = roughnessCap(roughness);
     size_t kept = 0;
     for (size_t i = 0; i < candidates.size(); ++i)
-      if (roughness[i] <= cap) candidates[kept++] = candidates[i];
+      if (roughness[i] <= cap && bestOption[candidates[i].v].error <= options_.maxHoleError) candidates[kept++] = candidates[i];
     candidates.resize(kept);
   }
 

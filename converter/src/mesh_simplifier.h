@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "subdivision_midpoints.h"
@@ -30,6 +31,9 @@ struct SimplifierOptions {
   // When set: only the vertices with a coarse edge here are candidates, each
   // taken out along that edge (see subdivision_midpoints.h).
   const std::vector<CoarseEdge>* midpoints = nullptr;
+  // Candidates whose best removal leaves more surface error than this (grid
+  // units) wait for a later pass (hole_error_budget.h). Not for midpoints.
+  double maxHoleError = std::numeric_limits<double>::infinity();
 };
 
 // Removes one independent set of vertices. `triangles` (3 per triangle, over

@@ -12,6 +12,7 @@
 #include "adaptive_precision.h"
 #include "coefficient_cost.h"
 #include "edge_key.h"
+#include "hole_error_budget.h"
 #include "lifting_analysis.h"
 #include "mesh_simplifier.h"
 #include "oriented_triangle.h"
@@ -377,6 +378,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   std::vector<CoarseEdge> midpoints;
   if (midpointsFirst) midpoints = findSubdivisionMidpoints(triangles, geometryCount);
   simplifier.midpoints = midpoints.empty() ? nullptr : &midpoints;
+  HoleErrorBudget holeBudget(grid, triangles, options.quantBits);  // for the general passes
   size_t firstMidpointPass = 0;
   std::vector<std::vector<RemovedVertex>> passes;
   // Lifting runs with the analysis, fine to coarse (lifting_analysis.h); if a
@@ -449,7 +451,15 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       if (misfitPasses > 0) simplifier.midpoints = nullptr;  // the subdivision is partly undone: on with the general analysis
     }
     std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges;
+    simplifier.maxHoleError = holeBudget.limit();
     std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
+    // A thin pass raises the budget; one that took out (almost) nothing is
+    // tried again with it, until the budget is unlimited.
+    if (!simplifier.midpoints && !holeBudget.unlimited()) {
+      const bool empty = removed.size() < kMinRemovedPerLevel;
+      holeBudget.afterPass(empty ? 0 : removed.size(), remaining);
+      if (empty) continue;
+    }
     if (simplifier.midpoints) {
       if (firstMidpointPass == 0) firstMidpointPass = removed.size();
       if (removed.size() < std::max(kMinRemovedPerLevel, firstMidpointPass / 8)) {

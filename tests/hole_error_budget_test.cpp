@@ -1,0 +1,101 @@
+// The general passes' hole-error budget (converter/src/hole_error_budget.h)
+// and the simplifier's use of it (SimplifierOptions::maxHoleError).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "hole_error_budget.h"
+#include "mesh_simplifier.h"
+
+namespace pwmesh {
+namespace {
+
+TEST(HoleErrorBudget, StartsAtATenthOfTheMeanEdgeAndNeverBelowTheFloor) {
+  // One triangle with edges 30, 40 and 50 grid units: mean 40, limit 4.
+  const std::vector<uint32_t> triangle = {0, 1, 2};
+  const std::vector<int32_t> large = {0, 0, 0, 30, 0, 0, 30, 40, 0};
+  EXPECT_DOUBLE_EQ(meanEdgeLength(large, triangle), 40.0);
+  EXPECT_DOUBLE_EQ(HoleErrorBudget(large, triangle, 12).limit(), 4.0);
+  // Edges 3, 4 and 5: a tenth of the mean is below the floor.
+  const std::vector<int32_t> small = {0, 0, 0, 3, 0, 0, 3, 4, 0};
+  EXPECT_DOUBLE_EQ(HoleErrorBudget(small, triangle, 12).limit(), HoleErrorBudget::kFloor);
+  EXPECT_DOUBLE_EQ(meanEdgeLength(small, {}), 0.0);
+}
+
+TEST(HoleErrorBudget, DoublesOnlyAfterAThinPass) {
+  const std::vector<int32_t> positions = {0, 0, 0, 30, 0, 0, 30, 40, 0};
+  HoleErrorBudget budget(positions, {0, 1, 2}, 12);
+  EXPECT_FALSE(budget.afterPass(25, 100));  // a quarter: a full pass
+  EXPECT_DOUBLE_EQ(budget.limit(), 4.0);
+  EXPECT_TRUE(budget.afterPass(24, 100));
+  EXPECT_DOUBLE_EQ(budget.limit(), 8.0);
+}
+
+TEST(HoleErrorBudget, BecomesUnlimitedPastTheGrid) {
+  const std::vector<int32_t> positions = {0, 0, 0, 30, 0, 0, 30, 40, 0};
+  HoleErrorBudget budget(positions, {0, 1, 2}, 6);  // 4, 8, 16, 32, 64, 128; past 2^7: unlimited
+  int growths = 0;
+  while (!budget.unlimited() && growths < 100) growths += budget.afterPass(0, 100) ? 1 : 0;
+  EXPECT_TRUE(budget.unlimited());
+  EXPECT_EQ(growths, 6);
+  EXPECT_FALSE(budget.afterPass(0, 100));
+}
+
+// A flat n x n grid, about 100 grid units apart, with vertex `raised` lifted
+// by `bump`. The vertices are moved in the plane by up to 15 units, so that
+// no removal is free of detail and the greedy order is not set by the bump.
+struct FlatGrid {
+  std::vector<int32_t> positions;
+  std::vector<uint32_t> triangles;
+};
+
+FlatGrid flatGrid(int n, uint32_t raised, int32_t bump) {
+  FlatGrid g;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      g.positions.insert(g.positions.end(), {100 * x + (x * 37 + y * 91) % 31 - 15, 100 * y + (x * 53 + y * 17) % 31 - 15, 0});
+  g.positions[3 * size_t(raised) + 2] = bump;
+  for (int y = 0; y + 1 < n; ++y)
+    for (int x = 0; x + 1 < n; ++x) {
+      const uint32_t a = uint32_t(y * n + x), b = a + 1, c = a + uint32_t(n), d = c + 1;
+      g.triangles.insert(g.triangles.end(), {a, b, d, a, d, c});
+    }
+  return g;
+}
+
+std::vector<RemovedVertex> simplified(const FlatGrid& g, double maxHoleError) {
+  std::vector<uint32_t> triangles = g.triangles, wedges;
+  SimplifierOptions options;
+  options.maxHoleError = maxHoleError;
+  return simplifyOnce(g.positions, triangles, wedges, options);
+}
+
+bool removes(const std::vector<RemovedVertex>& removed, uint32_t v) {
+  return std::any_of(removed.begin(), removed.end(), [v](const RemovedVertex& r) { return r.vertex == v; });
+}
+
+TEST(HoleErrorBudget, AVertexOffThePlaneWaitsWhileTheFlatOnesGo) {
+  // Each interior vertex in turn is lifted by 4 units: over spokes of 100
+  // that is below the roughness cap's floor, so only the budget can hold it
+  // back. Its hole error is 4 whichever way its ring is re-triangulated.
+  const int n = 11;
+  int takenWithoutLimit = 0;
+  for (int y = 1; y + 1 < n; ++y)
+    for (int x = 1; x + 1 < n; ++x) {
+      const uint32_t v = uint32_t(y * n + x);
+      SCOPED_TRACE(v);
+      const FlatGrid grid = flatGrid(n, v, 4);
+      const std::vector<RemovedVertex> limited = simplified(grid, 2.0);
+      EXPECT_FALSE(removes(limited, v));
+      EXPECT_GT(limited.size(), 20u);  // the flat vertices still go
+      takenWithoutLimit += removes(simplified(grid, 1e9), v) ? 1 : 0;
+    }
+  // Without a limit the same pass takes the lifted vertex out wherever the
+  // greedy order reaches it first (14 of the 81 positions).
+  EXPECT_GT(takenWithoutLimit, 5);
+}
+
+}  // namespace
+}  // namespace pwmesh
