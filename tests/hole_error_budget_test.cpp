@@ -12,21 +12,21 @@
 namespace pwmesh {
 namespace {
 
+// One triangle with edges 30, 40 and 50 grid units: mean 40, limit 4.
+const std::vector<uint32_t> kTriangle = {0, 1, 2};
+const std::vector<int32_t> kLarge = {0, 0, 0, 30, 0, 0, 30, 40, 0};
+
 TEST(HoleErrorBudget, StartsAtATenthOfTheMeanEdgeAndNeverBelowTheFloor) {
-  // One triangle with edges 30, 40 and 50 grid units: mean 40, limit 4.
-  const std::vector<uint32_t> triangle = {0, 1, 2};
-  const std::vector<int32_t> large = {0, 0, 0, 30, 0, 0, 30, 40, 0};
-  EXPECT_DOUBLE_EQ(meanEdgeLength(large, triangle), 40.0);
-  EXPECT_DOUBLE_EQ(HoleErrorBudget(large, triangle, 12).limit(), 4.0);
+  EXPECT_DOUBLE_EQ(meanEdgeLength(kLarge, kTriangle), 40.0);
+  EXPECT_DOUBLE_EQ(HoleErrorBudget(kLarge, kTriangle, 12).limit(), 4.0);
   // Edges 3, 4 and 5: a tenth of the mean is below the floor.
   const std::vector<int32_t> small = {0, 0, 0, 3, 0, 0, 3, 4, 0};
-  EXPECT_DOUBLE_EQ(HoleErrorBudget(small, triangle, 12).limit(), HoleErrorBudget::kFloor);
+  EXPECT_DOUBLE_EQ(HoleErrorBudget(small, kTriangle, 12).limit(), HoleErrorBudget::kFloor);
   EXPECT_DOUBLE_EQ(meanEdgeLength(small, {}), 0.0);
 }
 
 TEST(HoleErrorBudget, DoublesOnlyAfterAThinPass) {
-  const std::vector<int32_t> positions = {0, 0, 0, 30, 0, 0, 30, 40, 0};
-  HoleErrorBudget budget(positions, {0, 1, 2}, 12);
+  HoleErrorBudget budget(kLarge, kTriangle, 12);
   EXPECT_FALSE(budget.afterPass(25, 100));  // a quarter: a full pass
   EXPECT_DOUBLE_EQ(budget.limit(), 4.0);
   EXPECT_TRUE(budget.afterPass(24, 100));
@@ -34,8 +34,7 @@ TEST(HoleErrorBudget, DoublesOnlyAfterAThinPass) {
 }
 
 TEST(HoleErrorBudget, BecomesUnlimitedPastTheGrid) {
-  const std::vector<int32_t> positions = {0, 0, 0, 30, 0, 0, 30, 40, 0};
-  HoleErrorBudget budget(positions, {0, 1, 2}, 6);  // 4, 8, 16, 32, 64, 128; past 2^7: unlimited
+  HoleErrorBudget budget(kLarge, kTriangle, 6);  // 4, 8, 16, 32, 64, 128; past 2^7: unlimited
   int growths = 0;
   while (!budget.unlimited() && growths < 100) growths += budget.afterPass(0, 100) ? 1 : 0;
   EXPECT_TRUE(budget.unlimited());

@@ -25,10 +25,14 @@ HoleErrorBudget::HoleErrorBudget(const std::vector<int32_t>& positions, const st
       // The grid's diagonal: no point of a hole is further than that from its triangles.
       ceiling_(std::ldexp(2.0, quantBits)) {}
 
-bool HoleErrorBudget::afterPass(size_t removed, size_t vertices) {
-  if (unlimited() || double(removed) >= kFullPassShare * double(vertices)) return false;
+void HoleErrorBudget::grow() {
   limit_ *= 2;
   if (limit_ > ceiling_) limit_ = std::numeric_limits<double>::infinity();
+}
+
+bool HoleErrorBudget::afterPass(size_t removed, size_t vertices) {
+  if (unlimited() || double(removed) >= kFullPassShare * double(vertices)) return false;
+  grow();
   return true;
 }
 

@@ -47,6 +47,9 @@ class HoleErrorBudget {
   // After a pass took out `removed` of `vertices`: doubles the limit when
   // that was less than kFullPassShare of them; true if it did.
   bool afterPass(size_t removed, size_t vertices);
+  // Doubles the limit (unlimited past the grid): for a pass that took out
+  // too few vertices to keep, which is tried again.
+  void grow();
 
  private:
   double limit_;

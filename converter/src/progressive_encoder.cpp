@@ -456,9 +456,11 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     // A thin pass raises the budget; one that took out (almost) nothing is
     // tried again with it, until the budget is unlimited.
     if (!simplifier.midpoints && !holeBudget.unlimited()) {
-      const bool empty = removed.size() < kMinRemovedPerLevel;
-      holeBudget.afterPass(empty ? 0 : removed.size(), remaining);
-      if (empty) continue;
+      if (removed.size() < kMinRemovedPerLevel) {
+        holeBudget.grow();
+        continue;
+      }
+      holeBudget.afterPass(removed.size(), remaining);
     }
     if (simplifier.midpoints) {
       if (firstMidpointPass == 0) firstMidpointPass = removed.size();
