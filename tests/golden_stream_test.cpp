@@ -140,8 +140,9 @@ TEST(GoldenStream, AdaptiveSphere) {
 
 // Streams of earlier encoders (same format, different choices of vertices and
 // chords): those before the simplifier scored a chord by its midpoint's
-// distance, the grid of the one before the roughness cap, and every stream of
-// the one before the hole-error budget (suffix _roughness_cap).
+// distance, the grid of the one before the roughness cap, every stream of the
+// one before the hole-error budget (suffix _roughness_cap), and those the fold
+// check changed (suffix _hole_budget; the subdivided icosahedra kept their bytes).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
@@ -156,13 +157,18 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
     expectDecodesTo(path("grid_q10_wgc"), grid);
   }
   expectDecodesTo(earlierEncoderPath("grid_q10_wgc_chord_score.pwm"), grid);
+  expectDecodesTo(earlierEncoderPath("torus_q12_hole_budget.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("torus_texcoord_q12_hole_budget.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("torus_texcoord_lifted_q12_hole_budget.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("sphere_lifted_q12_hole_budget.pwm"), sphere);
+  expectDecodesTo(earlierEncoderPath("grid_q10_wgc_hole_budget.pwm"), grid);
   // Adaptive precision is lossy, but a vertex's precision comes from its
   // nearest neighbour in the final mesh, not from the analysis: the earlier
   // streams decode to the same mesh as the current one.
   const std::vector<uint8_t> now = readAll(goldenPath("sphere_adaptive.pwm"));
   codec::StreamDecoder b;
   ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
-  for (const char* name : {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm"}) {
+  for (const char* name : {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm"}) {
     SCOPED_TRACE(name);
     const std::vector<uint8_t> earlier = readAll(earlierEncoderPath(name));
     codec::StreamDecoder a;

@@ -83,7 +83,12 @@ class Simplifier {
     int nx = 0, ny = 0;
   };
   void sidesOf(const Ring& ring, const Option& option, Sides& out) const;
-  double holeError(uint32_t v, const Ring& ring, const Option& option) const;
+  // How far v lies from the triangles that fill its hole under `option`;
+  // infinite when one of them turns its back on v's star (`star`, its
+  // area-weighted normal), since a fold puts the coarse surface on the wrong
+  // side of itself, whatever the distance says.
+  double holeError(uint32_t v, const Ring& ring, const Option& option, const Vec3& star) const;
+  Vec3 starNormal(uint32_t v) const;
   // The mean distance from v to its ring's vertices (1 when they all coincide with v).
   double meanSpoke(uint32_t v, const Ring& ring) const;
   bool tryRemove(uint32_t v, const Ring& ring, const Option& option);
@@ -158,9 +163,10 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
     // better than the best total so far cannot come first: its error is not
     // needed (it keeps its midpoint score, and so stays behind the best).
     double best = std::numeric_limits<double>::infinity();
+    const Vec3 star = starNormal(v);
     for (int j = 0; j < n; ++j) {
       if (out[j].score >= best) continue;
-      out[j].error = holeError(v, ring, out[j]);
+      out[j].error = holeError(v, ring, out[j], star);
       out[j].score += out[j].error;
       best = std::min(best, out[j].score);
     }
@@ -192,12 +198,31 @@ void Simplifier::sidesOf(const Ring& ring, const Option& option, Sides& out) con
   }
 }
 
-double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option) const {
+Vec3 Simplifier::starNormal(uint32_t v) const {
+  Vec3 sum{0, 0, 0};
+  for (uint32_t j = fans_.first(v); j < fans_.first(v + 1); ++j) {
+    const uint32_t* t = &tris_[3 * size_t(fans_.faces()[j])];
+    const Vec3 a = point(t[0]), n = cross(sub(point(t[1]), a), sub(point(t[2]), a));
+    sum = {sum.x + n.x, sum.y + n.y, sum.z + n.z};
+  }
+  return sum;
+}
+
+double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option, const Vec3& star) const {
   Sides sides;
   sidesOf(ring, option, sides);
   holeTriangles_.clear();
   zigzagTriangulate(sides.x, nullptr, sides.nx - 2, holeTriangles_, nullptr);
   if (sides.ny) zigzagTriangulate(sides.y, nullptr, sides.ny - 2, holeTriangles_, nullptr);
+  // Measured against keeping folds (the 30 uniform streams of the shared
+  // models and the LOD chain of `pwmesh compare`): 0.46% smaller on average,
+  // fandisk 2.0% at Q10, and coarse levels closer to the surface (fandisk's
+  // BD-rate against Draco cl10 at Q12 -47.6% -> -59.7%).
+  for (size_t t = 0; t < holeTriangles_.size(); t += 3) {
+    const Vec3 a = point(holeTriangles_[t]);
+    if (dot(cross(sub(point(holeTriangles_[t + 1]), a), sub(point(holeTriangles_[t + 2]), a)), star) <= 0)
+      return std::numeric_limits<double>::infinity();
+  }
   auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
   const Vec3d c = at(v);
   double nearest = std::numeric_limits<double>::infinity();
