@@ -86,8 +86,13 @@ class Simplifier {
   // How far v lies from the triangles that fill its hole under `option`;
   // infinite when one of them turns its back on v's star (`star`, its
   // area-weighted normal), since a fold puts the coarse surface on the wrong
-  // side of itself, whatever the distance says.
+  // side of itself, whatever the distance says. Such an option sorts last,
+  // and a vertex whose best option folds waits like one over the budget; it
+  // is still taken out, folding, in a pass with an unlimited budget or with
+  // too few candidates for the cap (skipping it there too cost cow's Q12
+  // BD-rate 7 points).
   double holeError(uint32_t v, const Ring& ring, const Option& option, const Vec3& star) const;
+  // The sum of v's fine triangles' normals, each as long as twice its area.
   Vec3 starNormal(uint32_t v) const;
   // The mean distance from v to its ring's vertices (1 when they all coincide with v).
   double meanSpoke(uint32_t v, const Ring& ring) const;
