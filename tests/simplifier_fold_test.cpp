@@ -1,6 +1,7 @@
-// The simplifier never folds the surface: a removal whose re-triangulated
-// hole has a triangle facing away from the removed vertex's star is not
-// taken (converter/src/mesh_simplifier.cpp, holeError).
+// The simplifier does not fold the surface: a removal whose re-triangulated
+// hole has a triangle facing away from the removed vertex's star is not taken
+// while another chord or a later pass can do better (converter/src/
+// mesh_simplifier.cpp, holeError).
 #include <gtest/gtest.h>
 
 #include <cstdint>

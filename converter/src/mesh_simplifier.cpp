@@ -85,7 +85,7 @@ class Simplifier {
   void sidesOf(const Ring& ring, const Option& option, Sides& out) const;
   // How far v lies from the triangles that fill its hole under `option`;
   // infinite when one of them turns its back on v's star (`star`, its
-  // area-weighted normal), since a fold puts the coarse surface on the wrong
+  // area-weighted normal) or has no area, since a fold puts the coarse surface on the wrong
   // side of itself, whatever the distance says. Such an option sorts last,
   // and a vertex whose best option folds waits like one over the budget; it
   // is still taken out, folding, in a pass with an unlimited budget or with
