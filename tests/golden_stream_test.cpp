@@ -141,8 +141,9 @@ TEST(GoldenStream, AdaptiveSphere) {
 // Streams of earlier encoders (same format, different choices of vertices and
 // chords): those before the simplifier scored a chord by its midpoint's
 // distance, the grid of the one before the roughness cap, every stream of the
-// one before the hole-error budget (suffix _roughness_cap), and those the fold
-// check changed (suffix _hole_budget; the subdivided icosahedra kept their bytes).
+// one before the hole-error budget (suffix _roughness_cap), and those that
+// changed when the hole error began to count folds and to measure both ways
+// (suffix _hole_budget; the subdivided icosahedra kept their bytes).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);

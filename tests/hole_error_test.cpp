@@ -1,7 +1,8 @@
-// The simplifier does not fold the surface: a removal whose re-triangulated
-// hole has a triangle facing away from the removed vertex's star is not taken
-// while another chord or a later pass can do better (converter/src/
-// mesh_simplifier.cpp, holeError).
+// The simplifier's hole error (converter/src/mesh_simplifier.cpp, holeError):
+// how far a removal's new triangles lie from the surface they replace, both
+// ways, and infinite for a fold. A removal whose re-triangulated hole has a
+// triangle facing away from the removed vertex's star is not taken while
+// another chord or a later pass can do better.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -22,7 +23,7 @@ struct FlatGrid {
   std::vector<uint32_t> triangles;
 };
 
-FlatGrid jitteredGrid(int n, int jitter, uint64_t seed) {
+FlatGrid jitteredGrid(int n, int jitter, uint64_t seed, uint32_t raised = UINT32_MAX, int32_t bump = 0) {
   test::XorShift random{seed};
   FlatGrid g;
   for (int y = 0; y < n; ++y)
@@ -30,7 +31,7 @@ FlatGrid jitteredGrid(int n, int jitter, uint64_t seed) {
       const bool edge = x == 0 || y == 0 || x == n - 1 || y == n - 1;
       const int dx = edge ? 0 : int(random.below(size_t(2 * jitter + 1))) - jitter;
       const int dy = edge ? 0 : int(random.below(size_t(2 * jitter + 1))) - jitter;
-      g.positions.insert(g.positions.end(), {1000 + 100 * x + dx, 1000 + 100 * y + dy, 0});
+      g.positions.insert(g.positions.end(), {1000 + 100 * x + dx, 1000 + 100 * y + dy, uint32_t(y * n + x) == raised ? bump : 0});
     }
   for (int y = 0; y + 1 < n; ++y)
     for (int x = 0; x + 1 < n; ++x) {
@@ -46,7 +47,7 @@ int64_t signedArea(const std::vector<int32_t>& p, const uint32_t* t) {
   return (int64_t(p[3 * t[1]]) - ax) * (int64_t(p[3 * t[2] + 1]) - ay) - (int64_t(p[3 * t[1] + 1]) - ay) * (int64_t(p[3 * t[2]]) - ax);
 }
 
-TEST(SimplifierFolds, CoarseLevelsOfAJitteredPlaneKeepFacingUp) {
+TEST(HoleError, CoarseLevelsOfAJitteredPlaneKeepFacingUp) {
   for (uint64_t seed : {1u, 2u, 3u, 4u}) {
     SCOPED_TRACE(seed);
     FlatGrid g = jitteredGrid(24, 30, seed);
@@ -63,6 +64,32 @@ TEST(SimplifierFolds, CoarseLevelsOfAJitteredPlaneKeepFacingUp) {
     }
     EXPECT_GT(removed, 300u);  // the passes still simplify: 576 vertices, 484 of them inside
   }
+}
+
+// A vertex next to a raised one: the best chord can leave it on a flat new
+// triangle (no distance from it), while the new triangles that reach up to the
+// raised vertex run far from the old ones. Under a small budget it waits.
+TEST(HoleError, CountsHowFarTheNewTrianglesLeaveTheOldOnes) {
+  const int n = 12;
+  int ringRemoved = 0, flatRemoved = 0;
+  for (int y = 2; y + 2 < n; y += 3)
+    for (int x = 2; x + 2 < n; x += 3) {
+      const uint32_t raised = uint32_t(y * n + x);
+      SCOPED_TRACE(raised);
+      const FlatGrid grid = jitteredGrid(n, 10, raised + 1, raised, 40);
+      std::vector<uint32_t> triangles = grid.triangles, wedges;
+      SimplifierOptions options;
+      options.maxHoleError = 2.0;
+      const std::vector<RemovedVertex> removed = simplifyOnce(grid.positions, triangles, wedges, options);
+      std::vector<uint8_t> besideRaised(size_t(n) * size_t(n), 0);
+      for (size_t t = 0; t < grid.triangles.size(); t += 3)
+        for (int k = 0; k < 3; ++k)
+          if (grid.triangles[t + size_t(k)] == raised)
+            for (int j = 0; j < 3; ++j) besideRaised[grid.triangles[t + size_t(j)]] = grid.triangles[t + size_t(j)] != raised;
+      for (const RemovedVertex& r : removed) (besideRaised[r.vertex] ? ringRemoved : flatRemoved) += 1;
+    }
+  EXPECT_EQ(ringRemoved, 0);
+  EXPECT_GT(flatRemoved, 100);  // the flat vertices still go
 }
 
 }  // namespace
