@@ -86,9 +86,10 @@ class Simplifier {
   // How far the hole's new triangles under `option` lie from the surface they
   // replace, both ways: v's distance to them, and the largest distance from a
   // new triangle's centroid to v's old triangles (a new triangle can leave the
-  // old surface where v is close to another); infinite when one of them turns its back on v's star (`star`, its
-  // area-weighted normal) or has no area, since a fold puts the coarse surface on the wrong
-  // side of itself, whatever the distance says. Such an option sorts last,
+  // old surface where v is close to another). Infinite when one of them turns
+  // its back on v's star (`star`, its area-weighted normal) or has no area,
+  // since a fold puts the coarse surface on the wrong side of itself, whatever
+  // the distance says. Such an option sorts last,
   // and a vertex whose best option folds waits like one over the budget; it
   // is still taken out, folding, in a pass with an unlimited budget or with
   // too few candidates for the cap (skipping it there too cost cow's Q12
