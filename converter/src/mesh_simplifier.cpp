@@ -83,20 +83,32 @@ class Simplifier {
     int nx = 0, ny = 0;
   };
   void sidesOf(const Ring& ring, const Option& option, Sides& out) const;
+  // v's fine triangles, as holeError needs them for every option of v: each
+  // one's plane and centroid, and their normals' sum (each as long as twice
+  // its triangle's area).
+  struct Star {
+    struct Plane {
+      const uint32_t* corners;
+      Vec3 unit;  // zero for a triangle of no area: its plane bounds nothing
+      double offset;
+      Vec3 centroid;
+    };
+    Vec3 normal{0, 0, 0};
+    Plane planes[kMaxRing];
+    int planeCount = 0;
+  };
+  void starOf(uint32_t v, Star& out) const;
   // How far the hole's new triangles under `option` lie from the surface they
   // replace, both ways: v's distance to them, and the largest distance from a
   // new triangle's centroid to v's old triangles (a new triangle can leave the
   // old surface where v is close to another). Infinite when one of them turns
-  // its back on v's star (`star`, its area-weighted normal) or has no area,
-  // since a fold puts the coarse surface on the wrong side of itself, whatever
-  // the distance says. Such an option sorts last,
-  // and a vertex whose best option folds waits like one over the budget; it
-  // is still taken out, folding, in a pass with an unlimited budget or with
-  // too few candidates for the cap (skipping it there too cost cow's Q12
-  // BD-rate 7 points).
-  double holeError(uint32_t v, const Ring& ring, const Option& option, const Vec3& star) const;
-  // The sum of v's fine triangles' normals, each as long as twice its area.
-  Vec3 starNormal(uint32_t v) const;
+  // its back on v's star (its normal) or has no area, since a fold puts the
+  // coarse surface on the wrong side of itself, whatever the distance says.
+  // Such an option sorts last, and a vertex whose best option folds waits like
+  // one over the budget; it is still taken out, folding, in a pass with an
+  // unlimited budget or with too few candidates for the cap (skipping it there
+  // too cost cow's Q12 BD-rate 7 points).
+  double holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const;
   // The mean distance from v to its ring's vertices (1 when they all coincide with v).
   double meanSpoke(uint32_t v, const Ring& ring) const;
   bool tryRemove(uint32_t v, const Ring& ring, const Option& option);
@@ -171,7 +183,8 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
     // better than the best total so far cannot come first: its error is not
     // needed (it keeps its midpoint score, and so stays behind the best).
     double best = std::numeric_limits<double>::infinity();
-    const Vec3 star = starNormal(v);
+    Star star;
+    starOf(v, star);
     for (int j = 0; j < n; ++j) {
       if (out[j].score >= best) continue;
       out[j].error = holeError(v, ring, out[j], star);
@@ -206,17 +219,21 @@ void Simplifier::sidesOf(const Ring& ring, const Option& option, Sides& out) con
   }
 }
 
-Vec3 Simplifier::starNormal(uint32_t v) const {
-  Vec3 sum{0, 0, 0};
-  for (uint32_t j = fans_.first(v); j < fans_.first(v + 1); ++j) {
-    const uint32_t* t = &tris_[3 * size_t(fans_.faces()[j])];
-    const Vec3 a = point(t[0]), n = cross(sub(point(t[1]), a), sub(point(t[2]), a));
-    sum = {sum.x + n.x, sum.y + n.y, sum.z + n.z};
+void Simplifier::starOf(uint32_t v, Star& out) const {
+  out.normal = {0, 0, 0};
+  out.planeCount = 0;
+  for (uint32_t j = fans_.first(v); j < fans_.first(v + 1) && out.planeCount < kMaxRing; ++j) {
+    const uint32_t* f = &tris_[3 * size_t(fans_.faces()[j])];
+    const Vec3 a = point(f[0]), b = point(f[1]), c = point(f[2]);
+    const Vec3 n = cross(sub(b, a), sub(c, a));
+    out.normal = {out.normal.x + n.x, out.normal.y + n.y, out.normal.z + n.z};
+    const double length = std::sqrt(dot(n, n));
+    const Vec3 unit = length > 0 ? Vec3{n.x / length, n.y / length, n.z / length} : Vec3{0, 0, 0};
+    out.planes[out.planeCount++] = {f, unit, dot(unit, a), {(a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3, (a.z + b.z + c.z) / 3}};
   }
-  return sum;
 }
 
-double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option, const Vec3& star) const {
+double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
   Sides sides;
   sidesOf(ring, option, sides);
   holeTriangles_.clear();
@@ -228,7 +245,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // BD-rate against Draco cl10 at Q12 -47.6% -> -59.7%).
   for (size_t t = 0; t < holeTriangles_.size(); t += 3) {
     const Vec3 a = point(holeTriangles_[t]);
-    if (dot(cross(sub(point(holeTriangles_[t + 1]), a), sub(point(holeTriangles_[t + 2]), a)), star) <= 0)
+    if (dot(cross(sub(point(holeTriangles_[t + 1]), a), sub(point(holeTriangles_[t + 2]), a)), star.normal) <= 0)
       return std::numeric_limits<double>::infinity();
   }
   auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
@@ -244,27 +261,13 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // centroid is nearest goes first, a triangle whose plane is already further
   // than the nearest one found cannot be nearer, and a centroid as near as
   // `farthest` cannot raise it.
-  struct Plane {
-    const uint32_t* corners;
-    Vec3 unit;  // zero for a triangle of no area: its plane bounds nothing
-    double offset;
-    Vec3 centroid;
-  };
-  Plane planes[kMaxRing];
-  int planeCount = 0;
-  for (uint32_t j = fans_.first(v); j < fans_.first(v + 1) && planeCount < kMaxRing; ++j) {
-    const uint32_t* f = &tris_[3 * size_t(fans_.faces()[j])];
-    const Vec3 a = point(f[0]), n = cross(sub(point(f[1]), a), sub(point(f[2]), a));
-    const double length = std::sqrt(dot(n, n));
-    const Vec3 unit = length > 0 ? Vec3{n.x / length, n.y / length, n.z / length} : Vec3{0, 0, 0};
-    const Vec3 b1 = point(f[1]), c1 = point(f[2]);
-    planes[planeCount++] = {f, unit, dot(unit, a), {(a.x + b1.x + c1.x) / 3, (a.y + b1.y + c1.y) / 3, (a.z + b1.z + c1.z) / 3}};
-  }
+  const Star::Plane* planes = star.planes;
+  const int planeCount = star.planeCount;
   double farthest = nearest;
   for (size_t t = 0; t < holeTriangles_.size(); t += 3) {
     const Vec3d p0 = at(holeTriangles_[t]), p1 = at(holeTriangles_[t + 1]), p2 = at(holeTriangles_[t + 2]);
     const Vec3d centroid{(p0.x + p1.x + p2.x) / 3, (p0.y + p1.y + p2.y) / 3, (p0.z + p1.z + p2.z) / 3};
-    auto distanceTo = [&](const Plane& q) {
+    auto distanceTo = [&](const Star::Plane& q) {
       return closestPointOnTriangle(centroid, at(q.corners[0]), at(q.corners[1]), at(q.corners[2])).squaredDistance;
     };
     int first = 0;
@@ -276,7 +279,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
     double toOld = planeCount ? distanceTo(planes[first]) : std::numeric_limits<double>::infinity();
     for (int j = 0; j < planeCount && toOld > farthest; ++j) {
       if (j == first) continue;
-      const Plane& q = planes[j];
+      const Star::Plane& q = planes[j];
       const double off = q.unit.x * centroid.x + q.unit.y * centroid.y + q.unit.z * centroid.z - q.offset;
       if (off * off > toOld * (1 + 1e-9) + 1e-9) continue;  // a margin for rounding: the bound must not skip a tie
       toOld = std::min(toOld, distanceTo(q));
