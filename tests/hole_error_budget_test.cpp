@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "flat_grid.h"
 #include "hole_error_budget.h"
 #include "mesh_simplifier.h"
 
@@ -45,26 +46,17 @@ TEST(HoleErrorBudget, BecomesUnlimitedPastTheGrid) {
 // A flat n x n grid, about 100 grid units apart, with vertex `raised` lifted
 // by `bump`. The vertices are moved in the plane by up to 15 units, so that
 // no removal is free of detail and the greedy order is not set by the bump.
-struct FlatGrid {
-  std::vector<int32_t> positions;
-  std::vector<uint32_t> triangles;
-};
-
-FlatGrid flatGrid(int n, uint32_t raised, int32_t bump) {
-  FlatGrid g;
+test::FlatGrid flatGrid(int n, uint32_t raised, int32_t bump) {
+  test::FlatGrid g;
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x)
       g.positions.insert(g.positions.end(), {100 * x + (x * 37 + y * 91) % 31 - 15, 100 * y + (x * 53 + y * 17) % 31 - 15, 0});
   g.positions[3 * size_t(raised) + 2] = bump;
-  for (int y = 0; y + 1 < n; ++y)
-    for (int x = 0; x + 1 < n; ++x) {
-      const uint32_t a = uint32_t(y * n + x), b = a + 1, c = a + uint32_t(n), d = c + 1;
-      g.triangles.insert(g.triangles.end(), {a, b, d, a, d, c});
-    }
+  g.triangles = test::gridTriangles(n);
   return g;
 }
 
-std::vector<RemovedVertex> simplified(const FlatGrid& g, double maxHoleError) {
+std::vector<RemovedVertex> simplified(const test::FlatGrid& g, double maxHoleError) {
   std::vector<uint32_t> triangles = g.triangles, wedges;
   SimplifierOptions options;
   options.maxHoleError = maxHoleError;
@@ -85,7 +77,7 @@ TEST(HoleErrorBudget, AVertexOffThePlaneWaitsWhileTheFlatOnesGo) {
     for (int x = 1; x + 1 < n; ++x) {
       const uint32_t v = uint32_t(y * n + x);
       SCOPED_TRACE(v);
-      const FlatGrid grid = flatGrid(n, v, 4);
+      const test::FlatGrid grid = flatGrid(n, v, 4);
       const std::vector<RemovedVertex> limited = simplified(grid, 2.0);
       EXPECT_FALSE(removes(limited, v));
       EXPECT_GT(limited.size(), 20u);  // the flat vertices still go

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "flat_grid.h"
 #include "mesh_simplifier.h"
 #include "xorshift.h"
 
@@ -18,14 +19,9 @@ namespace {
 // moved in the plane by up to `jitter` units: many rings are far from convex,
 // so some zig-zag strips across them would turn over (the encoder before the
 // check folded 5 to 17 triangles of each pass here).
-struct FlatGrid {
-  std::vector<int32_t> positions;
-  std::vector<uint32_t> triangles;
-};
-
-FlatGrid jitteredGrid(int n, int jitter, uint64_t seed, uint32_t raised = UINT32_MAX, int32_t bump = 0) {
+test::FlatGrid jitteredGrid(int n, int jitter, uint64_t seed, uint32_t raised = UINT32_MAX, int32_t bump = 0) {
   test::XorShift random{seed};
-  FlatGrid g;
+  test::FlatGrid g;
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
       const bool edge = x == 0 || y == 0 || x == n - 1 || y == n - 1;
@@ -33,11 +29,7 @@ FlatGrid jitteredGrid(int n, int jitter, uint64_t seed, uint32_t raised = UINT32
       const int dy = edge ? 0 : int(random.below(size_t(2 * jitter + 1))) - jitter;
       g.positions.insert(g.positions.end(), {1000 + 100 * x + dx, 1000 + 100 * y + dy, uint32_t(y * n + x) == raised ? bump : 0});
     }
-  for (int y = 0; y + 1 < n; ++y)
-    for (int x = 0; x + 1 < n; ++x) {
-      const uint32_t a = uint32_t(y * n + x), b = a + 1, c = a + uint32_t(n), d = c + 1;
-      g.triangles.insert(g.triangles.end(), {a, b, d, a, d, c});  // counter-clockwise seen from +z
-    }
+  g.triangles = test::gridTriangles(n);
   return g;
 }
 
@@ -50,7 +42,7 @@ int64_t signedArea(const std::vector<int32_t>& p, const uint32_t* t) {
 TEST(HoleError, CoarseLevelsOfAJitteredPlaneKeepFacingUp) {
   for (uint64_t seed : {1u, 2u, 3u, 4u}) {
     SCOPED_TRACE(seed);
-    FlatGrid g = jitteredGrid(24, 30, seed);
+    test::FlatGrid g = jitteredGrid(24, 30, seed);
     for (const uint32_t* t = g.triangles.data(); t < g.triangles.data() + g.triangles.size(); t += 3)
       ASSERT_GT(signedArea(g.positions, t), 0);  // the input has no fold
     std::vector<uint32_t> wedges;
@@ -76,7 +68,7 @@ TEST(HoleError, CountsHowFarTheNewTrianglesLeaveTheOldOnes) {
     for (int x = 2; x + 2 < n; x += 3) {
       const uint32_t raised = uint32_t(y * n + x);
       SCOPED_TRACE(raised);
-      const FlatGrid grid = jitteredGrid(n, 10, raised + 1, raised, 40);
+      const test::FlatGrid grid = jitteredGrid(n, 10, raised + 1, raised, 40);
       std::vector<uint32_t> triangles = grid.triangles, wedges;
       SimplifierOptions options;
       options.maxHoleError = 2.0;
