@@ -143,11 +143,13 @@ TEST(GoldenStream, AdaptiveSphere) {
 // distance, the grid of the one before the roughness cap, every stream of the
 // one before the hole-error budget (suffix _roughness_cap), and those that
 // changed when the hole error began to count folds and to measure both ways
-// (suffix _hole_budget; the subdivided icosahedra kept their bytes).
+// (suffix _hole_budget; the subdivided icosahedra kept their bytes), and every
+// stream of the one before the coarser passes preferred low-error candidates
+// (suffix _two_way).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
-  for (const char* suffix : {"", "_roughness_cap"}) {
+  for (const char* suffix : {"", "_roughness_cap", "_two_way"}) {
     auto path = [suffix](const std::string& stem) { return earlierEncoderPath(stem + suffix + ".pwm"); };
     expectDecodesTo(path("torus_q12"), torus);
     expectDecodesTo(path("torus_texcoord_q12"), torus);
@@ -169,7 +171,8 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const std::vector<uint8_t> now = readAll(goldenPath("sphere_adaptive.pwm"));
   codec::StreamDecoder b;
   ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
-  for (const char* name : {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm"}) {
+  for (const char* name :
+       {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm", "sphere_adaptive_two_way.pwm"}) {
     SCOPED_TRACE(name);
     const std::vector<uint8_t> earlier = readAll(earlierEncoderPath(name));
     codec::StreamDecoder a;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "flat_grid.h"
@@ -43,6 +44,17 @@ TEST(HoleErrorBudget, BecomesUnlimitedPastTheGrid) {
   EXPECT_FALSE(budget.afterPass(0, 100));
 }
 
+TEST(HoleErrorBudget, PrefersLowErrorsOnlyInTheCoarserPasses) {
+  HoleErrorBudget budget(kLarge, kTriangle, 12);  // limit 4
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(budget.lowErrorLimit(61, 100), inf);  // a fine pass: the plain order
+  EXPECT_DOUBLE_EQ(budget.lowErrorLimit(60, 100), HoleErrorBudget::kLowErrorShare * 4.0);
+  budget.grow();
+  EXPECT_DOUBLE_EQ(budget.lowErrorLimit(10, 100), HoleErrorBudget::kLowErrorShare * 8.0);
+  while (!budget.unlimited()) budget.grow();
+  EXPECT_EQ(budget.lowErrorLimit(10, 100), inf);  // nothing to prefer against
+}
+
 // A flat n x n grid, about 100 grid units apart, with vertex `raised` lifted
 // by `bump`. The vertices are moved in the plane by up to 15 units, so that
 // no removal is free of detail and the greedy order is not set by the bump.
@@ -56,10 +68,12 @@ test::FlatGrid flatGrid(int n, uint32_t raised, int32_t bump) {
   return g;
 }
 
-std::vector<RemovedVertex> simplified(const test::FlatGrid& g, double maxHoleError) {
+std::vector<RemovedVertex> simplified(const test::FlatGrid& g, double maxHoleError,
+                                      double lowErrorLimit = std::numeric_limits<double>::infinity()) {
   std::vector<uint32_t> triangles = g.triangles, wedges;
   SimplifierOptions options;
   options.maxHoleError = maxHoleError;
+  options.lowErrorLimit = lowErrorLimit;
   return simplifyOnce(g.positions, triangles, wedges, options);
 }
 
@@ -86,6 +100,28 @@ TEST(HoleErrorBudget, AVertexOffThePlaneWaitsWhileTheFlatOnesGo) {
   // Without a limit the same pass takes the lifted vertex out wherever the
   // greedy order reaches it first (14 of the 81 positions).
   EXPECT_GT(takenWithoutLimit, 5);
+}
+
+TEST(HoleErrorBudget, ALowErrorLimitTakesTheFlatVerticesFirst) {
+  // Every fifth vertex raised by 3 units: all are within the budget of 8, but
+  // only the flat ones within the low-error limit of 2 (a vertex beside a
+  // raised one may leave a hole error too).
+  const int n = 21;
+  test::FlatGrid grid = flatGrid(n, 0, 0);
+  std::vector<bool> raised(size_t(n) * n, false);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      if ((x + 2 * y) % 5 == 0) {
+        raised[size_t(y * n + x)] = true;
+        grid.positions[3 * size_t(y * n + x) + 2] = 3;
+      }
+  auto raisedTaken = [&](const std::vector<RemovedVertex>& removed) {
+    return std::count_if(removed.begin(), removed.end(), [&](const RemovedVertex& r) { return raised[r.vertex]; });
+  };
+  const std::vector<RemovedVertex> plain = simplified(grid, 8.0), preferring = simplified(grid, 8.0, 2.0);
+  EXPECT_LT(2 * raisedTaken(preferring), raisedTaken(plain)) << raisedTaken(preferring) << " raised vertices taken against " << raisedTaken(plain);
+  EXPECT_GT(raisedTaken(plain), 10);
+  EXPECT_GT(preferring.size(), 60u) << preferring.size() << " of " << n * n << " removed";  // the pass stays full
 }
 
 }  // namespace

@@ -30,6 +30,11 @@ void HoleErrorBudget::grow() {
   if (limit_ > ceiling_) limit_ = std::numeric_limits<double>::infinity();
 }
 
+double HoleErrorBudget::lowErrorLimit(size_t remaining, size_t vertices) const {
+  if (unlimited() || double(remaining) > kLowErrorPassShare * double(vertices)) return std::numeric_limits<double>::infinity();
+  return kLowErrorShare * limit_;
+}
+
 bool HoleErrorBudget::afterPass(size_t removed, size_t vertices) {
   if (unlimited() || double(removed) >= kFullPassShare * double(vertices)) return false;
   grow();

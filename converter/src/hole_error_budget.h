@@ -38,11 +38,23 @@ class HoleErrorBudget {
   static constexpr double kEdgeShare = 0.1;
   // A pass that takes out less than this share of the vertices doubles the limit.
   static constexpr double kFullPassShare = 0.25;
+  // Once no more than kLowErrorPassShare of the mesh's vertices remain, a pass
+  // prefers the candidates within kLowErrorShare of the limit
+  // (SimplifierOptions::lowErrorLimit). Within a full pass the limit still
+  // admits curved regions beside flat ones, and the fewest-neighbours greedy
+  // takes them alike: fandisk's coarse levels kept a quarter of their vertices
+  // on its flat faces. The finer passes, which hold most of the bytes, keep
+  // the plain order: there the preference cost 0.5 to 1% of size.
+  static constexpr double kLowErrorPassShare = 0.6;
+  static constexpr double kLowErrorShare = 0.5;
 
   // `positions` are grid coordinates, 3 per vertex; `triangles` 3 indices each.
   HoleErrorBudget(const std::vector<int32_t>& positions, const std::vector<uint32_t>& triangles, int quantBits);
 
   double limit() const { return limit_; }
+  // The limit below which a pass over `remaining` of the mesh's `vertices`
+  // prefers its candidates (infinite: no preference).
+  double lowErrorLimit(size_t remaining, size_t vertices) const;
   bool unlimited() const { return limit_ == std::numeric_limits<double>::infinity(); }
   // After a pass took out `removed` of `vertices`: doubles the limit when
   // that was less than kFullPassShare of them; true if it did.

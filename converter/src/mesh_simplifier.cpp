@@ -499,6 +499,9 @@ std::vector<RemovedVertex> Simplifier::run() {
   // Undoing a subdivision, the coarse edges already fix which vertices can go
   // together, and the smallest score first saves 1 to 2% more (mannequin).
   const bool scoreFirst = options_.midpoints != nullptr;
+  if (!scoreFirst)
+    for (Candidate& c : candidates)
+      if (bestOption[c.v].error > options_.lowErrorLimit) c.neighbours += kHighErrorNeighbours;
   std::sort(candidates.begin(), candidates.end(), [scoreFirst](const Candidate& a, const Candidate& b) {
     if (!scoreFirst && a.neighbours != b.neighbours) return a.neighbours < b.neighbours;
     return a.score != b.score ? a.score < b.score : a.v < b.v;

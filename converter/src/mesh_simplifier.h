@@ -34,7 +34,14 @@ struct SimplifierOptions {
   // Candidates whose best removal leaves more surface error than this (grid
   // units) wait for a later pass (hole_error_budget.h). Not for midpoints.
   double maxHoleError = std::numeric_limits<double>::infinity();
+  // Candidates whose best removal leaves more surface error than this (grid
+  // units) sort as if they had kHighErrorNeighbours more candidate neighbours,
+  // so that the independent set takes the flatter vertices first (see
+  // lowErrorLimit in hole_error_budget.h). Not for midpoints.
+  double lowErrorLimit = std::numeric_limits<double>::infinity();
 };
+
+constexpr int kHighErrorNeighbours = 2;
 
 // Removes one independent set of vertices. `triangles` (3 per triangle, over
 // `positions`' vertices) becomes the coarse mesh, and `cornerWedges` (the

@@ -452,6 +452,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     }
     std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges;
     simplifier.maxHoleError = holeBudget.limit();
+    simplifier.lowErrorLimit = holeBudget.lowErrorLimit(remaining, geometryCount);
     std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
     // A thin pass raises the budget; one that took out (almost) nothing is
     // tried again with it, until the budget is unlimited.
