@@ -21,7 +21,10 @@ if(PWMESH_FUZZ)
 endif()
 
 function(pwmesh_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow)
+  # -ffp-contract=off: the spec's float output (appendix A.9) is a binary32
+  # multiply, then an add; a fused multiply-add (GCC's default on targets that
+  # have one, such as aarch64) would round once and give other floats.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -ffp-contract=off)
   if(PWMESH_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -32,7 +32,7 @@ file(CREATE_LINK ${PWMESH_JSON_INCLUDE}/nlohmann ${PWMESH_WASM_INCLUDE}/nlohmann
 
 set(PWMESH_WASM ${PROJECT_BINARY_DIR}/wasm/pwmesh_loader.wasm)
 add_custom_command(OUTPUT ${PWMESH_WASM}
-  COMMAND ${PWMESH_EMXX} -O3 -std=c++17 -DNDEBUG
+  COMMAND ${PWMESH_EMXX} -O3 -std=c++17 -DNDEBUG -ffp-contract=off
           -I${PROJECT_SOURCE_DIR}/loader/include -isystem ${PWMESH_WASM_INCLUDE}
           ${PWMESH_WASM_SOURCES}
           # Memory grows as levels decode; no main; only the C API is exported.

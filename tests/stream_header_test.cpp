@@ -123,11 +123,26 @@ TEST(StreamHeader, ANegativeLengthIsCorrupt) {
   EXPECT_NE(h.status().message().find("byte length"), std::string::npos) << h.status().message();
 }
 
-TEST(StreamHeader, AnOverlongGrowthIsRefused) {
+TEST(StreamHeader, AnOverlongGrowthIsCorruptNotTruncated) {
+  // Ten bytes for a 9-byte varint: no more bytes would make it readable.
   const std::vector<uint8_t> bytes = handWritten({0x81, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x01, 0});
   Result<codec::StreamHeader> h = codec::readStreamHeader(bytes.data(), bytes.size());
   ASSERT_FALSE(h.isOk());
+  EXPECT_EQ(h.status().code(), StatusCode::Corrupt);
   EXPECT_NE(h.status().message().find("malformed"), std::string::npos) << h.status().message();
+}
+
+TEST(StreamHeader, ABaseWedgeCountPast32BitsIsCorrupt) {
+  codec::StreamHeader h = headerWith(true);
+  h.levels.push_back(entry(UINT32_MAX, 12, UINT32_MAX, 0));
+  std::vector<uint8_t> bytes = codec::writeStreamHeader(h, 40);
+  // The table ends: vertices (5 bytes), triangles 12, extra wedges 0, payload 40.
+  ASSERT_EQ(bytes[bytes.size() - 2], 0);
+  bytes[bytes.size() - 2] = 5;  // UINT32_MAX + 5 wedges
+  Result<codec::StreamHeader> read = codec::readStreamHeader(bytes.data(), bytes.size(), codec::DecodeLimits{UINT32_MAX, UINT32_MAX});
+  ASSERT_FALSE(read.isOk());
+  EXPECT_EQ(read.status().code(), StatusCode::Corrupt);
+  EXPECT_NE(read.status().message().find("wedge count"), std::string::npos) << read.status().message();
 }
 
 TEST(StreamHeader, EveryCutOfTheTableIsTruncated) {

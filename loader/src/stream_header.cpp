@@ -63,6 +63,7 @@ Status truncated(const std::string& what) { return Status(StatusCode::Truncated,
 struct Cursor {
   const uint8_t* p;
   const uint8_t* end;
+  bool cutOff = false;  // a varint failed at the end of the bytes, not on its own (malformed)
   bool need(size_t n) const { return size_t(end - p) >= n; }
   // A varint of at most 5 bytes that fits 32 bits.
   bool varint(uint32_t& out) {
@@ -75,7 +76,10 @@ struct Cursor {
   bool varint64(uint64_t& out, int maxBytes = 9) {
     uint64_t v = 0;
     for (int shift = 0; shift < 7 * maxBytes; shift += 7) {
-      if (p >= end) return false;
+      if (p >= end) {
+        cutOff = true;
+        return false;
+      }
       const uint8_t b = *p++;
       v |= uint64_t(b & 0x7F) << shift;
       if (!(b & 0x80)) {
@@ -86,6 +90,12 @@ struct Cursor {
     return false;
   }
 };
+
+// Why a varint of the level table could not be read: the bytes end (more may
+// come), or it is longer than its type allows (no more bytes will mend it).
+Status tableError(const Cursor& c) {
+  return c.cutOff ? truncated("level table is cut off") : corrupt("level table holds a malformed number");
+}
 
 std::vector<uint8_t> serialize(const StreamHeader& h, size_t basePayload) {
   std::vector<uint8_t> out(kMagic, kMagic + 4);
@@ -219,24 +229,25 @@ Result<StreamHeader> readStreamHeader(const uint8_t* data, size_t size, const De
     LevelEntry& e = h.levels[i];
     uint32_t a = 0, b = 0, w = 0, bytes = 0;
     if (i == 0) {
-      if (!c.varint(a) || !c.varint(b) || (wedges && !c.varint(w)) || !c.varint(bytes)) return truncated("level table is cut off or malformed");
+      if (!c.varint(a) || !c.varint(b) || (wedges && !c.varint(w)) || !c.varint(bytes)) return tableError(c);
       e.vertexCount = a;
       e.triangleCount = b;
-      e.wedgeCount = uint64_t(a) + w > UINT32_MAX ? UINT32_MAX : a + w;
+      if (uint64_t(a) + w > UINT32_MAX) return corrupt("level 0's wedge count does not fit 32 bits");
+      e.wedgeCount = a + w;
       basePayload = bytes;
     } else {
       const LevelEntry& p = h.levels[i - 1];
       const LevelPrediction predicted(h.levels, i, basePayload);
       uint64_t first = 0, byteResidual = 0;
       const int flagBits = wedges ? 2 : 1;
-      if (!c.varint64(first)) return truncated("level table is cut off or malformed");
+      if (!c.varint64(first)) return tableError(c);
       const int64_t added = int64_t(predicted.added) + unzigzag(first >> flagBits);
       if (added < 1 || added > int64_t(UINT32_MAX)) return corrupt("level " + std::to_string(i) + " adds no vertices or too many");
       a = static_cast<uint32_t>(added);
       b = a;
-      if (!(first & 1u) && !c.varint(b)) return truncated("level table is cut off or malformed");
-      if (wedges && !(first & 2u) && !c.varint(w)) return truncated("level table is cut off or malformed");
-      if (!c.varint64(byteResidual)) return truncated("level table is cut off or malformed");
+      if (!(first & 1u) && !c.varint(b)) return tableError(c);
+      if (wedges && !(first & 2u) && !c.varint(w)) return tableError(c);
+      if (!c.varint64(byteResidual)) return tableError(c);
       const int64_t length = int64_t(predicted.bytes(a)) + unzigzag(byteResidual);
       if (length < 0 || length > int64_t(UINT32_MAX)) return corrupt("level " + std::to_string(i) + " byte length out of range");
       bytes = static_cast<uint32_t>(length);
