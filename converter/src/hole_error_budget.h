@@ -44,7 +44,11 @@ class HoleErrorBudget {
   // admits curved regions beside flat ones, and the fewest-neighbours greedy
   // takes them alike: fandisk's coarse levels kept a quarter of their vertices
   // on its flat faces. The finer passes, which hold most of the bytes, keep
-  // the plain order: there the preference cost 0.5 to 1% of size.
+  // the plain order: there the preference cost 0.7 to 1.2% of size on horse,
+  // feline and armadillo. Measured against d11be69's encoder: the 30 uniform
+  // streams of docs/sizes.md 0.26% larger, and at Q12 the BD-rate against
+  // Draco cl10 lower on 12 of the 15 shared models (mean over fandisk, cow,
+  // horse, feline and armadillo -53.9% -> -55.8%).
   static constexpr double kLowErrorPassShare = 0.6;
   static constexpr double kLowErrorShare = 0.5;
 
