@@ -14,8 +14,11 @@ constexpr int32_t kNonManifold = -2;  // edge shared by more than two triangles,
 // Half-edge h belongs to triangle h / 3 and runs from corner h to the next corner.
 // Written as arithmetic, not as a choice: the walks ask for these at every
 // step, and a branch on h % 3 is one the processor cannot predict.
-inline uint32_t nextHalfEdge(uint32_t h) { return h + 1 - 3 * static_cast<uint32_t>(h % 3 == 2); }
-inline uint32_t prevHalfEdge(uint32_t h) { return h - 1 + 3 * static_cast<uint32_t>(h % 3 == 0); }
+// x % 3 == 0 exactly when x times the inverse of 3 (mod 2^32) is at most
+// (2^32 - 1) / 3: a multiply and a compare, where a remainder takes five.
+inline bool multipleOfThree(uint32_t x) { return x * 0xAAAAAAABu <= 0x55555555u; }
+inline uint32_t nextHalfEdge(uint32_t h) { return h + 1 - 3 * static_cast<uint32_t>(multipleOfThree(h + 1)); }
+inline uint32_t prevHalfEdge(uint32_t h) { return h - 1 + 3 * static_cast<uint32_t>(multipleOfThree(h)); }
 
 // Heap bytes a vector holds: its capacity, not its size.
 template <class T>

@@ -76,11 +76,11 @@ inline void apexLengths(const MeshState& m, uint32_t e, int64_t& next, int64_t& 
 // the longest of each triangle beside it (split edges usually are, since they
 // span the vertex that was removed), is it on the boundary, does a
 // neighbouring triangle already belong to a hole, and how long is it against
-// the other edges of its triangles. `lengths` are those of h's triangle (see triangleLengths).
+// the other edges of its triangles. `lengths` are those of h's triangle (see
+// triangleLengths), and c is h's corner in it (h % 3).
 // Neither triangle is in a hole, so the one across h is not: a triangle
 // marked kBesideHole has a hole across one of its other two edges.
-inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const int64_t lengths[3], uint32_t h, int32_t twin) {
-  const int c = static_cast<int>(h % 3);
+inline int splitContext(const MeshState& mesh, const uint8_t* consumed, const int64_t lengths[3], uint32_t h, int c, int32_t twin) {
   const int64_t self = lengths[c];
   int64_t others = 0;
   int count = 0, longest = 0;
@@ -348,67 +348,70 @@ Status refineLevel(Coder& coder, Oracle& oracle, RefinementModels& models, Refin
   int64_t lengths[3] = {0, 0, 0};  // of triangle lengthsOf, for the contexts of its edges
   uint32_t lengthsOf = UINT32_MAX;
   s.marksDirty = true;  // until every split has unmarked its vertices
-  for (uint32_t h = 0; h < halfEdges; ++h) {
-    // Reaching each edge's twin triangle, its apex vertex and whether it is in
-    // a hole misses the cache on large meshes: ask for them a few edges ahead
-    // (5% faster on feline; the hole mark, 1% more on feline and about 3% on
-    // a mesh of 2 million triangles: scripts/decoder_ab.sh).
-    if (h + 2 * kPrefetchAhead < halfEdges) {
-      const int32_t t = mesh.twins[h + 2 * kPrefetchAhead];
-      if (t >= 0) detail::prefetch(&mesh.triangles[static_cast<uint32_t>(t)]);
-      detail::prefetch(&mesh.positions[3 * size_t(mesh.triangles[h + 2 * kPrefetchAhead])]);
-    }
-    if (h + kPrefetchAhead < halfEdges) {
-      const int32_t t = mesh.twins[h + kPrefetchAhead];
-      if (t >= 0) {
-        detail::prefetch(&mesh.positions[3 * size_t(mesh.triangles[prevHalfEdge(static_cast<uint32_t>(t))])]);
-        detail::prefetch(&mesh.twins[static_cast<uint32_t>(t) - static_cast<uint32_t>(t) % 3]);
-        detail::prefetch(&s.consumed[static_cast<uint32_t>(t) / 3]);
+  // h = 3 f + corner, both counted along: only a twin needs dividing by 3.
+  for (uint32_t f = 0, h = 0; f < F0; ++f) {
+    for (uint32_t corner = 0; corner < 3; ++corner, ++h) {
+      // Reaching each edge's twin triangle, its apex vertex and whether it is in
+      // a hole misses the cache on large meshes: ask for them a few edges ahead
+      // (5% faster on feline; the hole mark, 1% more on feline and about 3% on
+      // a mesh of 2 million triangles: scripts/decoder_ab.sh).
+      if (h + 2 * kPrefetchAhead < halfEdges) {
+        const int32_t t = mesh.twins[h + 2 * kPrefetchAhead];
+        if (t >= 0) detail::prefetch(&mesh.triangles[static_cast<uint32_t>(t)]);
+        detail::prefetch(&mesh.positions[3 * size_t(mesh.triangles[h + 2 * kPrefetchAhead])]);
       }
-    }
-    if (s.consumed[h / 3] & kInHole) {
-      h = h - h % 3 + 2;  // the rest of this triangle is inside a hole too
-      continue;
-    }
-    const int32_t twin = mesh.twins[h];
-    if (twin == kNonManifold) continue;
-    if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
-    if (twin >= 0 && (s.consumed[static_cast<uint32_t>(twin) / 3] & kInHole)) continue;
-    if (h / 3 != lengthsOf) {
-      lengthsOf = h / 3;
-      detail::triangleLengths(mesh, lengthsOf, lengths);
-    }
-    const int context = detail::splitContext(mesh, s.consumed.data(), lengths, h, twin);
-    const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
-    if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
+      if (h + kPrefetchAhead < halfEdges) {
+        const int32_t t = mesh.twins[h + kPrefetchAhead];
+        if (t >= 0) {
+          detail::prefetch(&mesh.positions[3 * size_t(mesh.triangles[prevHalfEdge(static_cast<uint32_t>(t))])]);
+          detail::prefetch(&mesh.twins[static_cast<uint32_t>(t) - static_cast<uint32_t>(t) % 3]);
+          detail::prefetch(&s.consumed[static_cast<uint32_t>(t) / 3]);
+        }
+      }
+      if (s.consumed[f] & kInHole) {
+        h += 3 - corner;  // the rest of this triangle is inside a hole too
+        break;
+      }
+      const int32_t twin = mesh.twins[h];
+      if (twin == kNonManifold) continue;
+      if (twin >= 0 && static_cast<uint32_t>(twin) < h) continue;  // visited from its twin
+      if (twin >= 0 && (s.consumed[static_cast<uint32_t>(twin) / 3] & kInHole)) continue;
+      if (f != lengthsOf) {
+        lengthsOf = f;
+        detail::triangleLengths(mesh, lengthsOf, lengths);
+      }
+      const int context = detail::splitContext(mesh, s.consumed.data(), lengths, h, static_cast<int>(corner), twin);
+      const typename Oracle::Split answer = Coder::kIsEncoder ? oracle.splitAt(mesh, h) : typename Oracle::Split{};
+      if (!coder.codeBit(models.split[context], answer.split ? 1 : 0)) continue;
 
-    SplitRecord r{};
-    r.firstHalfEdge = h;
-    s.inSplit[mesh.from(h)] = 1;
-    s.inSplit[mesh.to(h)] = 1;
-    r.polygonBegin = static_cast<uint32_t>(s.polygon.size());
-    const int first = detail::walkSide(coder, models, mesh, s, h, lengths, twin < 0 ? 1 : 0, answer.firstSide);
-    if (first == 0) return corrupt("a split edge's strip does not match the mesh");
-    r.sideCount[0] = static_cast<uint8_t>(first);
-    int second = 0;
-    if (twin >= 0) {
-      second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), nullptr, 1 + std::min(first, 3),
-                                answer.secondSide);
-      if (second == 0) return corrupt("a split edge's strip does not match the mesh");
+      SplitRecord r{};
+      r.firstHalfEdge = h;
+      s.inSplit[mesh.from(h)] = 1;
+      s.inSplit[mesh.to(h)] = 1;
+      r.polygonBegin = static_cast<uint32_t>(s.polygon.size());
+      const int first = detail::walkSide(coder, models, mesh, s, h, lengths, twin < 0 ? 1 : 0, answer.firstSide);
+      if (first == 0) return corrupt("a split edge's strip does not match the mesh");
+      r.sideCount[0] = static_cast<uint8_t>(first);
+      int second = 0;
+      if (twin >= 0) {
+        second = detail::walkSide(coder, models, mesh, s, static_cast<uint32_t>(twin), nullptr, 1 + std::min(first, 3),
+                                  answer.secondSide);
+        if (second == 0) return corrupt("a split edge's strip does not match the mesh");
+      }
+      r.sideCount[1] = static_cast<uint8_t>(second);
+      // Unmark the split's vertices: both polygons, a and b included.
+      for (uint32_t e = r.polygonBegin; e < s.polygon.size(); ++e) s.inSplit[s.polygon[e]] = 0;
+      addedTriangles += twin >= 0 ? 2 : 1;
+      if (mesh.hasWedges()) {
+        // A seam runs a-c-b when the coarse edge a-b already is one: the corners
+        // at a or b differ between its two sides. c then has a wedge per side.
+        const uint32_t* wf = s.polygonWedges.data() + r.sideBegin(0);
+        const uint32_t* wg = s.polygonWedges.data() + r.sideBegin(1);
+        const bool seam = twin >= 0 && (wf[first + 1] != wg[0] || wf[0] != wg[second + 1]);
+        r.assignWedges(seam, W0, addedWedges);
+      }
+      s.splits.push_back(r);
     }
-    r.sideCount[1] = static_cast<uint8_t>(second);
-    // Unmark the split's vertices: both polygons, a and b included.
-    for (uint32_t e = r.polygonBegin; e < s.polygon.size(); ++e) s.inSplit[s.polygon[e]] = 0;
-    addedTriangles += twin >= 0 ? 2 : 1;
-    if (mesh.hasWedges()) {
-      // A seam runs a-c-b when the coarse edge a-b already is one: the corners
-      // at a or b differ between its two sides. c then has a wedge per side.
-      const uint32_t* wf = s.polygonWedges.data() + r.sideBegin(0);
-      const uint32_t* wg = s.polygonWedges.data() + r.sideBegin(1);
-      const bool seam = twin >= 0 && (wf[first + 1] != wg[0] || wf[0] != wg[second + 1]);
-      r.assignWedges(seam, W0, addedWedges);
-    }
-    s.splits.push_back(r);
   }
   s.marksDirty = false;
   PWMESH_RETURN_IF_ERROR(detail::checkLevelCounts(mesh, s, expected, F0, W0, addedTriangles, addedWedges));
