@@ -132,9 +132,7 @@ Status codeBaseMesh(Coder& coder, Oracle& oracle, BaseMeshModels& models, MeshSt
       const int32_t prediction = w > 0 ? mesh.wedgeValues[size_t(w - 1) * size_t(stride) + size_t(c)] : 0;
       const int32_t d = codeInteger(coder, models.attribute[size_t(c)], Coder::kIsEncoder ? oracle.wedgeValue(w, c) - prediction : 0, ok);
       const int64_t value = int64_t(prediction) + d;
-      // An Integer attribute (maximum < 0) takes any int32, the others 0..maximum.
-      const int32_t maximum = attributeMaxima[size_t(c)];
-      if (!ok || value < (maximum < 0 ? INT32_MIN : 0) || value > (maximum < 0 ? INT32_MAX : maximum)) return -1;
+      if (!ok || !attributeValueInRange(value, attributeMaxima[size_t(c)])) return -1;
       mesh.wedgeValues.push_back(static_cast<int32_t>(value));
     }
     return w;

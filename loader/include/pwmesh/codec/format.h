@@ -124,6 +124,13 @@ struct DecodeLimits {
 // lie in [0, maximum]; a maximum of -1 means any value (exact integers).
 std::vector<int32_t> attributeMaxima(const StreamHeader& header);
 
+// Whether a decoded attribute integer is within its attributeMaxima bound: in
+// [0, maximum], or any int32 when the maximum is negative. The base mesh and
+// the refinement levels both ask this, so they cannot disagree on a bound.
+inline bool attributeValueInRange(int64_t value, int32_t maximum) {
+  return maximum < 0 ? value >= INT32_MIN && value <= INT32_MAX : value >= 0 && value <= maximum;
+}
+
 // Serializes the header for a base mesh of `basePayloadBytes` range-coded
 // bytes, and sets header.headerBytes and header.levels[0].byteLength (header
 // plus payload). The other levels' byteLength must be set already.

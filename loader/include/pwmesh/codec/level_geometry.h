@@ -307,8 +307,7 @@ Status codeLevelGeometry(Coder& coder, Oracle& oracle, RefinementModels& models,
         const int32_t delta = codeInteger(coder, models.attribute[size_t(c) * kAttributeScaleBuckets + size_t(bucket)],
                                           Coder::kIsEncoder ? oracle.wedgeValue(i, side, c, pred) : 0, ok);
         const int64_t value = int64_t(pred) + delta;
-        const int32_t bound = attributeMaxima[size_t(c)];
-        if (!ok || (bound >= 0 && (value < 0 || value > bound)) || value < INT32_MIN || value > INT32_MAX)
+        if (!ok || !attributeValueInRange(value, attributeMaxima[size_t(c)]))
           return failGeometry(corrupt("an attribute value falls outside its range"));
         s.newWedgeValues.push_back(static_cast<int32_t>(value));
       }
