@@ -445,7 +445,9 @@ std::vector<RemovedVertex> Simplifier::run() {
   struct Candidate {
     double score;
     uint32_t v;
-    int32_t neighbours;  // candidates around it
+    // The greedy's key: the candidates around it, plus kHighErrorNeighbours
+    // when its best removal is over options_.lowErrorLimit.
+    int32_t neighbours;
   };
   std::vector<Candidate> candidates;
   std::vector<uint8_t> isCandidate(vertexCount_, 0);
@@ -470,7 +472,7 @@ std::vector<RemovedVertex> Simplifier::run() {
   }
   ringBegin[vertexCount_] = static_cast<uint32_t>(ringVertices.size());
   for (Candidate& c : candidates) {
-    c.neighbours = 0;
+    c.neighbours = bestOption[c.v].error > options_.lowErrorLimit && !options_.midpoints ? kHighErrorNeighbours : 0;
     for (uint32_t j = ringBegin[c.v]; j < ringBegin[c.v + 1]; ++j) c.neighbours += isCandidate[ringVertices[j]];
   }
 
@@ -499,9 +501,6 @@ std::vector<RemovedVertex> Simplifier::run() {
   // Undoing a subdivision, the coarse edges already fix which vertices can go
   // together, and the smallest score first saves 1 to 2% more (mannequin).
   const bool scoreFirst = options_.midpoints != nullptr;
-  if (!scoreFirst)
-    for (Candidate& c : candidates)
-      if (bestOption[c.v].error > options_.lowErrorLimit) c.neighbours += kHighErrorNeighbours;
   std::sort(candidates.begin(), candidates.end(), [scoreFirst](const Candidate& a, const Candidate& b) {
     if (!scoreFirst && a.neighbours != b.neighbours) return a.neighbours < b.neighbours;
     return a.score != b.score ? a.score < b.score : a.v < b.v;
