@@ -1,7 +1,7 @@
 // The base mesh coder (spec A.6) since bitstream 10: plain coordinates for a
 // small base and predictions for a large one, and triangles attached to an
 // edge of an earlier triangle, written here symbol by symbol as the spec
-// orders them and read back by the decoder.
+// orders them and read back by the decoder, and the bounds it checks.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -113,6 +113,60 @@ TEST(BaseMeshCoder, AnAttachmentToAnEdgeNotYetDecodedIsCorrupt) {
     ASSERT_FALSE(st.isOk());
     EXPECT_EQ(st.code(), StatusCode::Corrupt);
     EXPECT_NE(st.message().find("attaches to an edge not yet decoded"), std::string::npos) << st.message();
+  }
+}
+
+// A level 0 of `count` isolated vertices with one Integer attribute, each
+// wedge `step` above the one before (the largest step a coded integer allows
+// is under 2^24, so only a long chain of wedges can leave int32).
+std::vector<uint8_t> handWrittenIntegerChain(uint32_t count, int32_t step) {
+  codec::RangeEncoder coder;
+  codec::BaseMeshModels models;
+  models.attribute.resize(1);
+  bool ok = true;
+  coder.codeBit(models.rawPositions, 1);
+  for (uint32_t v = 0; v < count; ++v) {
+    for (int a = 0; a < 3; ++a) coder.codeDirect(12, (v * 31u + uint32_t(a) * 7u) % 4096u);
+    codec::codeInteger(coder, models.attribute[0], step, ok);
+  }
+  EXPECT_TRUE(ok);
+  const std::vector<uint8_t> payload = coder.finish();
+
+  codec::StreamHeader h;
+  h.grid.bits = 12;
+  h.grid.range = 1;
+  codec::AttributeDescriptor joints;
+  joints.name = "_ID";
+  joints.kind = codec::AttributeKind::Integer;
+  joints.components = 1;
+  joints.componentType = 5125;  // UNSIGNED_INT
+  h.attributes.push_back(joints);
+  codec::LevelEntry base;
+  base.vertexCount = base.wedgeCount = count;
+  base.triangleCount = 0;
+  h.levels.push_back(base);
+  std::vector<uint8_t> bytes = codec::writeStreamHeader(h, payload.size());
+  bytes.insert(bytes.end(), payload.begin(), payload.end());
+  return bytes;
+}
+
+TEST(BaseMeshCoder, AnIntegerAttributeOutsideInt32IsCorrupt) {
+  constexpr int32_t kStep = (1 << 24) - 1;
+  // Wedge k holds k+1 steps: 128 steps are 2^31 - 128, the last that fits.
+  for (int32_t step : {kStep, -kStep}) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    const std::vector<uint8_t> fits = handWrittenIntegerChain(128, step);
+    codec::StreamDecoder a;
+    Status st = a.decodeBase(fits.data(), fits.size());
+    ASSERT_TRUE(st.isOk()) << st.message();
+    EXPECT_EQ(a.mesh().wedgeValues.back(), 128 * step);
+
+    const std::vector<uint8_t> past = handWrittenIntegerChain(129, step);
+    codec::StreamDecoder b;
+    st = b.decodeBase(past.data(), past.size());
+    ASSERT_FALSE(st.isOk());
+    EXPECT_EQ(st.code(), StatusCode::Corrupt);
+    EXPECT_NE(st.message().find("base wedge out of range"), std::string::npos) << st.message();
   }
 }
 
