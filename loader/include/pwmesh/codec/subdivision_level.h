@@ -205,8 +205,9 @@ Status refineSubdivisionLevel(Coder& coder, Oracle& oracle, RefinementModels& mo
   if (wedges) mesh.cornerWedges.resize(3 * size_t(F1));
   // Linked locally, the twins are what A.7.2's rule gives for the new
   // triangles, except where two coarse triangles share all three corners
-  // across a split edge (a closed two-triangle pillow): their children meet
-  // along the same new edges. Then the rule itself is run.
+  // across a split edge (a two-triangle pillow, closed or with non-manifold
+  // other edges): their children meet along the same new edges. Then the rule
+  // itself is run.
   bool pillow = false;
   for (uint32_t h = 0; h < 3 * F0 && !finalLevel && !pillow; ++h) {
     const int32_t t = mesh.twins[h];
