@@ -8,10 +8,10 @@
 // independent decoder written from the spec alone (Python, Appendix A only)
 // decoded at every level: positions, triangles, corner wedges and wedge
 // values. The streams were written by a range encoder that asked that
-// decoder for every context, so no C++ code chose their symbols. (Linking
-// these pillows' twins locally, instead of by the rule, happens to give the
-// same meshes: the streams exercise subdivision_level.h's pillow branch but do
-// not pin it. Flipping a 1:3 diagonal, say, fails here.)
+// decoder for every context, so no C++ code chose their symbols. A decoder
+// that links a pillow's twins locally instead of by the rule fails here (its
+// inner edges get four half-edges, which the rule marks non-manifold), as
+// does one that flips a 1:3 diagonal.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -58,6 +58,7 @@ const Case kCases[] = {
     {"lifted_subdivisions", "lifted subdivision levels (lambda 8 and 4) with a curvature term, then a lifted general level"},
     {"pillow_seam", "a texture seam on a pillow's edge through its subdivisions"},
     {"pillow_seam_lifted", "the same, lifted, with partial subdivisions"},
+    {"pillow_twin_rule", "a pillow split on two edges, then a general level whose walk stops at the non-manifold edge between"},
 };
 
 TEST(HandMadeStream, EveryLevelDecodesAsTheSpecDecoderDid) {
