@@ -51,6 +51,23 @@ TEST(BaseMeshCoder, ALargeDenseBaseIsPredicted) {
   EXPECT_EQ(decoder.mesh().triangleCount(), mesh.triangleCount());
 }
 
+// Level 0 as a stream: a 12-bit grid, a header declaring `vertices` (as many
+// wedges) and `triangles` with `attributes`, then the coded payload.
+std::vector<uint8_t> baseStream(uint32_t vertices, uint32_t triangles, const std::vector<uint8_t>& payload,
+                                const std::vector<codec::AttributeDescriptor>& attributes = {}) {
+  codec::StreamHeader h;
+  h.grid.bits = 12;
+  h.grid.range = 1;
+  h.attributes = attributes;
+  codec::LevelEntry base;
+  base.vertexCount = base.wedgeCount = vertices;
+  base.triangleCount = triangles;
+  h.levels.push_back(base);
+  std::vector<uint8_t> bytes = codec::writeStreamHeader(h, payload.size());
+  bytes.insert(bytes.end(), payload.begin(), payload.end());
+  return bytes;
+}
+
 // A level 0 of 4 vertices and 2 triangles at 12 bits: triangle 0 of three new
 // vertices in plain coordinates, then triangle 1 attached at `offset` from
 // triangle 0's first half-edge, with a new third vertex.
@@ -67,18 +84,7 @@ std::vector<uint8_t> handWrittenBase(int32_t offset, const int32_t positions[4][
   coder.codeBit(models.attached, 1);
   codec::codeInteger(coder, models.parentOffset, offset, ok);
   newVertex(3, 3);
-  const std::vector<uint8_t> payload = coder.finish();
-
-  codec::StreamHeader h;
-  h.grid.bits = 12;
-  h.grid.range = 1;
-  codec::LevelEntry base;
-  base.vertexCount = base.wedgeCount = 4;
-  base.triangleCount = 2;
-  h.levels.push_back(base);
-  std::vector<uint8_t> bytes = codec::writeStreamHeader(h, payload.size());
-  bytes.insert(bytes.end(), payload.begin(), payload.end());
-  return bytes;
+  return baseStream(4, 2, coder.finish());
 }
 
 constexpr int32_t kPositions[4][3] = {{0, 0, 0}, {4095, 0, 7}, {0, 4095, 100}, {4000, 4000, 4095}};
@@ -130,24 +136,12 @@ std::vector<uint8_t> handWrittenIntegerChain(uint32_t count, int32_t step) {
     codec::codeInteger(coder, models.attribute[0], step, ok);
   }
   EXPECT_TRUE(ok);
-  const std::vector<uint8_t> payload = coder.finish();
-
-  codec::StreamHeader h;
-  h.grid.bits = 12;
-  h.grid.range = 1;
-  codec::AttributeDescriptor joints;
-  joints.name = "_ID";
-  joints.kind = codec::AttributeKind::Integer;
-  joints.components = 1;
-  joints.componentType = 5125;  // UNSIGNED_INT
-  h.attributes.push_back(joints);
-  codec::LevelEntry base;
-  base.vertexCount = base.wedgeCount = count;
-  base.triangleCount = 0;
-  h.levels.push_back(base);
-  std::vector<uint8_t> bytes = codec::writeStreamHeader(h, payload.size());
-  bytes.insert(bytes.end(), payload.begin(), payload.end());
-  return bytes;
+  codec::AttributeDescriptor id;
+  id.name = "_ID";
+  id.kind = codec::AttributeKind::Integer;
+  id.components = 1;
+  id.componentType = 5125;  // UNSIGNED_INT
+  return baseStream(count, 0, coder.finish(), {id});
 }
 
 TEST(BaseMeshCoder, AnIntegerAttributeOutsideInt32IsCorrupt) {

@@ -15,23 +15,20 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "pwmesh/codec/stream_decoder.h"
+#include "pwmesh/file_io.h"
 #include "test_paths.h"
 
 namespace pwmesh {
 namespace {
 
-std::string handMadePath(const std::string& name) { return test::sourceDir() + "/tests/golden/v11/hand-made/" + name; }
+constexpr size_t kMaxStreamBytes = 1u << 20;  // the streams are under a kilobyte
 
-std::vector<uint8_t> readBytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
+std::string handMadePath(const std::string& name) { return test::sourceDir() + "/tests/golden/v11/hand-made/" + name; }
 
 // Rows of n integers, as the spec decoder wrote them.
 template <class T>
@@ -64,8 +61,9 @@ const Case kCases[] = {
 TEST(HandMadeStream, EveryLevelDecodesAsTheSpecDecoderDid) {
   for (const Case& c : kCases) {
     SCOPED_TRACE(std::string(c.name) + ": " + c.covers);
-    const std::vector<uint8_t> stream = readBytes(handMadePath(std::string(c.name) + ".pwm"));
-    ASSERT_FALSE(stream.empty()) << "missing stream";
+    const Result<std::vector<uint8_t>> read = readFileBytes(handMadePath(std::string(c.name) + ".pwm"), kMaxStreamBytes);
+    ASSERT_TRUE(read.isOk()) << read.status().message();
+    const std::vector<uint8_t>& stream = *read;
     std::ifstream expectedFile(handMadePath(std::string(c.name) + ".json"));
     ASSERT_TRUE(expectedFile.good()) << "missing expected levels";
     const nlohmann::json expected = nlohmann::json::parse(expectedFile);
@@ -88,8 +86,9 @@ TEST(HandMadeStream, EveryLevelDecodesAsTheSpecDecoderDid) {
 // A general level's split sides must be made of distinct vertices (A.7.4); a
 // pillow's edge fails that, since both of its triangles end at the same apex.
 TEST(HandMadeStream, APillowEdgeSplitInAGeneralLevelIsCorrupt) {
-  const std::vector<uint8_t> stream = readBytes(handMadePath("pillow_edge_in_general_level.pwm"));
-  ASSERT_FALSE(stream.empty()) << "missing stream";
+  const Result<std::vector<uint8_t>> read = readFileBytes(handMadePath("pillow_edge_in_general_level.pwm"), kMaxStreamBytes);
+  ASSERT_TRUE(read.isOk()) << read.status().message();
+  const std::vector<uint8_t>& stream = *read;
   codec::StreamDecoder base;
   ASSERT_TRUE(base.decodeStream(stream.data(), stream.size(), 0).isOk());
   codec::StreamDecoder all;
