@@ -1,9 +1,10 @@
-// Bytes the tests write: files, and base64 for data URIs. Shared by the
-// glTF and loader test assets.
+// Bytes the tests read and write: files, and base64 for data URIs. Shared by
+// the test assets and the tests that compare files.
 #pragma once
 
 #include <cstdint>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,13 @@ inline bool writeBytes(const std::string& path, const std::vector<uint8_t>& byte
   std::ofstream f(path, std::ios::binary);
   f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   return bool(f);
+}
+
+// The whole file; empty when it cannot be read (the callers compare it or
+// assert it is not empty).
+inline std::vector<uint8_t> readBytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 }  // namespace pwmesh::test

@@ -9,13 +9,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "pwmesh/draco_baseline.h"
 #include "pwmesh/scene_reader.h"
+#include "byte_files.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -117,11 +117,6 @@ DracoOptions options(int bits, int level) {
   return o;
 }
 
-std::vector<uint8_t> readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
-
 // Runs Debian's draco_encoder on an OBJ; empty if the tool is not installed.
 std::vector<uint8_t> encodeWithCli(const std::string& obj, int bits, int level, const std::string& name) {
   const char* tool = "/usr/bin/draco_encoder";
@@ -131,7 +126,7 @@ std::vector<uint8_t> encodeWithCli(const std::string& obj, int bits, int level, 
   const std::string command = std::string(tool) + " -i '" + obj + "' -o '" + out + "' -qp " + std::to_string(bits) +
                               " -cl " + std::to_string(level) + " > /dev/null 2>&1";
   if (std::system(command.c_str()) != 0) return {};
-  return readBytes(out);
+  return test::readBytes(out);
 }
 
 void writeObj(const TestMesh& m, const std::string& path) {

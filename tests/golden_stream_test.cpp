@@ -5,14 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/encoder.h"
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/position_quantizer.h"
 #include "attribute_inputs.h"
+#include "byte_files.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -24,15 +23,10 @@ std::string goldenPath(const std::string& name) { return test::sourceDir() + "/t
 // the format, changed): they must still decode to the same meshes.
 std::string earlierEncoderPath(const std::string& name) { return test::sourceDir() + "/tests/golden/v11/earlier-encoder/" + name; }
 
-std::vector<uint8_t> readAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-
 // The frozen stream at `path` decodes, at this major version, to `mesh` on its grid.
 void expectDecodesTo(const std::string& path, const test::TestMesh& mesh) {
   SCOPED_TRACE(path);
-  const std::vector<uint8_t> stream = readAll(path);
+  const std::vector<uint8_t> stream = test::readBytes(path);
   ASSERT_FALSE(stream.empty()) << "missing golden file";
   codec::StreamDecoder decoder;
   ASSERT_TRUE(decoder.decodeStream(stream.data(), stream.size()).isOk());
@@ -50,9 +44,9 @@ void checkGolden(const std::string& name, const test::TestMesh& mesh, const Enco
   ASSERT_TRUE(encoded.isOk()) << encoded.status().message();
   if (lifted) *lifted = encoded->lifted;
   if (std::getenv("PWMESH_UPDATE_GOLDEN")) {
-    std::ofstream(goldenPath(name), std::ios::binary).write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
+    ASSERT_TRUE(test::writeBytes(goldenPath(name), encoded->bytes));
   }
-  const std::vector<uint8_t> golden = readAll(goldenPath(name));
+  const std::vector<uint8_t> golden = test::readBytes(goldenPath(name));
   ASSERT_FALSE(golden.empty()) << "missing golden file " << goldenPath(name);
   EXPECT_EQ(encoded->bytes, golden) << "the encoder no longer writes the frozen bitstream";
   expectDecodesTo(goldenPath(name), mesh);
@@ -132,10 +126,10 @@ TEST(GoldenStream, AdaptiveSphere) {
   const test::TestMesh sphere = test::makeSphere(16, 24);
   auto encoded = encodeMesh(sphere.positions.data(), sphere.vertexCount(), sphere.indices.data(), sphere.triangleCount(), options);
   ASSERT_TRUE(encoded.isOk());
-  if (std::getenv("PWMESH_UPDATE_GOLDEN"))
-    std::ofstream(goldenPath("sphere_adaptive.pwm"), std::ios::binary)
-        .write(reinterpret_cast<const char*>(encoded->bytes.data()), std::streamsize(encoded->bytes.size()));
-  EXPECT_EQ(encoded->bytes, readAll(goldenPath("sphere_adaptive.pwm")));
+  if (std::getenv("PWMESH_UPDATE_GOLDEN")) {
+    ASSERT_TRUE(test::writeBytes(goldenPath("sphere_adaptive.pwm"), encoded->bytes));
+  }
+  EXPECT_EQ(encoded->bytes, test::readBytes(goldenPath("sphere_adaptive.pwm")));
 }
 
 // Streams of earlier encoders (same format, different choices of vertices and
@@ -168,13 +162,13 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   // Adaptive precision is lossy, but a vertex's precision comes from its
   // nearest neighbour in the final mesh, not from the analysis: the earlier
   // streams decode to the same mesh as the current one.
-  const std::vector<uint8_t> now = readAll(goldenPath("sphere_adaptive.pwm"));
+  const std::vector<uint8_t> now = test::readBytes(goldenPath("sphere_adaptive.pwm"));
   codec::StreamDecoder b;
   ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
   for (const char* name :
        {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm", "sphere_adaptive_two_way.pwm"}) {
     SCOPED_TRACE(name);
-    const std::vector<uint8_t> earlier = readAll(earlierEncoderPath(name));
+    const std::vector<uint8_t> earlier = test::readBytes(earlierEncoderPath(name));
     codec::StreamDecoder a;
     ASSERT_TRUE(a.decodeStream(earlier.data(), earlier.size()).isOk());
     EXPECT_NE(earlier, now);
@@ -189,7 +183,7 @@ TEST(GoldenStream, OlderMajorVersionIsRefusedAsUnsupported) {
   for (int major : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}) {
     for (const char* name : {"torus_q12.pwm", "grid_q10_wgc.pwm", "sphere_adaptive.pwm"}) {
       SCOPED_TRACE(std::to_string(major) + "/" + name);
-      const std::vector<uint8_t> old = readAll(test::sourceDir() + "/tests/golden/v" + std::to_string(major) + "/" + name);
+      const std::vector<uint8_t> old = test::readBytes(test::sourceDir() + "/tests/golden/v" + std::to_string(major) + "/" + name);
       ASSERT_GT(old.size(), 6u);
       EXPECT_EQ(old[4], major) << "tests/golden/vN holds version-N streams";
       codec::StreamDecoder decoder;

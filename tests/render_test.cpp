@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <set>
 #include <string>
 #include <sys/wait.h>
 
+#include "byte_files.h"
 #include "png_test_reader.h"
 #include "pwmesh/contact_sheet.h"
 #include "pwmesh/encoder.h"
@@ -30,23 +29,13 @@ namespace {
 using test::DecodedPng;
 using test::readPng;
 
-std::vector<uint8_t> readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void writeFile(const std::string& path, const std::vector<uint8_t>& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-}
-
 // Runs the pwmesh tool; returns its exit status, and its stderr in `errors`.
 int runTool(const std::string& arguments, std::string* errors = nullptr) {
   const std::string errFile = test::tempPath("render_stderr.txt");
   const std::string command = test::pwmeshTool() + " " + arguments + " >/dev/null 2>" + errFile;
   const int status = std::system(command.c_str());
   if (errors) {
-    const std::vector<uint8_t> e = readFile(errFile);
+    const std::vector<uint8_t> e = test::readBytes(errFile);
     errors->assign(e.begin(), e.end());
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -118,7 +107,7 @@ TEST(PngWriter, TheTestReaderNoticesDamage) {
 TEST(PngWriter, WritesAFileAndRefusesAnEmptyPicture) {
   const std::string path = test::tempPath("render_pattern.png");
   ASSERT_TRUE(writePngFile(path, patternImage(30, 20)).isOk());
-  const DecodedPng png = readPng(readFile(path));
+  const DecodedPng png = readPng(test::readBytes(path));
   EXPECT_TRUE(png.error.empty()) << png.error;
   EXPECT_EQ(png.width, 30);
   EXPECT_FALSE(writePngFile(test::tempPath("render_empty.png"), RgbImage()).isOk());
@@ -390,7 +379,7 @@ SheetFixture writeTorusStream() {
   SheetFixture f;
   f.pwm = test::tempPath("render_torus.pwm");
   f.stream = encoded->bytes;
-  writeFile(f.pwm, f.stream);
+  EXPECT_TRUE(test::writeBytes(f.pwm, f.stream));
   return f;
 }
 
@@ -415,7 +404,7 @@ TEST(RenderCommand, DrawsEveryLevelOfAStream) {
   std::remove(out.c_str());
   std::string errors;
   ASSERT_EQ(runTool("render " + f.pwm + " " + out + " --size 160x128", &errors), 0) << errors;
-  const DecodedPng png = readPng(readFile(out));
+  const DecodedPng png = readPng(test::readBytes(out));
   ASSERT_TRUE(png.error.empty()) << png.error;
 
   ContactSheetOptions options;
@@ -454,7 +443,7 @@ TEST(RenderCommand, OutputIsDeterministicAndOptionsChangeIt) {
   ASSERT_EQ(runTool("render " + f.pwm + " " + a + " --levels 0,2 --size 96x96"), 0);
   ASSERT_EQ(runTool("render " + f.pwm + " " + b + " --levels 2,0 --size 96x96"), 0);
   ASSERT_EQ(runTool("render " + f.pwm + " " + c + " --levels 0,2 --size 96x96 --wireframe --flat --ortho --up +z"), 0);
-  const std::vector<uint8_t> pa = readFile(a), pb = readFile(b), pc = readFile(c);
+  const std::vector<uint8_t> pa = test::readBytes(a), pb = test::readBytes(b), pc = test::readBytes(c);
   ASSERT_FALSE(pa.empty());
   EXPECT_TRUE(pa == pb);
   const DecodedPng da = readPng(pa), dc = readPng(pc);
@@ -479,7 +468,7 @@ TEST(RenderCommand, BadInputAndArgumentsFailCleanly) {
 
   // A truncated stream and random bytes: a one-line error, exit 1.
   const std::string truncated = test::tempPath("render_truncated.pwm");
-  writeFile(truncated, std::vector<uint8_t>(f.stream.begin(), f.stream.begin() + long(f.stream.size() / 2)));
+  ASSERT_TRUE(test::writeBytes(truncated, std::vector<uint8_t>(f.stream.begin(), f.stream.begin() + long(f.stream.size() / 2))));
   EXPECT_EQ(runTool("render " + truncated + " " + out, &errors), 1);
   EXPECT_NE(errors.find("render_truncated.pwm"), std::string::npos) << errors;
   EXPECT_EQ(std::count(errors.begin(), errors.end(), '\n'), 1) << errors;
@@ -490,7 +479,7 @@ TEST(RenderCommand, BadInputAndArgumentsFailCleanly) {
     std::vector<uint8_t> garbage(f.stream);
     for (size_t i = header->headerBytes + 2; i < garbage.size(); i += stride) garbage[i] ^= 0x5A;
     const std::string damaged = test::tempPath("render_damaged.pwm");
-    writeFile(damaged, garbage);
+    ASSERT_TRUE(test::writeBytes(damaged, garbage));
     const int status = runTool("render " + damaged + " " + out, &errors);
     EXPECT_TRUE(status == 0 || status == 1) << "a damaged stream may still decode; it must not crash: " << errors;
     if (status == 1) {  // a sanitizer report would also exit 1: insist on our own one-line message
@@ -541,7 +530,7 @@ TEST(RenderCommand, DrawsAPrimitiveOfAConvertedGlb) {
   Result<ConvertResult> converted = convertScene(scene);
   ASSERT_TRUE(converted.isOk()) << converted.status().message();
   const std::string glb = test::tempPath("render_torus.glb");
-  writeFile(glb, converted->glb);
+  ASSERT_TRUE(test::writeBytes(glb, converted->glb));
 
   // The spans the loader gives are the converter's levels, byte for byte in size.
   Result<ProgressiveAsset> asset = ProgressiveAsset::openFile(glb);
@@ -561,7 +550,7 @@ TEST(RenderCommand, DrawsAPrimitiveOfAConvertedGlb) {
   const std::string out = test::tempPath("render_glb.png");
   std::string errors;
   ASSERT_EQ(runTool("render " + glb + " " + out + " --levels 0,1 --size 96x96", &errors), 0) << errors;
-  const DecodedPng png = readPng(readFile(out));
+  const DecodedPng png = readPng(test::readBytes(out));
   ASSERT_TRUE(png.error.empty()) << png.error;
   ContactSheetOptions options;
   options.tileWidth = options.tileHeight = 96;
@@ -573,7 +562,7 @@ TEST(RenderCommand, DrawsAPrimitiveOfAConvertedGlb) {
   // The second primitive, the sphere, draws differently from the torus.
   const std::string second = test::tempPath("render_glb_sphere.png");
   ASSERT_EQ(runTool("render " + glb + " " + second + " --levels 0,1 --size 96x96 --primitive 1", &errors), 0) << errors;
-  const DecodedPng sphereSheet = readPng(readFile(second));
+  const DecodedPng sphereSheet = readPng(test::readBytes(second));
   ASSERT_TRUE(sphereSheet.error.empty()) << sphereSheet.error;
   EXPECT_FALSE(sphereSheet.rgb == png.rgb);
   EXPECT_EQ(runTool("render " + glb + " " + out + " --primitive 2", &errors), 2);
@@ -589,7 +578,7 @@ TEST(RenderCommand, RendersASharedModel) {
   const std::string out = test::tempPath("render_horse.png");
   std::string errors;
   ASSERT_EQ(runTool("render " + model + " " + out + " --levels 0,8,16 --size 200x200", &errors), 0) << errors;
-  const DecodedPng png = readPng(readFile(out));
+  const DecodedPng png = readPng(test::readBytes(out));
   ASSERT_TRUE(png.error.empty()) << png.error;
   EXPECT_GT(png.width, 3 * 200);
   EXPECT_GT(inkFraction(png, 0, 0, png.width, png.height), 0.1);
