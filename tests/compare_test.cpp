@@ -5,6 +5,7 @@
 
 #include "pwmesh/bd_rate.h"
 #include "pwmesh/draco_baseline.h"
+#include "pwmesh/encoder.h"
 #include "pwmesh/rate_distortion.h"
 #include "test_meshes.h"
 
@@ -100,6 +101,31 @@ TEST(Compare, ReportAgainstDracoOnATorus) {
   EXPECT_TRUE(std::isfinite(*r->bdRateLiftedVsDraco));
   EXPECT_GT(r->liftedBpvIncrease, -0.5);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"oursLifted\""), std::string::npos);
+}
+
+// The adaptive curve is the stream that encode makes with the same threshold
+// and nearest-neighbour search, so --adaptive-neighbours level measures that search.
+TEST(Compare, AdaptiveCurveUsesTheChosenNeighbourSearch) {
+  test::TestMesh t = test::makeTorus(48, 24);
+  BareMesh mesh{t.positions, t.indices};
+  EncodeOptions adaptive;
+  adaptive.adaptive = true;
+  auto finalMesh = encodeMesh(t.positions.data(), mesh.vertexCount(), t.indices.data(), mesh.triangleCount(), adaptive);
+  adaptive.neighbours = EncodeOptions::Neighbours::OwnLevel;
+  auto ownLevel = encodeMesh(t.positions.data(), mesh.vertexCount(), t.indices.data(), mesh.triangleCount(), adaptive);
+  ASSERT_TRUE(finalMesh.isOk() && ownLevel.isOk());
+  ASSERT_NE(finalMesh->bytes.size(), ownLevel->bytes.size());  // else the test could not tell them apart
+
+  CompareOptions options;
+  options.distanceSamples = 2000;
+  options.speedRuns = 1;
+  options.lifting = false;
+  options.lodChain = false;
+  options.neighbours = EncodeOptions::Neighbours::OwnLevel;
+  auto r = compareMesh(mesh, options);
+  ASSERT_TRUE(r.isOk()) << r.status().message();
+  ASSERT_EQ(r->oursAdaptive.size(), ownLevel->levels.size());
+  EXPECT_EQ(r->oursAdaptive.back().bytes, ownLevel->bytes.size());
 }
 
 }  // namespace

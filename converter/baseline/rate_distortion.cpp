@@ -123,6 +123,7 @@ Result<CompareReport> compareMesh(const BareMesh& mesh, const CompareOptions& op
     EncodeOptions adaptive = uniform;
     adaptive.adaptive = true;
     adaptive.threshold = options.threshold;
+    adaptive.neighbours = options.neighbours;
     auto a = encodeMesh(mesh.positions.data(), mesh.vertexCount(), mesh.triangles.data(), mesh.triangleCount(), adaptive);
     if (!a) return a.status();
     r.adaptiveErrorBound = a->maxError;

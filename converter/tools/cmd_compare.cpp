@@ -18,6 +18,7 @@ namespace fs = std::filesystem;
 struct CompareArgs {
   std::string input, all, out = "compare-report.md", plot;
   int quant = 12, threshold = 200;
+  EncodeOptions::Neighbours neighbours = EncodeOptions::Neighbours::FinalMesh;
   bool adaptive = true, lifting = true, json = false;
   uint64_t samples = 50000;
   int runs = 7;
@@ -84,6 +85,7 @@ CompareOptions optionsOf(const CompareArgs& a) {
   o.adaptive = a.adaptive;
   o.lifting = a.lifting;
   o.threshold = a.threshold;
+  o.neighbours = a.neighbours;
   o.distanceSamples = a.samples;
   o.speedRuns = a.runs;
   return o;
@@ -113,8 +115,11 @@ void runAll(const CompareArgs& args, Context& ctx) {
   if (ec) return fail(ctx, args.all + ": " + ec.message());
   std::sort(files.begin(), files.end());
   const fs::path outDir = fs::path(args.out).parent_path();
-  std::string md = "# pwmesh against Draco, Q=" + std::to_string(args.quant) +
-                   "\n\nProduced by `pwmesh compare --all " + args.all + " --quant " + std::to_string(args.quant) +
+  // The command that reproduces the report: the adaptive curve's options when they are not the defaults.
+  std::string command = "pwmesh compare --all " + args.all + " --quant " + std::to_string(args.quant);
+  if (args.threshold != CompareArgs{}.threshold) command += " --threshold " + std::to_string(args.threshold);
+  if (args.neighbours != CompareArgs{}.neighbours) command += " --adaptive-neighbours " + neighboursName(args.neighbours);
+  std::string md = "# pwmesh against Draco, Q=" + std::to_string(args.quant) + "\n\nProduced by `" + command +
                    "`. bpv = bytes x 8 / vertices. RMS is the symmetric RMS surface distance to the original over the "
                    "bounding-box diagonal. BD-rate: average rate difference against Draco cl10's qp sweep at equal RMS "
                    "(negative: pwmesh needs fewer bits). Below LOD chain: of pwmesh's levels within the cumulative rates of the discrete "
@@ -188,6 +193,7 @@ void addCompareCommand(CLI::App& app, Context& ctx) {
   cmd->add_flag("!--no-lifting", args->lifting, "skip the lifted curve");
   cmd->add_option("--threshold", args->threshold, "adaptive curve: squared quantized nearest-neighbour distance to keep (default 200)")
       ->check(CLI::Range(1, 1 << 30));
+  addNeighboursOption(*cmd, args->neighbours);
   cmd->add_flag("--json", args->json, "print a JSON report");
   cmd->callback([args, &ctx]() {
     if (args->all.empty() == args->input.empty()) return fail(ctx, "compare: give an input mesh or --all DIR", kExitUsage);

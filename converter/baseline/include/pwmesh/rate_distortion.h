@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pwmesh/bare_mesh.h"
+#include "pwmesh/encoder.h"
 #include "pwmesh/status.h"
 
 namespace pwmesh {
@@ -30,6 +31,8 @@ struct CompareOptions {
   bool adaptive = true;            // also measure adaptive precision
   bool lifting = true;             // also measure the lifted stream (EncodeOptions::lifting)
   int threshold = 200;
+  // The adaptive curve's nearest-neighbour search (EncodeOptions::neighbours).
+  EncodeOptions::Neighbours neighbours = EncodeOptions::Neighbours::FinalMesh;
   uint64_t distanceSamples = 50000;  // area samples per direction per measurement
   int speedRuns = 7;               // decode timings: median of this many runs
   bool lodChain = true;
