@@ -137,13 +137,14 @@ TEST(GoldenStream, AdaptiveSphere) {
 // distance, the grid of the one before the roughness cap, every stream of the
 // one before the hole-error budget (suffix _roughness_cap), and those that
 // changed when the hole error began to count folds and to measure both ways
-// (suffix _hole_budget; the subdivided icosahedra kept their bytes), and every
+// (suffix _hole_budget; the subdivided icosahedra kept their bytes), every
 // stream of the one before the coarser passes preferred low-error candidates
-// (suffix _two_way).
+// (suffix _two_way), and every stream of the one before the budget started at
+// two grid units and retried passes of less than a fifth (suffix _low_error).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
-  for (const char* suffix : {"", "_roughness_cap", "_two_way"}) {
+  for (const char* suffix : {"", "_roughness_cap", "_two_way", "_low_error"}) {
     auto path = [suffix](const std::string& stem) { return earlierEncoderPath(stem + suffix + ".pwm"); };
     expectDecodesTo(path("torus_q12"), torus);
     expectDecodesTo(path("torus_texcoord_q12"), torus);
@@ -166,7 +167,8 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   codec::StreamDecoder b;
   ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
   for (const char* name :
-       {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm", "sphere_adaptive_two_way.pwm"}) {
+       {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm", "sphere_adaptive_two_way.pwm",
+        "sphere_adaptive_low_error.pwm"}) {
     SCOPED_TRACE(name);
     const std::vector<uint8_t> earlier = test::readBytes(earlierEncoderPath(name));
     codec::StreamDecoder a;

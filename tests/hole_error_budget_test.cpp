@@ -14,43 +14,44 @@
 namespace pwmesh {
 namespace {
 
-// One triangle with edges 30, 40 and 50 grid units: mean 40, limit 4.
-const std::vector<uint32_t> kTriangle = {0, 1, 2};
-const std::vector<int32_t> kLarge = {0, 0, 0, 30, 0, 0, 30, 40, 0};
-
-TEST(HoleErrorBudget, StartsAtATenthOfTheMeanEdgeAndNeverBelowTheFloor) {
-  EXPECT_DOUBLE_EQ(meanEdgeLength(kLarge, kTriangle), 40.0);
-  EXPECT_DOUBLE_EQ(HoleErrorBudget(kLarge, kTriangle, 12).limit(), 4.0);
-  // Edges 3, 4 and 5: a tenth of the mean is below the floor.
-  const std::vector<int32_t> small = {0, 0, 0, 3, 0, 0, 3, 4, 0};
-  EXPECT_DOUBLE_EQ(HoleErrorBudget(small, kTriangle, 12).limit(), HoleErrorBudget::kFloor);
-  EXPECT_DOUBLE_EQ(meanEdgeLength(small, {}), 0.0);
+TEST(HoleErrorBudget, StartsAtTwoGridUnits) {
+  EXPECT_DOUBLE_EQ(HoleErrorBudget(12).limit(), HoleErrorBudget::kStart);
+  EXPECT_DOUBLE_EQ(HoleErrorBudget(6).limit(), 2.0);
 }
 
 TEST(HoleErrorBudget, DoublesOnlyAfterAThinPass) {
-  HoleErrorBudget budget(kLarge, kTriangle, 12);
-  EXPECT_FALSE(budget.afterPass(25, 100));  // a quarter: a full pass
+  HoleErrorBudget budget(12);
+  EXPECT_FALSE(budget.afterPass(22, 100));  // 22%: a full pass
+  EXPECT_DOUBLE_EQ(budget.limit(), 2.0);
+  EXPECT_TRUE(budget.afterPass(21, 100));
   EXPECT_DOUBLE_EQ(budget.limit(), 4.0);
-  EXPECT_TRUE(budget.afterPass(24, 100));
-  EXPECT_DOUBLE_EQ(budget.limit(), 8.0);
+}
+
+TEST(HoleErrorBudget, APassOfLessThanAFifthIsTooThinToKeep) {
+  HoleErrorBudget budget(12);
+  EXPECT_FALSE(budget.tooThin(20, 100));
+  EXPECT_TRUE(budget.tooThin(19, 100));
+  EXPECT_TRUE(budget.tooThin(0, 100));
+  while (!budget.unlimited()) budget.grow();
+  EXPECT_FALSE(budget.tooThin(0, 100));  // with no limit left to raise, any pass is kept
 }
 
 TEST(HoleErrorBudget, BecomesUnlimitedPastTheGrid) {
-  HoleErrorBudget budget(kLarge, kTriangle, 6);  // 4, 8, 16, 32, 64, 128; past 2^7: unlimited
+  HoleErrorBudget budget(6);  // 2, 4, 8, 16, 32, 64, 128; past 2^7: unlimited
   int growths = 0;
   while (!budget.unlimited() && growths < 100) growths += budget.afterPass(0, 100) ? 1 : 0;
   EXPECT_TRUE(budget.unlimited());
-  EXPECT_EQ(growths, 6);
+  EXPECT_EQ(growths, 7);
   EXPECT_FALSE(budget.afterPass(0, 100));
 }
 
 TEST(HoleErrorBudget, PrefersLowErrorsOnlyInTheCoarserPasses) {
-  HoleErrorBudget budget(kLarge, kTriangle, 12);  // limit 4
+  HoleErrorBudget budget(12);  // limit 2
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_EQ(budget.lowErrorLimit(61, 100), inf);  // a fine pass: the plain order
-  EXPECT_DOUBLE_EQ(budget.lowErrorLimit(60, 100), HoleErrorBudget::kLowErrorShare * 4.0);
+  EXPECT_DOUBLE_EQ(budget.lowErrorLimit(60, 100), HoleErrorBudget::kLowErrorShare * 2.0);
   budget.grow();
-  EXPECT_DOUBLE_EQ(budget.lowErrorLimit(10, 100), HoleErrorBudget::kLowErrorShare * 8.0);
+  EXPECT_DOUBLE_EQ(budget.lowErrorLimit(10, 100), HoleErrorBudget::kLowErrorShare * 4.0);
   while (!budget.unlimited()) budget.grow();
   EXPECT_EQ(budget.lowErrorLimit(10, 100), inf);  // nothing to prefer against
 }

@@ -327,7 +327,10 @@ TEST(LoaderDecode, AFailedLevelAfterTheOutputGrewKeepsTheViewOnLiveBuffers) {
       ASSERT_TRUE(mesh->decodeTo(0).isOk());
       if (mesh->decodeTo(mesh->levelCount() - 1).isOk()) continue;
       ++failures;
-      ASSERT_EQ(mesh->decodedLevels(), 1u);
+      // A flip need not be caught in level 1 itself: a level can read as
+      // well-formed and leave a later one that does not fit the mesh.
+      ASSERT_GE(mesh->decodedLevels(), 1u);
+      ASSERT_LT(mesh->decodedLevels(), mesh->levelCount());
       const MeshView v = mesh->view();
       ASSERT_GT(v.attributeCount, 0u);
       auto live = [&](const void* p) { return counter.blocks.count(const_cast<void*>(p)) == 1; };

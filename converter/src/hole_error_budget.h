@@ -7,9 +7,9 @@
 // the surface than a simplifier that spends its vertices where the surface
 // bends (the discrete LOD chain of `pwmesh compare`). With a limit, the
 // candidates whose best removal leaves a hole error (Option::error, grid
-// units) above it wait; the limit starts small and doubles after every pass
-// that could take out less than a quarter of the vertices, so flat regions go
-// first and the curved ones follow a few levels later.
+// units) above it wait; the limit starts small and doubles when a pass could
+// take out too few of the vertices, so flat regions go first and the curved
+// ones follow a few levels later.
 //
 // Measured on the 15 shared models with a baselines row, against the encoder
 // of 07a3685, which had no budget: streams 0.68% larger on average (Q10
@@ -19,25 +19,40 @@
 // (horse and feline 4 -> 6, cow 3 -> 6, armadillo 5 -> 6) and less error at
 // the chain's 1/16 point (cow 2.13 -> 1.34 times the chain's, fandisk 6.99 ->
 // 5.59). Starting at a fixed 4 units instead cost small meshes up to 9%.
+//
+// How it starts and grows (kStart, kRetryPassShare, kFullPassShare) was
+// measured again on the encoder of 0134afe, which started at a tenth of the
+// mean edge length and kept every pass of at least kMinRemovedPerLevel
+// vertices: on a CAD model like fandisk that start (8.5 units at Q12) admits
+// the curved regions' vertices beside the flat ones, so at 1,403 vertices its
+// level kept 919 vertices where the surface is flat within 5 degrees and 484
+// on curves and creases, where meshoptimizer's 1,402 keep 620 and 782, with a
+// quarter of the error.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <vector>
 
 namespace pwmesh {
 
 class HoleErrorBudget {
  public:
-  // The starting limit: kEdgeShare of the mesh's mean edge length, and at
-  // least kFloor grid units, since a flat region's vertices are that far off
-  // its plane after quantization (a smaller limit would keep them and take
-  // out the gently curved ones instead).
-  static constexpr double kFloor = 2.0;
-  static constexpr double kEdgeShare = 0.1;
-  // A pass that takes out less than this share of the vertices doubles the limit.
-  static constexpr double kFullPassShare = 0.25;
+  // The starting limit, in grid units: about how far a flat region's
+  // vertices sit off its plane after quantization (a smaller limit would keep
+  // them and take out the gently curved ones instead).
+  static constexpr double kStart = 2.0;
+  // A pass that takes out less than this share of the vertices is tried again
+  // with the limit doubled, so that the limit is the smallest that still
+  // gives a fair level: a level that adds few vertices costs more bits per
+  // vertex it adds.
+  static constexpr double kRetryPassShare = 0.2;
+  // A kept pass that took out less than this share doubles the limit for the
+  // next pass. Against 0.25 (and no retry), at Q12: fandisk's error at the
+  // LOD chain's 1/16 point 2.47 -> 1.50 times the chain's, 2 -> 7 levels below
+  // the chain; the 30 streams of docs/sizes.md +0.63% (with 0.25 and the
+  // retry, +0.11% but fandisk no better).
+  static constexpr double kFullPassShare = 0.22;
   // Once no more than kLowErrorPassShare of the mesh's vertices remain, a pass
   // prefers the candidates within kLowErrorShare of the limit
   // (SimplifierOptions::lowErrorLimit). Within a full pass the limit still
@@ -52,14 +67,20 @@ class HoleErrorBudget {
   static constexpr double kLowErrorPassShare = 0.6;
   static constexpr double kLowErrorShare = 0.5;
 
-  // `positions` are grid coordinates, 3 per vertex; `triangles` 3 indices each.
-  HoleErrorBudget(const std::vector<int32_t>& positions, const std::vector<uint32_t>& triangles, int quantBits);
+  // For a grid of quantBits bits per axis.
+  explicit HoleErrorBudget(int quantBits);
 
   double limit() const { return limit_; }
   // The limit below which a pass over `remaining` of the mesh's `vertices`
   // prefers its candidates (infinite: no preference).
   double lowErrorLimit(size_t remaining, size_t vertices) const;
   bool unlimited() const { return limit_ == std::numeric_limits<double>::infinity(); }
+  // Whether a pass that took out `removed` of `vertices` is too thin to keep
+  // under a finite limit: less than kRetryPassShare of them. The caller then
+  // grows the limit and tries the pass again.
+  bool tooThin(size_t removed, size_t vertices) const {
+    return !unlimited() && double(removed) < kRetryPassShare * double(vertices);
+  }
   // After a pass took out `removed` of `vertices`: doubles the limit when
   // that was less than kFullPassShare of them; true if it did.
   bool afterPass(size_t removed, size_t vertices);
@@ -71,9 +92,5 @@ class HoleErrorBudget {
   double limit_;
   double ceiling_;  // past this no hole can be larger: the limit becomes unlimited
 };
-
-// The mean length of the triangles' edges (each interior edge counted from
-// both sides), 0 for no triangles.
-double meanEdgeLength(const std::vector<int32_t>& positions, const std::vector<uint32_t>& triangles);
 
 }  // namespace pwmesh

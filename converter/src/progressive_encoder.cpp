@@ -378,7 +378,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   std::vector<CoarseEdge> midpoints;
   if (midpointsFirst) midpoints = findSubdivisionMidpoints(triangles, geometryCount);
   simplifier.midpoints = midpoints.empty() ? nullptr : &midpoints;
-  HoleErrorBudget holeBudget(grid, triangles, options.quantBits);  // for the general passes
+  HoleErrorBudget holeBudget(options.quantBits);  // for the general passes
   size_t firstMidpointPass = 0;
   std::vector<std::vector<RemovedVertex>> passes;
   // Lifting runs with the analysis, fine to coarse (lifting_analysis.h); if a
@@ -454,10 +454,11 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     simplifier.maxHoleError = holeBudget.limit();
     simplifier.lowErrorLimit = holeBudget.lowErrorLimit(remaining, geometryCount);
     std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
-    // A thin pass raises the budget; one that took out (almost) nothing is
-    // tried again with it, until the budget is unlimited.
+    // A thin pass raises the budget; one that took out too few vertices
+    // (HoleErrorBudget::tooThin, or almost none) is tried again with it,
+    // until the budget is unlimited.
     if (!simplifier.midpoints && !holeBudget.unlimited()) {
-      if (removed.size() < kMinRemovedPerLevel) {
+      if (removed.size() < kMinRemovedPerLevel || holeBudget.tooThin(removed.size(), remaining)) {
         holeBudget.grow();
         continue;
       }
