@@ -140,7 +140,7 @@ TEST(GoldenStream, AdaptiveSphere) {
 // (suffix _hole_budget; the subdivided icosahedra kept their bytes), every
 // stream of the one before the coarser passes preferred low-error candidates
 // (suffix _two_way), and every stream of the one before the budget started at
-// two grid units and retried passes of less than a fifth (suffix _low_error).
+// two grid units and retried passes of less than 22% (suffix _low_error).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);

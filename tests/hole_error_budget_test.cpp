@@ -19,19 +19,13 @@ TEST(HoleErrorBudget, StartsAtTwoGridUnits) {
   EXPECT_DOUBLE_EQ(HoleErrorBudget(6).limit(), 2.0);
 }
 
-TEST(HoleErrorBudget, DoublesOnlyAfterAThinPass) {
+TEST(HoleErrorBudget, APassOfLessThan22PercentIsTooThinToKeep) {
   HoleErrorBudget budget(12);
-  EXPECT_FALSE(budget.afterPass(22, 100));  // 22%: a full pass
-  EXPECT_DOUBLE_EQ(budget.limit(), 2.0);
-  EXPECT_TRUE(budget.afterPass(21, 100));
-  EXPECT_DOUBLE_EQ(budget.limit(), 4.0);
-}
-
-TEST(HoleErrorBudget, APassOfLessThanAFifthIsTooThinToKeep) {
-  HoleErrorBudget budget(12);
-  EXPECT_FALSE(budget.tooThin(20, 100));
-  EXPECT_TRUE(budget.tooThin(19, 100));
+  EXPECT_FALSE(budget.tooThin(22, 100));
+  EXPECT_TRUE(budget.tooThin(21, 100));
   EXPECT_TRUE(budget.tooThin(0, 100));
+  budget.grow();
+  EXPECT_DOUBLE_EQ(budget.limit(), 4.0);
   while (!budget.unlimited()) budget.grow();
   EXPECT_FALSE(budget.tooThin(0, 100));  // with no limit left to raise, any pass is kept
 }
@@ -39,10 +33,8 @@ TEST(HoleErrorBudget, APassOfLessThanAFifthIsTooThinToKeep) {
 TEST(HoleErrorBudget, BecomesUnlimitedPastTheGrid) {
   HoleErrorBudget budget(6);  // 2, 4, 8, 16, 32, 64, 128; past 2^7: unlimited
   int growths = 0;
-  while (!budget.unlimited() && growths < 100) growths += budget.afterPass(0, 100) ? 1 : 0;
-  EXPECT_TRUE(budget.unlimited());
+  for (; !budget.unlimited() && growths < 100; ++growths) budget.grow();
   EXPECT_EQ(growths, 7);
-  EXPECT_FALSE(budget.afterPass(0, 100));
 }
 
 TEST(HoleErrorBudget, PrefersLowErrorsOnlyInTheCoarserPasses) {

@@ -19,10 +19,4 @@ double HoleErrorBudget::lowErrorLimit(size_t remaining, size_t vertices) const {
   return kLowErrorShare * limit_;
 }
 
-bool HoleErrorBudget::afterPass(size_t removed, size_t vertices) {
-  if (unlimited() || double(removed) >= kFullPassShare * double(vertices)) return false;
-  grow();
-  return true;
-}
-
 }  // namespace pwmesh

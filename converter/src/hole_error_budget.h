@@ -20,14 +20,14 @@
 // the chain's 1/16 point (cow 2.13 -> 1.34 times the chain's, fandisk 6.99 ->
 // 5.59). Starting at a fixed 4 units instead cost small meshes up to 9%.
 //
-// How it starts and grows (kStart, kRetryPassShare, kFullPassShare) was
-// measured again on the encoder of 0134afe, which started at a tenth of the
-// mean edge length and kept every pass of at least kMinRemovedPerLevel
-// vertices: on a CAD model like fandisk that start (8.5 units at Q12) admits
-// the curved regions' vertices beside the flat ones, so at 1,403 vertices its
-// level kept 919 vertices where the surface is flat within 5 degrees and 484
-// on curves and creases, where meshoptimizer's 1,402 keep 620 and 782, with a
-// quarter of the error.
+// How it starts and grows (kStart, kRetryPassShare) was measured again on
+// the encoder of 0134afe, which started at a tenth of the mean edge length,
+// kept every pass of at least kMinRemovedPerLevel vertices and doubled the
+// limit after a kept pass of less than a quarter: on a CAD model like fandisk
+// that start (8.5 units at Q12) admits the curved regions' vertices beside the
+// flat ones, so at 1,403 vertices its level kept 919 vertices where the
+// surface is flat within 5 degrees and 484 on curves and creases, where
+// meshoptimizer's 1,402 keep 620 and 782, with a quarter of the error.
 #pragma once
 
 #include <cstddef>
@@ -43,16 +43,15 @@ class HoleErrorBudget {
   // them and take out the gently curved ones instead).
   static constexpr double kStart = 2.0;
   // A pass that takes out less than this share of the vertices is tried again
-  // with the limit doubled, so that the limit is the smallest that still
-  // gives a fair level: a level that adds few vertices costs more bits per
-  // vertex it adds.
-  static constexpr double kRetryPassShare = 0.2;
-  // A kept pass that took out less than this share doubles the limit for the
-  // next pass. Against 0.25 (and no retry), at Q12: fandisk's error at the
-  // LOD chain's 1/16 point 2.47 -> 1.50 times the chain's, 2 -> 7 levels below
-  // the chain; the 30 streams of docs/sizes.md +0.63% (with 0.25 and the
-  // retry, +0.11% but fandisk no better).
-  static constexpr double kFullPassShare = 0.22;
+  // with the limit doubled, so that each pass runs at the smallest limit (from
+  // kStart up) that still gives a full level: a level that adds few vertices
+  // costs more bits per vertex it adds. Against 0134afe's rule, at Q12:
+  // fandisk's error at the LOD chain's 1/16 point 2.47 -> 1.74 times the
+  // chain's, 2 of 9 -> 6 of 10 levels below the chain; the 30 streams of
+  // docs/sizes.md +0.25%. A smaller share with the old doubling after a kept
+  // pass below 22% (0.2) gave fandisk 1.50 for +0.63%, and adaptive streams
+  // 0.6 to 2% larger (cow above the paper's Table 1.1).
+  static constexpr double kRetryPassShare = 0.22;
   // Once no more than kLowErrorPassShare of the mesh's vertices remain, a pass
   // prefers the candidates within kLowErrorShare of the limit
   // (SimplifierOptions::lowErrorLimit). Within a full pass the limit still
@@ -81,9 +80,6 @@ class HoleErrorBudget {
   bool tooThin(size_t removed, size_t vertices) const {
     return !unlimited() && double(removed) < kRetryPassShare * double(vertices);
   }
-  // After a pass took out `removed` of `vertices`: doubles the limit when
-  // that was less than kFullPassShare of them; true if it did.
-  bool afterPass(size_t removed, size_t vertices);
   // Doubles the limit (unlimited past the grid): for a pass that took out
   // too few vertices to keep, which is tried again.
   void grow();

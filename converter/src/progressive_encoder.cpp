@@ -454,15 +454,12 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
     simplifier.maxHoleError = holeBudget.limit();
     simplifier.lowErrorLimit = holeBudget.lowErrorLimit(remaining, geometryCount);
     std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
-    // A thin pass raises the budget; one that took out too few vertices
-    // (HoleErrorBudget::tooThin, or almost none) is tried again with it,
-    // until the budget is unlimited.
-    if (!simplifier.midpoints && !holeBudget.unlimited()) {
-      if (removed.size() < kMinRemovedPerLevel || holeBudget.tooThin(removed.size(), remaining)) {
-        holeBudget.grow();
-        continue;
-      }
-      holeBudget.afterPass(removed.size(), remaining);
+    // A pass that took out too few vertices (HoleErrorBudget::tooThin, or
+    // almost none) is tried again with a larger budget, until it is unlimited.
+    if (!simplifier.midpoints && !holeBudget.unlimited() &&
+        (removed.size() < kMinRemovedPerLevel || holeBudget.tooThin(removed.size(), remaining))) {
+      holeBudget.grow();
+      continue;
     }
     if (simplifier.midpoints) {
       if (firstMidpointPass == 0) firstMidpointPass = removed.size();
