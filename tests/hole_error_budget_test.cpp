@@ -117,5 +117,42 @@ TEST(HoleErrorBudget, ALowErrorLimitTakesTheFlatVerticesFirst) {
   EXPECT_GT(preferring.size(), 60u) << preferring.size() << " of " << n * n << " removed";  // the pass stays full
 }
 
+// A rough grid (every vertex up to 6 units off the plane): at the starting
+// limit of 2 units almost nothing may go, so the pass runs again under 4, 8,
+// ... until it takes out 22% of the vertices. It is then the very pass that a
+// fixed limit at the budget's final value gives.
+TEST(HoleErrorBudget, AThinPassIsTriedAgainUnderTheNextLimit) {
+  const int n = 21;
+  test::FlatGrid grid = flatGrid(n, 0, 0);
+  for (size_t v = 0; v < size_t(n) * n; ++v) grid.positions[3 * v + 2] = int32_t((v * 7919) % 13) - 6;
+  ASSERT_LT(simplified(grid, HoleErrorBudget::kStart).size(), size_t(0.22 * n * n));  // else nothing to retry
+
+  HoleErrorBudget budget(12);
+  std::vector<uint32_t> triangles = grid.triangles, wedges;
+  SimplifierOptions options;
+  options.budget = &budget;
+  options.liveVertices = size_t(n) * n;
+  options.meshVertices = size_t(n) * n;
+  options.minRemoved = 2;
+  const std::vector<RemovedVertex> retried = simplifyOnce(grid.positions, triangles, wedges, options);
+  EXPECT_GT(budget.limit(), HoleErrorBudget::kStart);
+  EXPECT_FALSE(budget.unlimited());
+  EXPECT_GE(retried.size(), size_t(0.22 * n * n));
+
+  // The same pass at a fixed limit: the retry left nothing of its failed tries behind.
+  std::vector<uint32_t> fixedTriangles = grid.triangles;
+  SimplifierOptions fixed;
+  fixed.maxHoleError = budget.limit();
+  fixed.lowErrorLimit = budget.lowErrorLimit(size_t(n) * n, size_t(n) * n);
+  const std::vector<RemovedVertex> direct = simplifyOnce(grid.positions, fixedTriangles, wedges, fixed);
+  ASSERT_EQ(retried.size(), direct.size());
+  for (size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_EQ(retried[i].vertex, direct[i].vertex);
+    EXPECT_EQ(retried[i].p1, direct[i].p1);
+    EXPECT_EQ(retried[i].p2, direct[i].p2);
+  }
+  EXPECT_EQ(triangles, fixedTriangles);
+}
+
 }  // namespace
 }  // namespace pwmesh

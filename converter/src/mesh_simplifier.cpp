@@ -471,21 +471,14 @@ std::vector<RemovedVertex> Simplifier::run() {
     ringVertices.insert(ringVertices.end(), ring.v, ring.v + ring.size);
   }
   ringBegin[vertexCount_] = static_cast<uint32_t>(ringVertices.size());
-  for (Candidate& c : candidates) {
-    c.neighbours = bestOption[c.v].error > options_.lowErrorLimit && !options_.midpoints ? kHighErrorNeighbours : 0;
+  for (Candidate& c : candidates)
     for (uint32_t j = ringBegin[c.v]; j < ringBegin[c.v + 1]; ++j) c.neighbours += isCandidate[ringVertices[j]];
-  }
-
   // A vertex whose removal would leave the surface far from it, for the size
   // of its ring (roughnessCap) or at all (maxHoleError), waits for a later
   // pass. Undoing a subdivision has no hole errors to weigh.
-  if (!options_.midpoints && candidates.size() > kMinCandidatesForCap) {
-    const double cap = roughnessCap(roughness);
-    size_t kept = 0;
-    for (size_t i = 0; i < candidates.size(); ++i)
-      if (roughness[i] <= cap && bestOption[candidates[i].v].error <= options_.maxHoleError) candidates[kept++] = candidates[i];
-    candidates.resize(kept);
-  }
+  const bool capped = !options_.midpoints && candidates.size() > kMinCandidatesForCap;
+  const double cap = capped ? roughnessCap(roughness) : 0.0;
+  HoleErrorBudget* budget = options_.midpoints ? nullptr : options_.budget;
 
   // Greedy independent set, fewest candidate neighbours first (then the
   // smallest score): removing a vertex locks its ring, so taking the least
@@ -501,18 +494,41 @@ std::vector<RemovedVertex> Simplifier::run() {
   // Undoing a subdivision, the coarse edges already fix which vertices can go
   // together, and the smallest score first saves 1 to 2% more (mannequin).
   const bool scoreFirst = options_.midpoints != nullptr;
-  std::sort(candidates.begin(), candidates.end(), [scoreFirst](const Candidate& a, const Candidate& b) {
-    if (!scoreFirst && a.neighbours != b.neighbours) return a.neighbours < b.neighbours;
-    return a.score != b.score ? a.score < b.score : a.v < b.v;
-  });
-  for (const Candidate& cand : candidates) {
-    if (state_[cand.v] != 0) continue;
-    ringOf(cand.v, ring);  // a candidate's ring walk succeeded before, on the same fans
-    if (tryRemove(cand.v, ring, bestOption[cand.v]) || options_.midpoints) continue;
-    // Rarely, an edge the best option needs was made by an earlier removal.
-    const int n = options(cand.v, ring, opts);
-    for (int j = 1; j < n; ++j)
-      if (tryRemove(cand.v, ring, opts[j])) break;
+  std::vector<Candidate> order;
+  for (;;) {
+    const double maxHoleError = budget ? budget->limit() : options_.maxHoleError;
+    const double lowErrorLimit = budget ? budget->lowErrorLimit(options_.liveVertices, options_.meshVertices) : options_.lowErrorLimit;
+    order.clear();
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      if (capped && (roughness[i] > cap || bestOption[candidates[i].v].error > maxHoleError)) continue;
+      Candidate c = candidates[i];
+      if (bestOption[c.v].error > lowErrorLimit && !options_.midpoints) c.neighbours += kHighErrorNeighbours;
+      order.push_back(c);
+    }
+    std::sort(order.begin(), order.end(), [scoreFirst](const Candidate& a, const Candidate& b) {
+      if (!scoreFirst && a.neighbours != b.neighbours) return a.neighbours < b.neighbours;
+      return a.score != b.score ? a.score < b.score : a.v < b.v;
+    });
+    for (const Candidate& cand : order) {
+      if (state_[cand.v] != 0) continue;
+      ringOf(cand.v, ring);  // a candidate's ring walk succeeded before, on the same fans
+      if (tryRemove(cand.v, ring, bestOption[cand.v]) || options_.midpoints) continue;
+      // Rarely, an edge the best option needs was made by an earlier removal.
+      const int n = options(cand.v, ring, opts);
+      for (int j = 1; j < n; ++j)
+        if (tryRemove(cand.v, ring, opts[j])) break;
+    }
+    if (!budget || budget->unlimited() ||
+        (removed_.size() >= options_.minRemoved && !budget->tooThin(removed_.size(), options_.liveVertices)))
+      break;
+    budget->grow();
+    // Undo the greedy's choices; the candidates and their options stand.
+    state_.assign(vertexCount_, 0);
+    deadFace_.assign(F, 0);
+    newTriangles_.clear();
+    newWedges_.clear();
+    newEdges_.clear();
+    removed_.clear();
   }
 
   std::vector<uint32_t> coarse, coarseWedges;

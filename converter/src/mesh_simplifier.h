@@ -12,6 +12,7 @@
 #include <limits>
 #include <vector>
 
+#include "hole_error_budget.h"
 #include "subdivision_midpoints.h"
 
 namespace pwmesh {
@@ -39,6 +40,15 @@ struct SimplifierOptions {
   // so that the independent set takes the flatter vertices first (see
   // lowErrorLimit in hole_error_budget.h). Not for midpoints.
   double lowErrorLimit = std::numeric_limits<double>::infinity();
+  // When set (general passes only), maxHoleError and lowErrorLimit come from
+  // the budget instead, and a pass that takes out fewer than minRemoved
+  // vertices, or too few of liveVertices (HoleErrorBudget::tooThin), is tried
+  // again under the budget's next limit, which the budget keeps. The retry
+  // weighs no candidate again: only the greedy runs anew.
+  HoleErrorBudget* budget = nullptr;
+  size_t liveVertices = 0;  // the mesh's vertices still in use
+  size_t meshVertices = 0;  // the full mesh's (for HoleErrorBudget::lowErrorLimit)
+  size_t minRemoved = 0;
 };
 
 constexpr int kHighErrorNeighbours = 2;

@@ -451,16 +451,14 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       if (misfitPasses > 0) simplifier.midpoints = nullptr;  // the subdivision is partly undone: on with the general analysis
     }
     std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges;
-    simplifier.maxHoleError = holeBudget.limit();
-    simplifier.lowErrorLimit = holeBudget.lowErrorLimit(remaining, geometryCount);
+    // A general pass that takes out too few vertices (HoleErrorBudget::tooThin,
+    // or almost none) is tried again under a larger budget, until it is
+    // unlimited: simplifyOnce does that itself.
+    simplifier.budget = &holeBudget;
+    simplifier.liveVertices = remaining;
+    simplifier.meshVertices = geometryCount;
+    simplifier.minRemoved = kMinRemovedPerLevel;
     std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
-    // A pass that took out too few vertices (HoleErrorBudget::tooThin, or
-    // almost none) is tried again with a larger budget, until it is unlimited.
-    if (!simplifier.midpoints && !holeBudget.unlimited() &&
-        (removed.size() < kMinRemovedPerLevel || holeBudget.tooThin(removed.size(), remaining))) {
-      holeBudget.grow();
-      continue;
-    }
     if (simplifier.midpoints) {
       if (firstMidpointPass == 0) firstMidpointPass = removed.size();
       if (removed.size() < std::max(kMinRemovedPerLevel, firstMidpointPass / 8)) {
