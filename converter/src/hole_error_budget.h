@@ -75,8 +75,8 @@ class HoleErrorBudget {
   double lowErrorLimit(size_t remaining, size_t vertices) const;
   bool unlimited() const { return limit_ == std::numeric_limits<double>::infinity(); }
   // Whether a pass that took out `removed` of `vertices` is too thin to keep
-  // under a finite limit: less than kRetryPassShare of them. The caller then
-  // grows the limit and tries the pass again.
+  // under a finite limit: less than kRetryPassShare of them. simplifyOnce
+  // then grows the limit and runs its greedy again (SimplifierOptions::budget).
   bool tooThin(size_t removed, size_t vertices) const {
     return !unlimited() && double(removed) < kRetryPassShare * double(vertices);
   }
