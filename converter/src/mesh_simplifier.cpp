@@ -42,6 +42,17 @@ class Simplifier {
   std::vector<RemovedVertex> run();
 
  private:
+  // Forgets every removal the greedy chose: no vertex locked or removed, no
+  // triangle dead, no new triangle or edge.
+  void resetGreedy() {
+    state_.assign(vertexCount_, 0);
+    deadFace_.assign(tris_.size() / 3, 0);
+    newTriangles_.clear();
+    newWedges_.clear();
+    newEdges_.clear();
+    removed_.clear();
+  }
+
   Vec3 point(uint32_t v) const { return {double(pos_[3 * v]), double(pos_[3 * v + 1]), double(pos_[3 * v + 2])}; }
   bool ringOf(uint32_t v, Ring& ring) const { return fans_.ringOf(v, ring); }
   // In the fine mesh (some triangle round one end holds the other: the fans
@@ -434,8 +445,7 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
 std::vector<RemovedVertex> Simplifier::run() {
   const size_t F = tris_.size() / 3;
   if (options_.wgc) markSharpVertices();
-  state_.assign(vertexCount_, 0);
-  deadFace_.assign(F, 0);
+  resetGreedy();
 
   // The candidates: every vertex that has a way out, scored by how far its
   // removal moves the surface.
@@ -522,13 +532,7 @@ std::vector<RemovedVertex> Simplifier::run() {
         (removed_.size() >= options_.minRemoved && !budget->tooThin(removed_.size(), options_.liveVertices)))
       break;
     budget->grow();
-    // Undo the greedy's choices; the candidates and their options stand.
-    state_.assign(vertexCount_, 0);
-    deadFace_.assign(F, 0);
-    newTriangles_.clear();
-    newWedges_.clear();
-    newEdges_.clear();
-    removed_.clear();
+    resetGreedy();  // the candidates and their options stand
   }
 
   std::vector<uint32_t> coarse, coarseWedges;

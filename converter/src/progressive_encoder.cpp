@@ -379,6 +379,12 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   if (midpointsFirst) midpoints = findSubdivisionMidpoints(triangles, geometryCount);
   simplifier.midpoints = midpoints.empty() ? nullptr : &midpoints;
   HoleErrorBudget holeBudget(options.quantBits);  // for the general passes
+  // A general pass that takes out too few vertices (HoleErrorBudget::tooThin,
+  // or almost none) is tried again under a larger budget, until it is
+  // unlimited: simplifyOnce does that itself.
+  simplifier.budget = &holeBudget;
+  simplifier.meshVertices = geometryCount;
+  simplifier.minRemoved = kMinRemovedPerLevel;
   size_t firstMidpointPass = 0;
   std::vector<std::vector<RemovedVertex>> passes;
   // Lifting runs with the analysis, fine to coarse (lifting_analysis.h); if a
@@ -451,13 +457,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
       if (misfitPasses > 0) simplifier.midpoints = nullptr;  // the subdivision is partly undone: on with the general analysis
     }
     std::vector<uint32_t> coarse = triangles, coarseWedges = cornerWedges;
-    // A general pass that takes out too few vertices (HoleErrorBudget::tooThin,
-    // or almost none) is tried again under a larger budget, until it is
-    // unlimited: simplifyOnce does that itself.
-    simplifier.budget = &holeBudget;
     simplifier.liveVertices = remaining;
-    simplifier.meshVertices = geometryCount;
-    simplifier.minRemoved = kMinRemovedPerLevel;
     std::vector<RemovedVertex> removed = simplifyOnce(grid, coarse, coarseWedges, simplifier);
     if (simplifier.midpoints) {
       if (firstMidpointPass == 0) firstMidpointPass = removed.size();
