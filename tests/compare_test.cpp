@@ -57,6 +57,10 @@ TEST(BdRate, DistortionAtRateInterpolatesAndCountsPointsBelow) {
   const CurveBelow c = pointsBelow(chain, {{1, 1e-9}, {4, 5e-4}, {8, 2e-4}});
   EXPECT_EQ(c.compared, 2);
   EXPECT_EQ(c.below, 1);
+  // The curve ends at 2e-4; at 8 the chain has 1e-4, less than that.
+  EXPECT_EQ(c.referenceBelowLast, 1);
+  // Ending at 5e-5, under the whole chain: nowhere is the chain below it.
+  EXPECT_EQ(pointsBelow(chain, {{4, 5e-4}, {8, 5e-5}}).referenceBelowLast, 0);
 }
 
 TEST(Compare, ReportAgainstDracoOnATorus) {
@@ -92,6 +96,7 @@ TEST(Compare, ReportAgainstDracoOnATorus) {
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"bdRateVsDraco\""), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"levelsBelowLodChain\""), std::string::npos);
+  EXPECT_NE(compareReportJson(*r, "torus").find("\"chainBelowFinal\""), std::string::npos);
   EXPECT_NE(compareReportJson(*r, "torus").find("\"adaptiveLevelsBelowLodChain\""), std::string::npos);
   // The lifted curve: the same levels, the same last level (lossless), a finite BD-rate.
   ASSERT_EQ(r->oursLifted.size(), r->ours.size());

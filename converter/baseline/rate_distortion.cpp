@@ -250,9 +250,12 @@ std::string compareReportJson(const CompareReport& r, const std::string& input) 
   j["bdRateVsDraco"] = optional(r.bdRateVsDraco);
   j["bdRateAdaptiveVsDraco"] = optional(r.bdRateAdaptiveVsDraco);
   j["bdRateLiftedVsDraco"] = optional(r.bdRateLiftedVsDraco);
-  j["levelsBelowLodChain"] = {{"compared", r.levelsBelowLodChain.compared}, {"below", r.levelsBelowLodChain.below}};
-  j["liftedLevelsBelowLodChain"] = {{"compared", r.liftedLevelsBelowLodChain.compared}, {"below", r.liftedLevelsBelowLodChain.below}};
-  j["adaptiveLevelsBelowLodChain"] = {{"compared", r.adaptiveLevelsBelowLodChain.compared}, {"below", r.adaptiveLevelsBelowLodChain.below}};
+  auto below = [](const CurveBelow& c) {
+    return nlohmann::json{{"compared", c.compared}, {"below", c.below}, {"chainBelowFinal", c.referenceBelowLast}};
+  };
+  j["levelsBelowLodChain"] = below(r.levelsBelowLodChain);
+  j["liftedLevelsBelowLodChain"] = below(r.liftedLevelsBelowLodChain);
+  j["adaptiveLevelsBelowLodChain"] = below(r.adaptiveLevelsBelowLodChain);
   j["bpvAtRmsDiag"] = {
       {"1e-3", {{"ours", reach(r.ours, 1e-3)}, {"oursLifted", reach(r.oursLifted, 1e-3)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-3)}, {"dracoCl10", reach(r.dracoCl10, 1e-3)}}},
       {"1e-4", {{"ours", reach(r.ours, 1e-4)}, {"oursLifted", reach(r.oursLifted, 1e-4)}, {"oursAdaptive", reach(r.oursAdaptive, 1e-4)}, {"dracoCl10", reach(r.dracoCl10, 1e-4)}}}};

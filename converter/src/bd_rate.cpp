@@ -107,6 +107,7 @@ CurveBelow pointsBelow(const std::vector<RatePoint>& reference, const std::vecto
     if (!d) continue;
     ++out.compared;
     if (x.distortion < *d) ++out.below;
+    if (*d < test.back().distortion) ++out.referenceBelowLast;
   }
   return out;
 }

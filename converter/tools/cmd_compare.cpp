@@ -63,6 +63,9 @@ void printHuman(const CompareReport& r, const std::string& input) {
   }
   std::printf("levels below the LOD chain at equal cumulative bytes: %d of the %d in its range\n", r.levelsBelowLodChain.below,
               r.levelsBelowLodChain.compared);
+  if (r.levelsBelowLodChain.referenceBelowLast > 0)
+    std::printf("  at %d of them the chain is already closer to the original than pwmesh's final level\n",
+                r.levelsBelowLodChain.referenceBelowLast);
   if (!r.oursLifted.empty())
     std::printf("lifted levels below the LOD chain: %d of the %d in its range; BD-rate vs Draco cl10 %s\n",
                 r.liftedLevelsBelowLodChain.below, r.liftedLevelsBelowLodChain.compared,
@@ -124,7 +127,9 @@ void runAll(const CompareArgs& args, Context& ctx) {
                    "bounding-box diagonal. BD-rate: average rate difference against Draco cl10's qp sweep at equal RMS "
                    "(negative: pwmesh needs fewer bits). Below LOD chain: of pwmesh's levels within the cumulative rates of the discrete "
                    "LOD chain (meshoptimizer simplification at 1/16, 1/8, ..., 1, each LOD Draco cl10 at Q), those with less error "
-                   "than the chain at the same cumulative rate; adaptive: the same count for the adaptive stream. Lifted: the same stream with the lifting update step (`--lifting`), "
+                   "than the chain at the same cumulative rate (\"k beyond reach\": at k of them the chain is already closer to the original "
+                   "than pwmesh's final level, the mesh quantized at Q, so that no level short of the final can be expected below it); "
+                   "adaptive: the same count for the adaptive stream. Lifted: the same stream with the lifting update step (`--lifting`), "
                    "its size against the unlifted one, its BD-rate and its levels below the LOD chain. Speeds are medians of this "
                    "run, single thread.\n\n"
                    "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | below LOD chain | adaptive: below LOD chain | lifted: size | lifted: BD-rate | lifted: below LOD chain | decode Mtri/s | vs cl7 |\n"
@@ -157,7 +162,10 @@ void runAll(const CompareArgs& args, Context& ctx) {
           " | " + (d7 ? fmt("%.2f", d7->bpv) : "-") + " | " + (d10 ? fmt("%.2f", d10->bpv) : "-") + " | " +
           (d10 ? fmt("%.2f", ours / d10->bpv) : "-") + " | " + (r->bdRateVsDraco ? fmt("%+.1f%%", *r->bdRateVsDraco) : "n/a") + " | " +
           (r->bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r->bdRateAdaptiveVsDraco) : "n/a") + " | " +
-          std::to_string(r->levelsBelowLodChain.below) + " of " + std::to_string(r->levelsBelowLodChain.compared) + " | " +
+          std::to_string(r->levelsBelowLodChain.below) + " of " + std::to_string(r->levelsBelowLodChain.compared) +
+          (r->levelsBelowLodChain.referenceBelowLast > 0 ? ", " + std::to_string(r->levelsBelowLodChain.referenceBelowLast) + " beyond reach"
+                                                         : std::string()) +
+          " | " +
           (r->oursAdaptive.empty() ? std::string("-")
                                    : std::to_string(r->adaptiveLevelsBelowLodChain.below) + " of " +
                                          std::to_string(r->adaptiveLevelsBelowLodChain.compared)) +

@@ -28,9 +28,15 @@ std::optional<double> distortionAtRate(const std::vector<RatePoint>& curve, doub
 // Of the points of `test` within the range of rates of `reference`: how many
 // there are, and at how many `test` has less distortion than `reference` at
 // the same rate (a progressive stream's levels against a discrete LOD chain).
+// `referenceBelowLast` counts those compared points at whose rate `reference`
+// already has less distortion than test's last point: a stream lossless at Q
+// ends on the quantized mesh, and where a chain of simplified meshes at the
+// same Q sits closer to the original than that mesh does, none of its levels
+// short of the final can be expected below the chain.
 struct CurveBelow {
   int compared = 0;
   int below = 0;
+  int referenceBelowLast = 0;
 };
 CurveBelow pointsBelow(const std::vector<RatePoint>& reference, const std::vector<RatePoint>& test);
 
