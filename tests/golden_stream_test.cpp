@@ -140,7 +140,9 @@ TEST(GoldenStream, AdaptiveSphere) {
 // (suffix _hole_budget; the subdivided icosahedra kept their bytes), every
 // stream of the one before the coarser passes preferred low-error candidates
 // (suffix _two_way), and every stream of the one before the budget started at
-// two grid units and retried passes of less than 22% (suffix _low_error).
+// two grid units and retried passes of less than 22% (suffix _low_error), and
+// the one grid stream that changed when coarse passes under a small limit
+// were kept from 12% (grid_q10_wgc_two_unit; the others kept their bytes).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
@@ -160,6 +162,7 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   expectDecodesTo(earlierEncoderPath("torus_texcoord_lifted_q12_hole_budget.pwm"), torus);
   expectDecodesTo(earlierEncoderPath("sphere_lifted_q12_hole_budget.pwm"), sphere);
   expectDecodesTo(earlierEncoderPath("grid_q10_wgc_hole_budget.pwm"), grid);
+  expectDecodesTo(earlierEncoderPath("grid_q10_wgc_two_unit.pwm"), grid);
   // Adaptive precision is lossy, but a vertex's precision comes from its
   // nearest neighbour in the final mesh, not from the analysis: the earlier
   // streams decode to the same mesh as the current one.

@@ -21,13 +21,26 @@ TEST(HoleErrorBudget, StartsAtTwoGridUnits) {
 
 TEST(HoleErrorBudget, APassOfLessThan22PercentIsTooThinToKeep) {
   HoleErrorBudget budget(12);
-  EXPECT_FALSE(budget.tooThin(22, 100));
-  EXPECT_TRUE(budget.tooThin(21, 100));
-  EXPECT_TRUE(budget.tooThin(0, 100));
+  EXPECT_FALSE(budget.tooThin(22, 100, 100));
+  EXPECT_TRUE(budget.tooThin(21, 100, 100));
+  EXPECT_TRUE(budget.tooThin(0, 100, 100));
+  EXPECT_TRUE(budget.tooThin(20, 100, 399));  // more than a quarter of the mesh left: not a coarse pass
   budget.grow();
   EXPECT_DOUBLE_EQ(budget.limit(), 4.0);
   while (!budget.unlimited()) budget.grow();
-  EXPECT_FALSE(budget.tooThin(0, 100));  // with no limit left to raise, any pass is kept
+  EXPECT_FALSE(budget.tooThin(0, 100, 100));  // with no limit left to raise, any pass is kept
+}
+
+TEST(HoleErrorBudget, ACoarsePassUnderASmallLimitIsKeptFrom12Percent) {
+  HoleErrorBudget budget(12);  // limits 2, 4, 8 are small
+  for (int i = 0; i < 3; ++i, budget.grow()) {
+    SCOPED_TRACE(budget.limit());
+    EXPECT_FALSE(budget.tooThin(12, 100, 400));  // a quarter of the mesh left
+    EXPECT_TRUE(budget.tooThin(11, 100, 400));
+  }
+  EXPECT_DOUBLE_EQ(budget.limit(), 16.0);  // past kThinPassLimit: full passes again
+  EXPECT_TRUE(budget.tooThin(12, 100, 400));
+  EXPECT_FALSE(budget.tooThin(22, 100, 400));
 }
 
 TEST(HoleErrorBudget, BecomesUnlimitedPastTheGrid) {
@@ -152,6 +165,30 @@ TEST(HoleErrorBudget, AThinPassIsTriedAgainUnderTheNextLimit) {
     EXPECT_EQ(retried[i].p2, direct[i].p2);
   }
   EXPECT_EQ(triangles, fixedTriangles);
+}
+
+// The same rough grid as what is left of a mesh four times its size: a coarse
+// pass, kept once it takes out 12%, so the limit stops growing earlier.
+TEST(HoleErrorBudget, ACoarsePassStopsRaisingTheLimitAt12Percent) {
+  const int n = 21;
+  const size_t live = size_t(n) * n;
+  test::FlatGrid grid = flatGrid(n, 0, 0);
+  for (size_t v = 0; v < live; ++v) grid.positions[3 * v + 2] = int32_t((v * 7919) % 13) - 6;
+  auto pass = [&](HoleErrorBudget& budget, size_t meshVertices) {
+    std::vector<uint32_t> triangles = grid.triangles, wedges;
+    SimplifierOptions options;
+    options.budget = &budget;
+    options.liveVertices = live;
+    options.meshVertices = meshVertices;
+    options.minRemoved = 2;
+    return simplifyOnce(grid.positions, triangles, wedges, options).size();
+  };
+  HoleErrorBudget full(12), coarse(12);
+  const size_t fullRemoved = pass(full, live), coarseRemoved = pass(coarse, 4 * live);
+  EXPECT_GE(coarseRemoved, size_t(0.12 * double(live)));
+  EXPECT_LT(coarseRemoved, fullRemoved);
+  EXPECT_LT(coarse.limit(), full.limit());
+  EXPECT_LE(coarse.limit(), HoleErrorBudget::kThinPassLimit);
 }
 
 }  // namespace

@@ -52,6 +52,23 @@ class HoleErrorBudget {
   // pass below 22% (0.2) gave fandisk 1.50 for +0.63%, and adaptive streams
   // 0.6 to 2% larger (cow above the paper's Table 1.1).
   static constexpr double kRetryPassShare = 0.22;
+  // In the coarse passes (at most kCoarsePassShare of the mesh's vertices
+  // left) under a limit of at most kThinPassLimit grid units, a pass is kept
+  // from kThinRetryPassShare on. There the last vertices of the flat regions
+  // go, and an independent set takes at most about a third of them per pass:
+  // asking for 22% doubled the limit and took curved vertices beside them, so
+  // the coarse levels thinned flat and curved regions alike. Against the
+  // 22% rule everywhere (1b9e854), on fandisk, cow, horse, feline and
+  // armadillo at Q12: error at the LOD chain's 1/16 point 1.74, 1.35, 1.28,
+  // 1.36, 1.19 -> 1.32, 1.35, 1.14, 1.17, 1.15 times the chain's, 36 of 50 ->
+  // 42 of 57 levels below it, mean BD-rate against Draco cl10 -57.1% ->
+  // -57.7% (Q10 -70.9% -> -72.0%); the 30 streams of docs/sizes.md +0.52%
+  // (Q10 +0.70%, Q12 +0.34%), since a level that adds few vertices costs more
+  // bits per vertex. Without the limit on the limit, +1.0% and cow's adaptive
+  // stream above the paper's Table 1.1 (22.74 bpv); a limit of 16, +0.64%.
+  static constexpr double kCoarsePassShare = 0.25;
+  static constexpr double kThinPassLimit = 8.0;
+  static constexpr double kThinRetryPassShare = 0.12;
   // Once no more than kLowErrorPassShare of the mesh's vertices remain, a pass
   // prefers the candidates within kLowErrorShare of the limit
   // (SimplifierOptions::lowErrorLimit). Within a full pass the limit still
@@ -74,12 +91,12 @@ class HoleErrorBudget {
   // prefers its candidates (infinite: no preference).
   double lowErrorLimit(size_t remaining, size_t vertices) const;
   bool unlimited() const { return limit_ == std::numeric_limits<double>::infinity(); }
-  // Whether a pass that took out `removed` of `vertices` is too thin to keep
-  // under a finite limit: less than kRetryPassShare of them. simplifyOnce
-  // then grows the limit and runs its greedy again (SimplifierOptions::budget).
-  bool tooThin(size_t removed, size_t vertices) const {
-    return !unlimited() && double(removed) < kRetryPassShare * double(vertices);
-  }
+  // Whether a pass that took out `removed` of the `live` vertices left of
+  // the mesh's `vertices` is too thin to keep under a finite limit: less than
+  // kRetryPassShare of them (kThinRetryPassShare in a coarse pass under a
+  // small limit). simplifyOnce then grows the limit and runs its greedy again
+  // (SimplifierOptions::budget).
+  bool tooThin(size_t removed, size_t live, size_t vertices) const;
   // Doubles the limit (unlimited past the grid): for a pass that took out
   // too few vertices to keep, which is tried again.
   void grow();

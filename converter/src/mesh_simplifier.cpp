@@ -529,7 +529,7 @@ std::vector<RemovedVertex> Simplifier::run() {
         if (tryRemove(cand.v, ring, opts[j])) break;
     }
     if (!budget || budget->unlimited() ||
-        (removed_.size() >= options_.minRemoved && !budget->tooThin(removed_.size(), options_.liveVertices)))
+        (removed_.size() >= options_.minRemoved && !budget->tooThin(removed_.size(), options_.liveVertices, options_.meshVertices)))
       break;
     budget->grow();
     resetGreedy();  // the candidates and their options stand

@@ -47,7 +47,7 @@ struct SimplifierOptions {
   // weighs no candidate again: only the greedy runs anew.
   HoleErrorBudget* budget = nullptr;
   size_t liveVertices = 0;  // the mesh's vertices still in use
-  size_t meshVertices = 0;  // the full mesh's (for HoleErrorBudget::lowErrorLimit)
+  size_t meshVertices = 0;  // the full mesh's (for HoleErrorBudget::lowErrorLimit and tooThin)
   size_t minRemoved = 0;
 };
 
