@@ -130,24 +130,39 @@ TEST(HoleErrorBudget, ALowErrorLimitTakesTheFlatVerticesFirst) {
   EXPECT_GT(preferring.size(), 60u) << preferring.size() << " of " << n * n << " removed";  // the pass stays full
 }
 
-// A rough grid (every vertex up to 6 units off the plane): at the starting
-// limit of 2 units almost nothing may go, so the pass runs again under 4, 8,
-// ... until it takes out 22% of the vertices. It is then the very pass that a
-// fixed limit at the budget's final value gives.
+// The flat grid with every vertex up to 6 units off the plane: at the
+// starting limit of 2 units almost nothing may go.
+test::FlatGrid roughGrid(int n) {
+  test::FlatGrid grid = flatGrid(n, 0, 0);
+  for (size_t v = 0; v < size_t(n) * size_t(n); ++v) grid.positions[3 * v + 2] = int32_t((v * 7919) % 13) - 6;
+  return grid;
+}
+
+// One pass over all of `grid` under `budget`, as the encoder runs it when the
+// mesh has `meshVertices` vertices; `triangles` becomes the coarse mesh.
+std::vector<RemovedVertex> budgetedPass(const test::FlatGrid& grid, HoleErrorBudget& budget, size_t meshVertices,
+                                        std::vector<uint32_t>& triangles) {
+  triangles = grid.triangles;
+  std::vector<uint32_t> wedges;
+  SimplifierOptions options;
+  options.budget = &budget;
+  options.liveVertices = grid.positions.size() / 3;
+  options.meshVertices = meshVertices;
+  options.minRemoved = 2;
+  return simplifyOnce(grid.positions, triangles, wedges, options);
+}
+
+// On the rough grid the pass runs again under 4, 8, ... until it takes out
+// 22% of the vertices. It is then the very pass that a fixed limit at the
+// budget's final value gives.
 TEST(HoleErrorBudget, AThinPassIsTriedAgainUnderTheNextLimit) {
   const int n = 21;
-  test::FlatGrid grid = flatGrid(n, 0, 0);
-  for (size_t v = 0; v < size_t(n) * n; ++v) grid.positions[3 * v + 2] = int32_t((v * 7919) % 13) - 6;
+  const test::FlatGrid grid = roughGrid(n);
   ASSERT_LT(simplified(grid, HoleErrorBudget::kStart).size(), size_t(0.22 * n * n));  // else nothing to retry
 
   HoleErrorBudget budget(12);
-  std::vector<uint32_t> triangles = grid.triangles, wedges;
-  SimplifierOptions options;
-  options.budget = &budget;
-  options.liveVertices = size_t(n) * n;
-  options.meshVertices = size_t(n) * n;
-  options.minRemoved = 2;
-  const std::vector<RemovedVertex> retried = simplifyOnce(grid.positions, triangles, wedges, options);
+  std::vector<uint32_t> triangles, wedges;
+  const std::vector<RemovedVertex> retried = budgetedPass(grid, budget, size_t(n) * n, triangles);
   EXPECT_GT(budget.limit(), HoleErrorBudget::kStart);
   EXPECT_FALSE(budget.unlimited());
   EXPECT_GE(retried.size(), size_t(0.22 * n * n));
@@ -172,19 +187,11 @@ TEST(HoleErrorBudget, AThinPassIsTriedAgainUnderTheNextLimit) {
 TEST(HoleErrorBudget, ACoarsePassStopsRaisingTheLimitAt12Percent) {
   const int n = 21;
   const size_t live = size_t(n) * n;
-  test::FlatGrid grid = flatGrid(n, 0, 0);
-  for (size_t v = 0; v < live; ++v) grid.positions[3 * v + 2] = int32_t((v * 7919) % 13) - 6;
-  auto pass = [&](HoleErrorBudget& budget, size_t meshVertices) {
-    std::vector<uint32_t> triangles = grid.triangles, wedges;
-    SimplifierOptions options;
-    options.budget = &budget;
-    options.liveVertices = live;
-    options.meshVertices = meshVertices;
-    options.minRemoved = 2;
-    return simplifyOnce(grid.positions, triangles, wedges, options).size();
-  };
+  const test::FlatGrid grid = roughGrid(n);
   HoleErrorBudget full(12), coarse(12);
-  const size_t fullRemoved = pass(full, live), coarseRemoved = pass(coarse, 4 * live);
+  std::vector<uint32_t> triangles;
+  const size_t fullRemoved = budgetedPass(grid, full, live, triangles).size();
+  const size_t coarseRemoved = budgetedPass(grid, coarse, 4 * live, triangles).size();
   EXPECT_GE(coarseRemoved, size_t(0.12 * double(live)));
   EXPECT_LT(coarseRemoved, fullRemoved);
   EXPECT_LT(coarse.limit(), full.limit());

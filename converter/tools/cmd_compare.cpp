@@ -37,6 +37,14 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// A "below LOD chain" cell of the --all table: "b of c", and for the uniform
+// curve how many of those levels are beyond reach (CurveBelow::referenceBelowLast).
+std::string belowCell(const CurveBelow& c, bool beyondReach) {
+  std::string cell = std::to_string(c.below) + " of " + std::to_string(c.compared);
+  if (beyondReach && c.referenceBelowLast > 0) cell += ", " + std::to_string(c.referenceBelowLast) + " beyond reach";
+  return cell;
+}
+
 void printHuman(const CompareReport& r, const std::string& input) {
   std::printf("%s: %u vertices, %u triangles, Q=%d\n", input.c_str(), r.vertices, r.triangles, r.quant);
   std::printf("pwmesh levels (cumulative):\n%8s %10s %8s %12s %12s\n", "level", "vertices", "bpv", "rms/diag", "hausdorff/diag");
@@ -162,19 +170,12 @@ void runAll(const CompareArgs& args, Context& ctx) {
           " | " + (d7 ? fmt("%.2f", d7->bpv) : "-") + " | " + (d10 ? fmt("%.2f", d10->bpv) : "-") + " | " +
           (d10 ? fmt("%.2f", ours / d10->bpv) : "-") + " | " + (r->bdRateVsDraco ? fmt("%+.1f%%", *r->bdRateVsDraco) : "n/a") + " | " +
           (r->bdRateAdaptiveVsDraco ? fmt("%+.1f%%", *r->bdRateAdaptiveVsDraco) : "n/a") + " | " +
-          std::to_string(r->levelsBelowLodChain.below) + " of " + std::to_string(r->levelsBelowLodChain.compared) +
-          (r->levelsBelowLodChain.referenceBelowLast > 0 ? ", " + std::to_string(r->levelsBelowLodChain.referenceBelowLast) + " beyond reach"
-                                                         : std::string()) +
-          " | " +
-          (r->oursAdaptive.empty() ? std::string("-")
-                                   : std::to_string(r->adaptiveLevelsBelowLodChain.below) + " of " +
-                                         std::to_string(r->adaptiveLevelsBelowLodChain.compared)) +
-          " | " +
+          belowCell(r->levelsBelowLodChain, true) + " | " +
+          (r->oursAdaptive.empty() ? std::string("-") : belowCell(r->adaptiveLevelsBelowLodChain, false)) + " | " +
           (r->oursLifted.empty() ? std::string("- | - | -")
                                  : fmt("%+.1f%%", 100 * r->liftedBpvIncrease) + " | " +
                                        (r->bdRateLiftedVsDraco ? fmt("%+.1f%%", *r->bdRateLiftedVsDraco) : "n/a") + " | " +
-                                       std::to_string(r->liftedLevelsBelowLodChain.below) + " of " +
-                                       std::to_string(r->liftedLevelsBelowLodChain.compared)) +
+                                       belowCell(r->liftedLevelsBelowLodChain, false)) +
           " | " + fmt("%.2f", s.triangles / (s.oursDecodeMs * 1e3)) + " | " + fmt("%.2fx", s.dracoCl7DecodeMs / s.oursDecodeMs) + " |\n";
     std::fprintf(stderr, "compare: %s done\n", stem.c_str());
   }
