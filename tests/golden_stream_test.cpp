@@ -142,11 +142,13 @@ TEST(GoldenStream, AdaptiveSphere) {
 // (suffix _two_way), and every stream of the one before the budget started at
 // two grid units and retried passes of less than 22% (suffix _low_error), and
 // the one grid stream that changed when coarse passes under a small limit
-// were kept from 12% (grid_q10_wgc_two_unit; the others kept their bytes).
+// were kept from 12% (grid_q10_wgc_two_unit; the others kept their bytes),
+// and every stream of the one before the hole error weighed the vertices a
+// candidate stands for (suffix _thin_pass).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
-  for (const char* suffix : {"", "_roughness_cap", "_two_way", "_low_error"}) {
+  for (const char* suffix : {"", "_roughness_cap", "_two_way", "_low_error", "_thin_pass"}) {
     auto path = [suffix](const std::string& stem) { return earlierEncoderPath(stem + suffix + ".pwm"); };
     expectDecodesTo(path("torus_q12"), torus);
     expectDecodesTo(path("torus_texcoord_q12"), torus);
@@ -171,7 +173,7 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
   for (const char* name :
        {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm", "sphere_adaptive_two_way.pwm",
-        "sphere_adaptive_low_error.pwm"}) {
+        "sphere_adaptive_low_error.pwm", "sphere_adaptive_thin_pass.pwm"}) {
     SCOPED_TRACE(name);
     const std::vector<uint8_t> earlier = test::readBytes(earlierEncoderPath(name));
     codec::StreamDecoder a;

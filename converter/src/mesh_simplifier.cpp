@@ -5,6 +5,7 @@
 #include <limits>
 #include <unordered_set>
 
+#include "carried_vertices.h"
 #include "edge_key.h"
 #include "pwmesh/codec/format.h"
 #include "pwmesh/point_triangle_distance.h"
@@ -74,13 +75,18 @@ class Simplifier {
     double score;
     int i, s;
     double error = 0;  // holeError's part of the score (options() fills it)
+    bool weighed = false;  // whether error is set
     static bool before(const Option& a, const Option& b) {
       return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
     }
   };
   // The options, best first: splitOptions' midpoint distances plus the
   // surface error of each (holeError), both in grid units.
-  int options(uint32_t v, const Ring& ring, Option* out) const;
+  // The vertices v stands for are weighed only when the best option's own
+  // error is within carriedWithin (a candidate over the budget waits anyway;
+  // run() weighs them if the budget grows past that error).
+  int options(uint32_t v, const Ring& ring, Option* out,
+              double carriedWithin = std::numeric_limits<double>::infinity()) const;
   int splitOptions(uint32_t v, const Ring& ring, Option* out) const;
   // The one option along v's coarse edge in options_.midpoints, if v has one
   // and it is an option.
@@ -109,6 +115,8 @@ class Simplifier {
     int planeCount = 0;
   };
   void starOf(uint32_t v, Star& out) const;
+  // The distance from u to v's star (its triangles).
+  double distanceToStar(uint32_t u, const Star& star) const;
   // How far the hole's new triangles under `option` lie from the surface they
   // replace, both ways: v's distance to them, and the largest distance from a
   // new triangle's centroid to v's old triangles (a new triangle can leave the
@@ -120,6 +128,10 @@ class Simplifier {
   // unlimited budget or with too few candidates for the cap (skipping it there
   // too cost cow's Q12 BD-rate 7 points).
   double holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const;
+  // option.error, or more: kCarriedWeight times the most that the hole's new
+  // triangles move a vertex v stands for away from the surface (beyond its
+  // distance to v's star, carriedOld_).
+  double carriedError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const;
   // The mean distance from v to its ring's vertices (1 when they all coincide with v).
   double meanSpoke(uint32_t v, const Ring& ring) const;
   bool tryRemove(uint32_t v, const Ring& ring, const Option& option);
@@ -139,6 +151,7 @@ class Simplifier {
   std::vector<uint32_t> newTriangles_;
   std::vector<RemovedVertex> removed_;
   mutable std::vector<uint32_t> holeTriangles_;  // holeError's scratch
+  mutable std::vector<double> carriedOld_;       // carriedError's: each carried vertex's distance to the star (-1: not yet)
 };
 
 void Simplifier::markSharpVertices() {
@@ -187,7 +200,7 @@ bool Simplifier::passesWgc(uint32_t v, uint32_t p1, uint32_t p2) const {
   return std::sqrt(dot(x, x)) / e2 < options_.wgcThreshold;
 }
 
-int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
+int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carriedWithin) const {
   const int n = splitOptions(v, ring, out);
   if (n > 0) {
     // The error only adds, so an option whose midpoint score alone is no
@@ -199,10 +212,30 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out) const {
     for (int j = 0; j < n; ++j) {
       if (out[j].score >= best) continue;
       out[j].error = holeError(v, ring, out[j], star);
+      out[j].weighed = true;
       out[j].score += out[j].error;
       best = std::min(best, out[j].score);
     }
     std::sort(out, out + n, Option::before);
+    // The vertices v stands for can only raise an option's error, so in the
+    // order above, once an option's score so far is past the best total, no
+    // later one can come first either.
+    if (options_.carried && !options_.carried->of(v).empty() && out[0].error <= carriedWithin) {
+      carriedOld_.clear();
+      best = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < n && out[j].score <= best; ++j) {
+        if (!out[j].weighed) {
+          out[j].error = holeError(v, ring, out[j], star);
+          out[j].weighed = true;
+          out[j].score += out[j].error;
+        }
+        const double error = carriedError(v, ring, out[j], star);
+        out[j].score += error - out[j].error;
+        out[j].error = error;
+        best = std::min(best, out[j].score);
+      }
+      std::sort(out, out + n, Option::before);
+    }
   }
   return n;
 }
@@ -242,6 +275,65 @@ void Simplifier::starOf(uint32_t v, Star& out) const {
     const Vec3 unit = length > 0 ? Vec3{n.x / length, n.y / length, n.z / length} : Vec3{0, 0, 0};
     out.planes[out.planeCount++] = {f, unit, dot(unit, a), {(a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3, (a.z + b.z + c.z) / 3}};
   }
+}
+
+double Simplifier::distanceToStar(uint32_t u, const Star& star) const {
+  // As in holeError: the triangle whose centroid is nearest first, then only
+  // those whose plane is nearer than the best so far.
+  auto at = [&](uint32_t w) { return Vec3d{double(pos_[3 * w]), double(pos_[3 * w + 1]), double(pos_[3 * w + 2])}; };
+  const Vec3d q = at(u);
+  int first = 0;
+  double firstGap = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < star.planeCount; ++j) {
+    const Vec3 d{star.planes[j].centroid.x - q.x, star.planes[j].centroid.y - q.y, star.planes[j].centroid.z - q.z};
+    if (dot(d, d) < firstGap) firstGap = dot(d, d), first = j;
+  }
+  auto distanceTo = [&](const Star::Plane& p) {
+    return closestPointOnTriangle(q, at(p.corners[0]), at(p.corners[1]), at(p.corners[2])).squaredDistance;
+  };
+  double nearest = star.planeCount ? distanceTo(star.planes[first]) : std::numeric_limits<double>::infinity();
+  for (int j = 0; j < star.planeCount; ++j) {
+    if (j == first) continue;
+    const Star::Plane& p = star.planes[j];
+    const double off = p.unit.x * q.x + p.unit.y * q.y + p.unit.z * q.z - p.offset;
+    if (off * off > nearest * (1 + 1e-9) + 1e-9) continue;
+    nearest = std::min(nearest, distanceTo(p));
+  }
+  return std::sqrt(nearest);
+}
+
+double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
+  double error = option.error;
+  if (error == std::numeric_limits<double>::infinity()) return error;
+  Sides sides;
+  sidesOf(ring, option, sides);
+  holeTriangles_.clear();
+  zigzagTriangulate(sides.x, nullptr, sides.nx - 2, holeTriangles_, nullptr);
+  if (sides.ny) zigzagTriangulate(sides.y, nullptr, sides.ny - 2, holeTriangles_, nullptr);
+  auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
+  // Only how much further from the surface the new triangles put a vertex
+  // counts, since one that lies beyond v's star is about as far from its
+  // triangles as from the hole's.
+  const std::vector<uint32_t>& carried = options_.carried->of(v);
+  if (carriedOld_.size() != carried.size()) carriedOld_.assign(carried.size(), -1);
+  for (size_t i = 0; i < carried.size(); ++i) {
+    const Vec3d q = at(carried[i]);
+    auto toNewWithin = [&](double enough, double toNew, size_t t) {
+      // A new triangle this near already keeps the vertex from raising the error.
+      for (; t < holeTriangles_.size() && toNew > enough * enough; t += 3)
+        toNew = std::min(toNew, closestPointOnTriangle(q, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
+      return toNew;
+    };
+    // First as if the vertex were on v's star, which its distance there (the
+    // costlier half, kept for the other options) can only loosen.
+    const double floor = error / kCarriedWeight;
+    double toNew = toNewWithin(floor, std::numeric_limits<double>::infinity(), 0);
+    if (toNew <= floor * floor) continue;
+    if (carriedOld_[i] < 0) carriedOld_[i] = distanceToStar(carried[i], star);
+    toNew = toNewWithin(floor + carriedOld_[i], toNew, 0);
+    error = std::max(error, kCarriedWeight * (std::sqrt(toNew) - carriedOld_[i]));
+  }
+  return error;
 }
 
 double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
@@ -469,11 +561,17 @@ std::vector<RemovedVertex> Simplifier::run() {
   std::vector<uint32_t> ringBegin(vertexCount_ + 1, 0), ringVertices;
   Ring ring;
   Option opts[kMaxRing * (kMaxRing - 3) / 2 + 1];
+  // Candidates over the starting limit have not weighed the vertices they
+  // stand for: a grown limit weighs them before the greedy runs again.
+  const double startLimit = options_.midpoints ? std::numeric_limits<double>::infinity()
+                                               : (options_.budget ? options_.budget->limit() : options_.maxHoleError);
+  std::vector<uint8_t> unweighedCarried(vertexCount_, 0);
   for (uint32_t v = 0; v < vertexCount_; ++v) {
     ringBegin[v] = static_cast<uint32_t>(ringVertices.size());
     if (fans_.isolated(v) || !ringOf(v, ring)) continue;
-    const int n = options_.midpoints ? alongCoarseEdge(v, ring, opts) : options(v, ring, opts);
+    const int n = options_.midpoints ? alongCoarseEdge(v, ring, opts) : options(v, ring, opts, startLimit);
     if (n == 0) continue;
+    unweighedCarried[v] = options_.carried && !options_.midpoints && opts[0].error > startLimit && !options_.carried->of(v).empty();
     candidates.push_back({opts[0].score, v, 0});
     bestOption[v] = opts[0];
     if (!options_.midpoints) roughness.push_back(opts[0].error / meanSpoke(v, ring));
@@ -533,6 +631,16 @@ std::vector<RemovedVertex> Simplifier::run() {
       break;
     budget->grow();
     resetGreedy();  // the candidates and their options stand
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      const uint32_t v = candidates[i].v;
+      if (!unweighedCarried[v] || bestOption[v].error > budget->limit()) continue;
+      unweighedCarried[v] = 0;
+      ringOf(v, ring);
+      options(v, ring, opts);
+      bestOption[v] = opts[0];
+      candidates[i].score = opts[0].score;
+      roughness[i] = opts[0].error / meanSpoke(v, ring);
+    }
   }
 
   std::vector<uint32_t> coarse, coarseWedges;

@@ -25,6 +25,8 @@ struct RemovedVertex {
   uint32_t wedgeX = 0, wedgeY = 0;  // the vertex's wedge on each side (equal unless a seam runs p1-c-p2)
 };
 
+class CarriedVertices;
+
 struct SimplifierOptions {
   bool wgc = false;             // Wavelet Geometric Criterion: keep sharp features
   double wgcThreshold = 0.25;   // |w x e| / |e|^2 must stay below this for sharp vertices
@@ -49,6 +51,10 @@ struct SimplifierOptions {
   size_t liveVertices = 0;  // the mesh's vertices still in use
   size_t meshVertices = 0;  // the full mesh's (for HoleErrorBudget::lowErrorLimit and tooThin)
   size_t minRemoved = 0;
+  // When set, a candidate's hole error also weighs how much further its
+  // removal moves the vertices it stands for from the surface, times
+  // kCarriedWeight (carried_vertices.h).
+  const CarriedVertices* carried = nullptr;
 };
 
 constexpr int kHighErrorNeighbours = 2;

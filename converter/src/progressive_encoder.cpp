@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "adaptive_precision.h"
+#include "carried_vertices.h"
 #include "coefficient_cost.h"
 #include "edge_key.h"
 #include "hole_error_budget.h"
@@ -385,6 +386,8 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   simplifier.budget = &holeBudget;
   simplifier.meshVertices = geometryCount;
   simplifier.minRemoved = kMinRemovedPerLevel;
+  CarriedVertices carried(geometryCount);
+  simplifier.carried = &carried;
   size_t firstMidpointPass = 0;
   std::vector<std::vector<RemovedVertex>> passes;
   // Lifting runs with the analysis, fine to coarse (lifting_analysis.h); if a
@@ -417,6 +420,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
                       std::unique_ptr<SubdivisionPass> subdivision) -> Status {
     PWMESH_RETURN_IF_ERROR(analyseLifting(coarse, removed, subdivision != nullptr));
     remaining -= static_cast<uint32_t>(removed.size());
+    carried.handOver(grid, triangles, removed);
     triangles.swap(coarse);
     cornerWedges.swap(coarseWedges);
     passes.push_back(std::move(removed));
