@@ -47,7 +47,7 @@ std::set<uint32_t> neighboursOf(const std::vector<uint32_t>& triangles, uint32_t
 }
 
 bool standsFor(const CarriedVertices& carried, uint32_t v, uint32_t u) {
-  const std::vector<uint32_t>& list = carried.of(v);
+  const CarriedList list = carried.of(v);
   return std::find(list.begin(), list.end(), u) != list.end();
 }
 
@@ -98,7 +98,8 @@ TEST(CarriedVertices, AVertexKeepsTheNearestOfThoseItStandsFor) {
   for (int i = 1; i <= 12; ++i) positions.insert(positions.end(), {13 - i, 0, 0});
   CarriedVertices carried(13);
   for (uint32_t u = 1; u <= 12; ++u) carried.add(positions, 0, u);
-  std::vector<uint32_t> kept = carried.of(0);
+  const CarriedList list = carried.of(0);
+  std::vector<uint32_t> kept(list.begin(), list.end());
   std::sort(kept.begin(), kept.end());
   ASSERT_EQ(kept.size(), kMaxCarried);
   for (size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(kept[i], uint32_t(12 - kMaxCarried + 1 + i));  // the nearest ones

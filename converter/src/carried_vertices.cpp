@@ -21,24 +21,28 @@ double squaredDistance(const std::vector<int32_t>& p, uint32_t a, uint32_t b) {
 }  // namespace
 
 void CarriedVertices::add(const std::vector<int32_t>& positions, uint32_t v, uint32_t u) {
-  std::vector<uint32_t>& list = carried_[v];
-  list.push_back(u);
-  if (list.size() <= kMaxCarried) return;
-  // Drop the furthest from v (the last of equals by index).
+  uint32_t* list = &slots_[size_t(v) * kMaxCarried];
+  uint8_t& count = counts_[v];
+  if (count < kMaxCarried) {
+    list[count++] = u;
+    return;
+  }
+  // Full: u replaces the furthest from v (the last of equals by index), if that is further than u.
   auto further = [&](uint32_t a, uint32_t b) {
     const double da = squaredDistance(positions, a, v), db = squaredDistance(positions, b, v);
     return da != db ? da < db : a < b;
   };
-  list.erase(std::max_element(list.begin(), list.end(), further));
+  uint32_t* furthest = std::max_element(list, list + count, further);
+  if (further(u, *furthest)) *furthest = u;
 }
 
 void CarriedVertices::handOver(const std::vector<int32_t>& positions, const std::vector<uint32_t>& fineTriangles,
                                const std::vector<RemovedVertex>& removed) {
   const std::vector<uint32_t> noWedges;
-  const VertexFans fans(fineTriangles, noWedges, static_cast<uint32_t>(carried_.size()));
+  const VertexFans fans(fineTriangles, noWedges, static_cast<uint32_t>(counts_.size()));
   // A subdivision level removes neighbours together, so an owner must be a
   // ring vertex that stays (the split edge's ends always do).
-  std::vector<uint8_t> goes(carried_.size(), 0);
+  std::vector<uint8_t> goes(counts_.size(), 0);
   for (const RemovedVertex& r : removed) goes[r.vertex] = 1;
   std::vector<std::pair<uint32_t, uint32_t>> moves;  // (vertex, new owner)
   Ring ring;
@@ -57,9 +61,9 @@ void CarriedVertices::handOver(const std::vector<int32_t>& positions, const std:
       return owner;
     };
     moves.emplace_back(r.vertex, ownerOf(r.vertex));
-    for (uint32_t u : carried_[r.vertex]) moves.emplace_back(u, ownerOf(u));
+    for (uint32_t u : of(r.vertex)) moves.emplace_back(u, ownerOf(u));
   }
-  for (const RemovedVertex& r : removed) carried_[r.vertex].clear();
+  for (const RemovedVertex& r : removed) counts_[r.vertex] = 0;
   for (const auto& [u, owner] : moves) add(positions, owner, u);
 }
 

@@ -9,12 +9,12 @@
 //
 // Measured against the encoder of b2ce676 on fandisk, cow, horse, feline and
 // armadillo: at Q12 the error at the LOD chain's 1/16 point 1.32, 1.35, 1.14,
-// 1.17, 1.15 -> 1.14, 1.30, 1.15, 1.17, 1.09 times the chain's, 42 of 57 ->
-// 48 of 56 levels below the chain, mean BD-rate against Draco cl10 -57.7% ->
-// -58.8%; at Q10 1.82, 1.36, 1.30, 1.28, 1.18 -> 1.53, 1.29, 1.14, 1.28, 1.05,
-// 30 of 54 -> 35 of 55 levels below, -72.0% -> -73.0%. The 30 streams of
-// docs/sizes.md -0.06% (Q10 -0.17%, Q12 +0.05%). `pwmesh encode` of horse
-// takes 29% more instructions (1.72 G -> 2.22 G, callgrind).
+// 1.17, 1.15 -> 1.16, 1.31, 1.18, 1.12, 1.12 times the chain's, 42 of 57 ->
+// 48 of 57 levels below the chain, mean BD-rate against Draco cl10 -57.7% ->
+// -58.8%; at Q10 1.82, 1.36, 1.30, 1.28, 1.18 -> 1.61, 1.37, 1.17, 1.30, 1.08,
+// 30 of 54 -> 35 of 55 levels below, -72.0% -> -72.9%. The 30 streams of
+// docs/sizes.md -0.06% (Q10 -0.12%, Q12 +0.01%). Encoding takes 20 to 25%
+// longer (encode_bench; cow 7.6 -> 9.3 x Draco cl10's time).
 // Weighing a carried vertex's own distance to the new triangles instead of
 // how much further it gets cost 10 points of BD-rate (-47.9%): a vertex
 // beside a crease may stand for one across it, which no removal of its own
@@ -38,18 +38,32 @@ constexpr double kCarriedWeight = 1.5;
 
 // A vertex keeps at most this many of the vertices it stands for, the
 // nearest ones: a removal moves the surface most near the removed vertex, and
-// the cost of weighing them stays bounded however coarse the level. With no
-// limit: BD-rate -59.0% for about 70% more encode time than b2ce676's encoder
-// (feline), against about 33%; the first 8 handed over instead of the
-// nearest: -58.6%.
-constexpr size_t kMaxCarried = 8;
+// the cost of weighing them stays bounded however coarse the level. 8 gave
+// the same BD-rate (48 of 56 levels below the chain at Q12, 1/16-point
+// ratios 1.14, 1.30, 1.15, 1.17, 1.09; Q10 -73.0%) but took cow to 10 x Draco
+// cl10's encode time, the limit; no limit, -59.0% for about 70% more
+// time than b2ce676's encoder; the first 8 handed over instead of the
+// nearest, -58.6%.
+constexpr size_t kMaxCarried = 4;
+static_assert(kMaxCarried < 256, "a vertex counts its carried vertices in a byte");
+
+// The vertices one vertex stands for, in no particular order.
+struct CarriedList {
+  const uint32_t* first;
+  size_t count;
+  const uint32_t* begin() const { return first; }
+  const uint32_t* end() const { return first + count; }
+  size_t size() const { return count; }
+  bool empty() const { return count == 0; }
+  uint32_t operator[](size_t i) const { return first[i]; }
+};
 
 class CarriedVertices {
  public:
-  explicit CarriedVertices(uint32_t vertexCount) : carried_(vertexCount) {}
+  explicit CarriedVertices(uint32_t vertexCount) : slots_(size_t(vertexCount) * kMaxCarried), counts_(vertexCount, 0) {}
 
   // The vertices removed earlier that v stands for (not v itself).
-  const std::vector<uint32_t>& of(uint32_t v) const { return carried_[v]; }
+  CarriedList of(uint32_t v) const { return {&slots_[size_t(v) * kMaxCarried], counts_[v]}; }
 
   // v now stands for u too; past kMaxCarried, v drops the furthest of them.
   void add(const std::vector<int32_t>& positions, uint32_t v, uint32_t u);
@@ -61,7 +75,10 @@ class CarriedVertices {
                 const std::vector<RemovedVertex>& removed);
 
  private:
-  std::vector<std::vector<uint32_t>> carried_;
+  // kMaxCarried slots per vertex, in one block: the analysis reads them for
+  // every candidate of every pass, and a list per vertex cost horse 7% more time.
+  std::vector<uint32_t> slots_;
+  std::vector<uint8_t> counts_;
 };
 
 }  // namespace pwmesh

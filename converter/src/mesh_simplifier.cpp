@@ -314,23 +314,20 @@ double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& opti
   // Only how much further from the surface the new triangles put a vertex
   // counts, since one that lies beyond v's star is about as far from its
   // triangles as from the hole's.
-  const std::vector<uint32_t>& carried = options_.carried->of(v);
+  const CarriedList carried = options_.carried->of(v);
   if (carriedOld_.size() != carried.size()) carriedOld_.assign(carried.size(), -1);
   for (size_t i = 0; i < carried.size(); ++i) {
+    // A new triangle within error / kCarriedWeight keeps the vertex from
+    // raising the error, however near v's star it was; otherwise toNew is
+    // its distance to the new triangles, and only then is its distance to
+    // the star needed (the costlier half, kept for the other options).
     const Vec3d q = at(carried[i]);
-    auto toNewWithin = [&](double enough, double toNew, size_t t) {
-      // A new triangle this near already keeps the vertex from raising the error.
-      for (; t < holeTriangles_.size() && toNew > enough * enough; t += 3)
-        toNew = std::min(toNew, closestPointOnTriangle(q, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
-      return toNew;
-    };
-    // First as if the vertex were on v's star, which its distance there (the
-    // costlier half, kept for the other options) can only loosen.
     const double floor = error / kCarriedWeight;
-    double toNew = toNewWithin(floor, std::numeric_limits<double>::infinity(), 0);
+    double toNew = std::numeric_limits<double>::infinity();
+    for (size_t t = 0; t < holeTriangles_.size() && toNew > floor * floor; t += 3)
+      toNew = std::min(toNew, closestPointOnTriangle(q, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
     if (toNew <= floor * floor) continue;
     if (carriedOld_[i] < 0) carriedOld_[i] = distanceToStar(carried[i], star);
-    toNew = toNewWithin(floor + carriedOld_[i], toNew, 0);
     error = std::max(error, kCarriedWeight * (std::sqrt(toNew) - carriedOld_[i]));
   }
   return error;
@@ -346,16 +343,28 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // models and the LOD chain of `pwmesh compare`): 0.46% smaller on average,
   // fandisk 2.0% at Q10, and coarse levels closer to the surface (fandisk's
   // BD-rate against Draco cl10 at Q12 -47.6% -> -59.7%).
-  for (size_t t = 0; t < holeTriangles_.size(); t += 3) {
+  // Each new triangle's squared distance from v's plane: no nearer than
+  // that to v, so v tries the nearest plane first and skips those further
+  // than the nearest triangle found.
+  const Vec3 cv = point(v);
+  double planeGap[kMaxRing];
+  int nearestPlane = 0;
+  for (size_t t = 0, i = 0; t < holeTriangles_.size(); t += 3, ++i) {
     const Vec3 a = point(holeTriangles_[t]);
-    if (dot(cross(sub(point(holeTriangles_[t + 1]), a), sub(point(holeTriangles_[t + 2]), a)), star.normal) <= 0)
-      return std::numeric_limits<double>::infinity();
+    const Vec3 n = cross(sub(point(holeTriangles_[t + 1]), a), sub(point(holeTriangles_[t + 2]), a));
+    if (dot(n, star.normal) <= 0) return std::numeric_limits<double>::infinity();
+    const double off = dot(n, sub(cv, a));
+    planeGap[i] = off * off / dot(n, n);
+    if (planeGap[i] < planeGap[nearestPlane]) nearestPlane = int(i);
   }
   auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
   const Vec3d c = at(v);
-  double nearest = std::numeric_limits<double>::infinity();
-  for (size_t t = 0; t < holeTriangles_.size(); t += 3)
-    nearest = std::min(nearest, closestPointOnTriangle(c, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
+  auto toHole = [&](size_t i) {
+    return closestPointOnTriangle(c, at(holeTriangles_[3 * i]), at(holeTriangles_[3 * i + 1]), at(holeTriangles_[3 * i + 2])).squaredDistance;
+  };
+  double nearest = toHole(size_t(nearestPlane));
+  for (size_t i = 0; 3 * i < holeTriangles_.size(); ++i)
+    if (int(i) != nearestPlane && planeGap[i] <= nearest * (1 + 1e-9) + 1e-9) nearest = std::min(nearest, toHole(i));
   // The other way, which v's distance alone missed: measured against it, the
   // 30 uniform streams are 0.13% smaller and the coarse levels closer to the
   // surface (mean Q12 BD-rate against Draco cl10 over fandisk, cow, horse,
