@@ -13,8 +13,8 @@
 // 48 of 57 levels below the chain, mean BD-rate against Draco cl10 -57.7% ->
 // -58.8%; at Q10 1.82, 1.36, 1.30, 1.28, 1.18 -> 1.61, 1.37, 1.17, 1.30, 1.08,
 // 30 of 54 -> 35 of 55 levels below, -72.0% -> -72.9%. The 30 streams of
-// docs/sizes.md -0.06% (Q10 -0.12%, Q12 +0.01%). Encoding takes 20 to 25%
-// longer (encode_bench; cow 7.6 -> 9.3 x Draco cl10's time).
+// docs/sizes.md -0.06% (Q10 -0.12%, Q12 +0.01%). Encoding takes 20 to 30%
+// longer (encode_bench; cow 7.6 -> 9.4 x Draco cl10's time).
 // Weighing a carried vertex's own distance to the new triangles instead of
 // how much further it gets cost 10 points of BD-rate (-47.9%): a vertex
 // beside a crease may stand for one across it, which no removal of its own
