@@ -115,8 +115,12 @@ class Simplifier {
     int planeCount = 0;
   };
   void starOf(uint32_t v, Star& out) const;
-  // The distance from u to v's star (its triangles).
-  double distanceToStar(uint32_t u, const Star& star) const;
+  // The squared distance from q to the star's triangles, exactly, unless it
+  // is at most `enough`: then any value up to `enough` (the search stops).
+  double squaredDistanceToStar(const Vec3d& q, const Star& star, double enough) const;
+  // The hole's new triangles under `option` into holeTriangles_.
+  void fillHole(const Ring& ring, const Option& option) const;
+  Vec3d exact(uint32_t u) const { return {double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; }
   // How far the hole's new triangles under `option` lie from the surface they
   // replace, both ways: v's distance to them, and the largest distance from a
   // new triangle's centroid to v's old triangles (a new triangle can leave the
@@ -277,11 +281,10 @@ void Simplifier::starOf(uint32_t v, Star& out) const {
   }
 }
 
-double Simplifier::distanceToStar(uint32_t u, const Star& star) const {
-  // As in holeError: the triangle whose centroid is nearest first, then only
-  // those whose plane is nearer than the best so far.
-  auto at = [&](uint32_t w) { return Vec3d{double(pos_[3 * w]), double(pos_[3 * w + 1]), double(pos_[3 * w + 2])}; };
-  const Vec3d q = at(u);
+double Simplifier::squaredDistanceToStar(const Vec3d& q, const Star& star, double enough) const {
+  // Exact, but quicker than a closest point per triangle: the triangle whose
+  // centroid is nearest goes first, and a triangle whose plane is already
+  // further than the nearest one found cannot be nearer.
   int first = 0;
   double firstGap = std::numeric_limits<double>::infinity();
   for (int j = 0; j < star.planeCount; ++j) {
@@ -289,28 +292,32 @@ double Simplifier::distanceToStar(uint32_t u, const Star& star) const {
     if (dot(d, d) < firstGap) firstGap = dot(d, d), first = j;
   }
   auto distanceTo = [&](const Star::Plane& p) {
-    return closestPointOnTriangle(q, at(p.corners[0]), at(p.corners[1]), at(p.corners[2])).squaredDistance;
+    return closestPointOnTriangle(q, exact(p.corners[0]), exact(p.corners[1]), exact(p.corners[2])).squaredDistance;
   };
   double nearest = star.planeCount ? distanceTo(star.planes[first]) : std::numeric_limits<double>::infinity();
-  for (int j = 0; j < star.planeCount; ++j) {
+  for (int j = 0; j < star.planeCount && nearest > enough; ++j) {
     if (j == first) continue;
     const Star::Plane& p = star.planes[j];
     const double off = p.unit.x * q.x + p.unit.y * q.y + p.unit.z * q.z - p.offset;
-    if (off * off > nearest * (1 + 1e-9) + 1e-9) continue;
+    if (off * off > nearest * (1 + 1e-9) + 1e-9) continue;  // a margin for rounding: the bound must not skip a tie
     nearest = std::min(nearest, distanceTo(p));
   }
-  return std::sqrt(nearest);
+  return nearest;
 }
 
-double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
-  double error = option.error;
-  if (error == std::numeric_limits<double>::infinity()) return error;
+void Simplifier::fillHole(const Ring& ring, const Option& option) const {
   Sides sides;
   sidesOf(ring, option, sides);
   holeTriangles_.clear();
   zigzagTriangulate(sides.x, nullptr, sides.nx - 2, holeTriangles_, nullptr);
   if (sides.ny) zigzagTriangulate(sides.y, nullptr, sides.ny - 2, holeTriangles_, nullptr);
-  auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
+}
+
+double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
+  double error = option.error;
+  if (error == std::numeric_limits<double>::infinity()) return error;
+  fillHole(ring, option);
+  auto at = [&](uint32_t u) { return exact(u); };
   // Only how much further from the surface the new triangles put a vertex
   // counts, since one that lies beyond v's star is about as far from its
   // triangles as from the hole's.
@@ -327,18 +334,14 @@ double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& opti
     for (size_t t = 0; t < holeTriangles_.size() && toNew > floor * floor; t += 3)
       toNew = std::min(toNew, closestPointOnTriangle(q, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
     if (toNew <= floor * floor) continue;
-    if (carriedOld_[i] < 0) carriedOld_[i] = distanceToStar(carried[i], star);
+    if (carriedOld_[i] < 0) carriedOld_[i] = std::sqrt(squaredDistanceToStar(q, star, 0));
     error = std::max(error, kCarriedWeight * (std::sqrt(toNew) - carriedOld_[i]));
   }
   return error;
 }
 
 double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
-  Sides sides;
-  sidesOf(ring, option, sides);
-  holeTriangles_.clear();
-  zigzagTriangulate(sides.x, nullptr, sides.nx - 2, holeTriangles_, nullptr);
-  if (sides.ny) zigzagTriangulate(sides.y, nullptr, sides.ny - 2, holeTriangles_, nullptr);
+  fillHole(ring, option);
   // Measured against keeping folds (the 30 uniform streams of the shared
   // models and the LOD chain of `pwmesh compare`): 0.46% smaller on average,
   // fandisk 2.0% at Q10, and coarse levels closer to the surface (fandisk's
@@ -357,7 +360,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
     planeGap[i] = off * off / dot(n, n);
     if (planeGap[i] < planeGap[nearestPlane]) nearestPlane = int(i);
   }
-  auto at = [&](uint32_t u) { return Vec3d{double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; };
+  auto at = [&](uint32_t u) { return exact(u); };
   const Vec3d c = at(v);
   auto toHole = [&](size_t i) {
     return closestPointOnTriangle(c, at(holeTriangles_[3 * i]), at(holeTriangles_[3 * i + 1]), at(holeTriangles_[3 * i + 2])).squaredDistance;
@@ -369,33 +372,12 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // 30 uniform streams are 0.13% smaller and the coarse levels closer to the
   // surface (mean Q12 BD-rate against Draco cl10 over fandisk, cow, horse,
   // feline and armadillo -52.1% -> -53.9%; fandisk -59.7% -> -64.1%).
-  // Exact, but quicker than a closest point per pair: the old triangle whose
-  // centroid is nearest goes first, a triangle whose plane is already further
-  // than the nearest one found cannot be nearer, and a centroid as near as
-  // `farthest` cannot raise it.
-  const Star::Plane* planes = star.planes;
-  const int planeCount = star.planeCount;
+  // A centroid as near as `farthest` cannot raise it.
   double farthest = nearest;
   for (size_t t = 0; t < holeTriangles_.size(); t += 3) {
     const Vec3d p0 = at(holeTriangles_[t]), p1 = at(holeTriangles_[t + 1]), p2 = at(holeTriangles_[t + 2]);
     const Vec3d centroid{(p0.x + p1.x + p2.x) / 3, (p0.y + p1.y + p2.y) / 3, (p0.z + p1.z + p2.z) / 3};
-    auto distanceTo = [&](const Star::Plane& q) {
-      return closestPointOnTriangle(centroid, at(q.corners[0]), at(q.corners[1]), at(q.corners[2])).squaredDistance;
-    };
-    int first = 0;
-    double firstGap = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < planeCount; ++j) {
-      const Vec3 d{planes[j].centroid.x - centroid.x, planes[j].centroid.y - centroid.y, planes[j].centroid.z - centroid.z};
-      if (dot(d, d) < firstGap) firstGap = dot(d, d), first = j;
-    }
-    double toOld = planeCount ? distanceTo(planes[first]) : std::numeric_limits<double>::infinity();
-    for (int j = 0; j < planeCount && toOld > farthest; ++j) {
-      if (j == first) continue;
-      const Star::Plane& q = planes[j];
-      const double off = q.unit.x * centroid.x + q.unit.y * centroid.y + q.unit.z * centroid.z - q.offset;
-      if (off * off > toOld * (1 + 1e-9) + 1e-9) continue;  // a margin for rounding: the bound must not skip a tie
-      toOld = std::min(toOld, distanceTo(q));
-    }
+    const double toOld = squaredDistanceToStar(centroid, star, farthest);
     farthest = std::max(farthest, toOld);
   }
   return std::sqrt(farthest);
