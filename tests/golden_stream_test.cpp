@@ -144,11 +144,12 @@ TEST(GoldenStream, AdaptiveSphere) {
 // the one grid stream that changed when coarse passes under a small limit
 // were kept from 12% (grid_q10_wgc_two_unit; the others kept their bytes),
 // and every stream of the one before the hole error weighed the vertices a
-// candidate stands for (suffix _thin_pass).
+// candidate stands for (suffix _thin_pass), and every stream of the one
+// before the coarse passes weighed the hole error 3 x (suffix _carried).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
-  for (const char* suffix : {"", "_roughness_cap", "_two_way", "_low_error", "_thin_pass"}) {
+  for (const char* suffix : {"", "_roughness_cap", "_two_way", "_low_error", "_thin_pass", "_carried"}) {
     auto path = [suffix](const std::string& stem) { return earlierEncoderPath(stem + suffix + ".pwm"); };
     expectDecodesTo(path("torus_q12"), torus);
     expectDecodesTo(path("torus_texcoord_q12"), torus);
@@ -173,7 +174,7 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   ASSERT_TRUE(b.decodeStream(now.data(), now.size()).isOk());
   for (const char* name :
        {"sphere_adaptive.pwm", "sphere_adaptive_roughness_cap.pwm", "sphere_adaptive_hole_budget.pwm", "sphere_adaptive_two_way.pwm",
-        "sphere_adaptive_low_error.pwm", "sphere_adaptive_thin_pass.pwm"}) {
+        "sphere_adaptive_low_error.pwm", "sphere_adaptive_thin_pass.pwm", "sphere_adaptive_carried.pwm"}) {
     SCOPED_TRACE(name);
     const std::vector<uint8_t> earlier = test::readBytes(earlierEncoderPath(name));
     codec::StreamDecoder a;

@@ -2,7 +2,8 @@
 // how far a removal's new triangles lie from the surface they replace, both
 // ways, and infinite for a fold. A removal whose re-triangulated hole has a
 // triangle facing away from the removed vertex's star is not taken while
-// another chord or a later pass can do better.
+// another chord or a later pass can do better. In the coarse passes the hole
+// error counts kCoarseErrorWeight times in an option's score.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -82,6 +83,49 @@ TEST(HoleError, CountsHowFarTheNewTrianglesLeaveTheOldOnes) {
     }
   EXPECT_EQ(ringRemoved, 0);
   EXPECT_GT(flatRemoved, 100);  // the flat vertices still go
+}
+
+TEST(HoleError, WeighsMoreOnceNoMoreThan60PercentOfTheVerticesRemain) {
+  EXPECT_EQ(coarseErrorWeight(1000, 1000), 1.0);
+  EXPECT_EQ(coarseErrorWeight(601, 1000), 1.0);
+  EXPECT_EQ(coarseErrorWeight(600, 1000), kCoarseErrorWeight);
+  EXPECT_EQ(coarseErrorWeight(10, 1000), kCoarseErrorWeight);
+  EXPECT_EQ(coarseErrorWeight(10, 0), 1.0);  // no mesh size given: as before
+  EXPECT_GT(kCoarseErrorWeight, 1.0);
+}
+
+// A bumpy grid: the same pass, told that it runs over 60% or over all of the
+// mesh's vertices. Each vertex both take out leaves no more hole error in the
+// first, where the error outweighs the chord's midpoint distance (were it
+// more, the fine pass's chord would have scored better in the coarse pass
+// too), and some leave less.
+TEST(HoleError, ACoarsePassPrefersChordsNearerTheSurface) {
+  for (uint64_t seed : {11u, 12u, 13u}) {
+    SCOPED_TRACE(seed);
+    test::XorShift random{seed};
+    test::FlatGrid g = jitteredGrid(20, 20, seed);
+    const size_t vertices = g.positions.size() / 3;
+    for (size_t v = 0; v < vertices; ++v) g.positions[3 * v + 2] = int32_t(random.below(81)) - 40;
+    auto pass = [&](size_t live) {
+      std::vector<uint32_t> triangles = g.triangles, wedges;
+      SimplifierOptions options;
+      options.meshVertices = vertices;
+      options.liveVertices = live;
+      std::vector<double> error(vertices, -1);
+      for (const RemovedVertex& r : simplifyOnce(g.positions, triangles, wedges, options)) error[r.vertex] = r.holeError;
+      return error;
+    };
+    const std::vector<double> coarse = pass(vertices * 6 / 10), fine = pass(vertices);
+    int both = 0, lower = 0;
+    for (size_t v = 0; v < vertices; ++v) {
+      if (coarse[v] < 0 || fine[v] < 0) continue;
+      ++both;
+      EXPECT_LE(coarse[v], fine[v] + 1e-9) << "vertex " << v;
+      lower += coarse[v] < fine[v] - 1e-9 ? 1 : 0;
+    }
+    EXPECT_GT(both, 40);
+    EXPECT_GT(lower, 0);
+  }
 }
 
 }  // namespace

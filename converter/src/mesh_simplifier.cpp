@@ -13,6 +13,10 @@
 
 namespace pwmesh {
 
+double coarseErrorWeight(size_t live, size_t vertices) {
+  return vertices > 0 && double(live) <= HoleErrorBudget::kLowErrorPassShare * double(vertices) ? kCoarseErrorWeight : 1.0;
+}
+
 double roughnessCap(std::vector<double> roughness) {
   if (roughness.empty()) return kRoughnessFloor;
   const auto middle = roughness.begin() + std::ptrdiff_t(roughness.size() / 2);
@@ -38,7 +42,8 @@ class Simplifier {
   Simplifier(const std::vector<int32_t>& positions, std::vector<uint32_t>& triangles, std::vector<uint32_t>& wedges,
              const SimplifierOptions& options)
       : pos_(positions), tris_(triangles), wedges_(wedges), hasWedges_(!wedges.empty()), options_(options),
-        vertexCount_(static_cast<uint32_t>(positions.size() / 3)), fans_(triangles, wedges, vertexCount_) {}
+        vertexCount_(static_cast<uint32_t>(positions.size() / 3)), fans_(triangles, wedges, vertexCount_),
+        errorWeight_(options.midpoints ? 1.0 : coarseErrorWeight(options.liveVertices, options.meshVertices)) {}
 
   std::vector<RemovedVertex> run();
 
@@ -74,14 +79,14 @@ class Simplifier {
   struct Option {
     double score;
     int i, s;
-    double error = 0;  // holeError's part of the score (options() fills it)
+    double error = 0;  // holeError's part of the score, before errorWeight_ (options() fills it)
     bool weighed = false;  // whether error is set
     static bool before(const Option& a, const Option& b) {
       return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
     }
   };
   // The options, best first: splitOptions' midpoint distances plus the
-  // surface error of each (holeError), both in grid units.
+  // surface error of each (holeError) times errorWeight_, both in grid units.
   // The vertices v stands for are weighed only when the best option's own
   // error is within carriedWithin (a candidate over the budget waits anyway;
   // run() weighs them if the budget grows past that error).
@@ -131,7 +136,9 @@ class Simplifier {
   // one over the budget; it is still taken out, folding, in a pass with an
   // unlimited budget or with too few candidates for the cap (skipping it there
   // too cost cow's Q12 BD-rate 7 points).
-  double holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const;
+  // Past `enough` it may stop early, with any value above `enough`.
+  double holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star,
+                   double enough = std::numeric_limits<double>::infinity()) const;
   // option.error, or more: kCarriedWeight times the most that the hole's new
   // triangles move a vertex v stands for away from the surface (beyond its
   // distance to v's star, carriedOld_).
@@ -148,6 +155,7 @@ class Simplifier {
   std::vector<uint32_t> newWedges_;
   uint32_t vertexCount_;
   VertexFans fans_;  // of the fine mesh: built before the pass, which changes tris_ only at its end
+  double errorWeight_;  // kCoarseErrorWeight in a coarse general pass, else 1
   std::unordered_set<uint64_t> newEdges_;       // edges created by this pass
   std::vector<uint8_t> state_;                  // 0 free, 1 locked (neighbour of a removed one), 2 removed
   std::vector<uint8_t> sharp_;
@@ -215,9 +223,12 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carrie
     starOf(v, star);
     for (int j = 0; j < n; ++j) {
       if (out[j].score >= best) continue;
-      out[j].error = holeError(v, ring, out[j], star);
-      out[j].weighed = true;
-      out[j].score += out[j].error;
+      // An error past `enough` cannot come first: holeError may stop there,
+      // and the option stays unweighed (its score a lower bound).
+      const double enough = (best - out[j].score) / errorWeight_;
+      out[j].error = holeError(v, ring, out[j], star, enough);
+      out[j].weighed = out[j].error <= enough;
+      out[j].score += errorWeight_ * out[j].error;
       best = std::min(best, out[j].score);
     }
     std::sort(out, out + n, Option::before);
@@ -229,12 +240,13 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carrie
       best = std::numeric_limits<double>::infinity();
       for (int j = 0; j < n && out[j].score <= best; ++j) {
         if (!out[j].weighed) {
-          out[j].error = holeError(v, ring, out[j], star);
+          const double own = holeError(v, ring, out[j], star);
+          out[j].score += errorWeight_ * (own - out[j].error);  // out[j].error: 0, or where holeError stopped
+          out[j].error = own;
           out[j].weighed = true;
-          out[j].score += out[j].error;
         }
         const double error = carriedError(v, ring, out[j], star);
-        out[j].score += error - out[j].error;
+        out[j].score += errorWeight_ * (error - out[j].error);
         out[j].error = error;
         best = std::min(best, out[j].score);
       }
@@ -340,7 +352,7 @@ double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& opti
   return error;
 }
 
-double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
+double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option, const Star& star, double enough) const {
   fillHole(ring, option);
   // Measured against keeping folds (the 30 uniform streams of the shared
   // models and the LOD chain of `pwmesh compare`): 0.46% smaller on average,
@@ -360,6 +372,8 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
     planeGap[i] = off * off / dot(n, n);
     if (planeGap[i] < planeGap[nearestPlane]) nearestPlane = int(i);
   }
+  const double enough2 = enough * enough;
+  if (planeGap[nearestPlane] > enough2) return std::sqrt(planeGap[nearestPlane]);  // no nearer than its plane
   auto at = [&](uint32_t u) { return exact(u); };
   const Vec3d c = at(v);
   auto toHole = [&](size_t i) {
@@ -374,7 +388,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // feline and armadillo -52.1% -> -53.9%; fandisk -59.7% -> -64.1%).
   // A centroid as near as `farthest` cannot raise it.
   double farthest = nearest;
-  for (size_t t = 0; t < holeTriangles_.size(); t += 3) {
+  for (size_t t = 0; t < holeTriangles_.size() && farthest <= enough2; t += 3) {
     const Vec3d p0 = at(holeTriangles_[t]), p1 = at(holeTriangles_[t + 1]), p2 = at(holeTriangles_[t + 2]);
     const Vec3d centroid{(p0.x + p1.x + p2.x) / 3, (p0.y + p1.y + p2.y) / 3, (p0.z + p1.z + p2.z) / 3};
     const double toOld = squaredDistanceToStar(centroid, star, farthest);
@@ -517,6 +531,7 @@ bool Simplifier::tryRemove(uint32_t v, const Ring& ring, const Option& option) {
   r.p2 = sideX[nx - 1];
   r.sideX = static_cast<uint8_t>(nx - 2);
   r.sideY = static_cast<uint8_t>(ny ? ny - 2 : 0);
+  r.holeError = option.error;
   if (hasWedges_) {
     r.wedgeX = ring.centre[ring.boundary ? 0 : option.i];
     r.wedgeY = ring.boundary ? r.wedgeX : ring.centre[(option.i + option.s) % k];

@@ -23,6 +23,7 @@ struct RemovedVertex {
   uint8_t sideX = 0;        // ring vertices strictly between p1 and p2, counter-clockwise
   uint8_t sideY = 0;        // the same on the other side; 0 for a boundary vertex
   uint32_t wedgeX = 0, wedgeY = 0;  // the vertex's wedge on each side (equal unless a seam runs p1-c-p2)
+  double holeError = 0;  // grid units: the hole error its option was weighed with (0 undoing a subdivision)
 };
 
 class CarriedVertices;
@@ -49,7 +50,7 @@ struct SimplifierOptions {
   // weighs no candidate again: only the greedy runs anew.
   HoleErrorBudget* budget = nullptr;
   size_t liveVertices = 0;  // the mesh's vertices still in use
-  size_t meshVertices = 0;  // the full mesh's (for HoleErrorBudget::lowErrorLimit and tooThin)
+  size_t meshVertices = 0;  // the full mesh's (for HoleErrorBudget::lowErrorLimit and tooThin, coarseErrorWeight)
   size_t minRemoved = 0;
   // When set, a candidate's hole error also weighs how much further its
   // removal moves the vertices it stands for from the surface, times
@@ -58,6 +59,35 @@ struct SimplifierOptions {
 };
 
 constexpr int kHighErrorNeighbours = 2;
+
+// How many grid units of midpoint distance one grid unit of hole error costs
+// in an option's score, in the coarse passes: those of a general analysis
+// once no more than HoleErrorBudget::kLowErrorPassShare of the mesh's
+// vertices remain. The finer passes, which hold most of the bytes, weigh them
+// alike (1): there a detail's bits matter most. In the coarse ones the surface
+// error does, and the midpoint distance, which grows with the coarse edges,
+// had outweighed it. Against 1 (the encoder of 2daba42), over fandisk, cow,
+// horse, feline and armadillo (pwmesh compare): at Q12 the mean BD-rate
+// against Draco cl10 -58.8% -> -60.5%, 48 of 57 -> 52 of 56 levels below the
+// discrete LOD chain, the error at the chain's 1/16 point 1.17, 1.31, 1.18,
+// 1.12, 1.12 -> 1.14, 1.14, 1.04, 1.06, 1.02 times the chain's; at Q10
+// -72.9% -> -73.6%, 35 of 55 -> 38 of 54; the 30 streams of docs/sizes.md
+// +0.14% (Q10 +0.25%, Q12 +0.02%). Measured with the weight kept at 1 under
+// an unlimited budget (about the same): 2 gave -60.0% and 50 of 57, 4 -60.6%
+// and 55 of 56, 6 -61.1% and 55 of 56, for +0.05, +0.26 and +0.54% of size.
+// What bounds it is cow's adaptive stream, against the paper's Table 1.1
+// (22.6 bpv at most; 22.44 with 1), which moves by a tenth of a bit either
+// way with any weight: 22.58 with 2, 22.64 with 2.5, 22.57 with 3, 22.69 with
+// 3.25, 22.65 with 4. 3 is the largest measured weight within it (venus_body
+// 23.24 against 23.3). The same weight in every pass gave -61.8% with cow at
+// 22.74; the carried vertices' part alone twice, -58.7%. A larger weight lets
+// fewer options be skipped unweighed (Simplifier::options); holeError's
+// early stop keeps cow's encode at 2% more instructions than with 1.
+constexpr double kCoarseErrorWeight = 3.0;
+
+// The weight above for a general pass over `live` of the mesh's `vertices`
+// (1 for a finer pass, or when the mesh's size is not given).
+double coarseErrorWeight(size_t live, size_t vertices);
 
 // Removes one independent set of vertices. `triangles` (3 per triangle, over
 // `positions`' vertices) becomes the coarse mesh, and `cornerWedges` (the
