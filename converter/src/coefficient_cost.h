@@ -35,11 +35,17 @@ class PredictorCosts {
   void add(const codec::PredictionInputs& in, int k, double truth) {
     const double mid = 0.5 * double(in.ends[k]), towardsCentroid = double(in.sum[k]) / double(in.ring) - mid;
     const double laplacian = double(in.curve[k]) / (2.0 * double(in.ringProduct));
-    for (int t = 0; t < kT; ++t)
+    // Each term once, summed in the same order as before (the same doubles).
+    double curvature[kU];
+    for (int u = 0; u < kU; ++u) curvature[u] = u / 16.0 * laplacian;
+    for (int t = 0; t < kT; ++t) {
+      const double centred = mid + t / 8.0 * towardsCentroid;
+      double* cost = &cost_[size_t(t) * kU];
       for (int u = 0; u < kU; ++u) {
-        const double d = truth - std::floor(mid + t / 8.0 * towardsCentroid + u / 16.0 * laplacian + 0.5);
-        cost_[size_t(t) * kU + size_t(u)] += estimatedBits(static_cast<int64_t>(std::abs(d)));
+        const double d = truth - std::floor(centred + curvature[u] + 0.5);
+        cost[u] += estimatedBits(static_cast<int64_t>(std::abs(d)));
       }
+    }
   }
   double at(int t, int u) const { return cost_[size_t(t) * kU + size_t(u)]; }
   // The cheapest t without the curvature term, and the cheapest (t, u > 0)

@@ -162,7 +162,9 @@ class Simplifier {
   std::vector<uint8_t> deadFace_;
   std::vector<uint32_t> newTriangles_;
   std::vector<RemovedVertex> removed_;
-  mutable std::vector<uint32_t> holeTriangles_;  // holeError's scratch
+  // fillHole's: the hole's k - 2 new triangles (3 corners each) for a ring of k.
+  mutable uint32_t holeTriangles_[3 * kMaxRing];
+  mutable int holeCount_ = 0;
   mutable std::vector<double> carriedOld_;       // carriedError's: each carried vertex's distance to the star (-1: not yet)
 };
 
@@ -320,9 +322,12 @@ double Simplifier::squaredDistanceToStar(const Vec3d& q, const Star& star, doubl
 void Simplifier::fillHole(const Ring& ring, const Option& option) const {
   Sides sides;
   sidesOf(ring, option, sides);
-  holeTriangles_.clear();
-  zigzagTriangulate(sides.x, nullptr, sides.nx - 2, holeTriangles_, nullptr);
-  if (sides.ny) zigzagTriangulate(sides.y, nullptr, sides.ny - 2, holeTriangles_, nullptr);
+  zigzagTriangulate(sides.x, sides.nx - 2, holeTriangles_);
+  holeCount_ = sides.nx - 2;
+  if (sides.ny) {
+    zigzagTriangulate(sides.y, sides.ny - 2, holeTriangles_ + 3 * holeCount_);
+    holeCount_ += sides.ny - 2;
+  }
 }
 
 double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& option, const Star& star) const {
@@ -343,7 +348,7 @@ double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& opti
     const Vec3d q = at(carried[i]);
     const double floor = error / kCarriedWeight;
     double toNew = std::numeric_limits<double>::infinity();
-    for (size_t t = 0; t < holeTriangles_.size() && toNew > floor * floor; t += 3)
+    for (size_t t = 0; t < 3 * size_t(holeCount_) && toNew > floor * floor; t += 3)
       toNew = std::min(toNew, closestPointOnTriangle(q, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
     if (toNew <= floor * floor) continue;
     if (carriedOld_[i] < 0) carriedOld_[i] = std::sqrt(squaredDistanceToStar(q, star, 0));
@@ -364,7 +369,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   const Vec3 cv = point(v);
   double planeGap[kMaxRing];
   int nearestPlane = 0;
-  for (size_t t = 0, i = 0; t < holeTriangles_.size(); t += 3, ++i) {
+  for (size_t t = 0, i = 0; t < 3 * size_t(holeCount_); t += 3, ++i) {
     const Vec3 a = point(holeTriangles_[t]);
     const Vec3 n = cross(sub(point(holeTriangles_[t + 1]), a), sub(point(holeTriangles_[t + 2]), a));
     if (dot(n, star.normal) <= 0) return std::numeric_limits<double>::infinity();
@@ -380,7 +385,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
     return closestPointOnTriangle(c, at(holeTriangles_[3 * i]), at(holeTriangles_[3 * i + 1]), at(holeTriangles_[3 * i + 2])).squaredDistance;
   };
   double nearest = toHole(size_t(nearestPlane));
-  for (size_t i = 0; 3 * i < holeTriangles_.size(); ++i)
+  for (size_t i = 0; i < size_t(holeCount_); ++i)
     if (int(i) != nearestPlane && planeGap[i] <= nearest * (1 + 1e-9) + 1e-9) nearest = std::min(nearest, toHole(i));
   // The other way, which v's distance alone missed: measured against it, the
   // 30 uniform streams are 0.13% smaller and the coarse levels closer to the
@@ -388,7 +393,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // feline and armadillo -52.1% -> -53.9%; fandisk -59.7% -> -64.1%).
   // A centroid as near as `farthest` cannot raise it.
   double farthest = nearest;
-  for (size_t t = 0; t < holeTriangles_.size() && farthest <= enough2; t += 3) {
+  for (size_t t = 0; t < 3 * size_t(holeCount_) && farthest <= enough2; t += 3) {
     const Vec3d p0 = at(holeTriangles_[t]), p1 = at(holeTriangles_[t + 1]), p2 = at(holeTriangles_[t + 2]);
     const Vec3d centroid{(p0.x + p1.x + p2.x) / 3, (p0.y + p1.y + p2.y) / 3, (p0.z + p1.z + p2.z) / 3};
     const double toOld = squaredDistanceToStar(centroid, star, farthest);
@@ -665,14 +670,25 @@ std::vector<RemovedVertex> Simplifier::run() {
 
 }  // namespace
 
-void zigzagTriangulate(const uint32_t* P, const uint32_t* W, int m, std::vector<uint32_t>& out, std::vector<uint32_t>* wedgesOut) {
+void zigzagTriangulate(const uint32_t* P, int m, uint32_t* out) {
   int lo = 0, hi = m + 1;
-  for (int step = 0; step < m; ++step) {
-    const int a = lo, b = step % 2 == 0 ? hi - 1 : lo + 1, c = hi;
-    out.insert(out.end(), {P[a], P[b], P[c]});
-    if (W && wedgesOut) wedgesOut->insert(wedgesOut->end(), {W[a], W[b], W[c]});
+  for (int step = 0; step < m; ++step, out += 3) {
+    out[0] = P[lo];
+    out[1] = P[step % 2 == 0 ? hi - 1 : lo + 1];
+    out[2] = P[hi];
     if (step % 2 == 0) --hi;
     else ++lo;
+  }
+}
+
+void zigzagTriangulate(const uint32_t* P, const uint32_t* W, int m, std::vector<uint32_t>& out, std::vector<uint32_t>* wedgesOut) {
+  if (m <= 0) return;
+  // The wedges follow the same corners as the vertices.
+  out.resize(out.size() + 3 * size_t(m));
+  zigzagTriangulate(P, m, &out[out.size() - 3 * size_t(m)]);
+  if (W && wedgesOut) {
+    wedgesOut->resize(wedgesOut->size() + 3 * size_t(m));
+    zigzagTriangulate(W, m, &(*wedgesOut)[wedgesOut->size() - 3 * size_t(m)]);
   }
 }
 

@@ -115,5 +115,7 @@ double roughnessCap(std::vector<double> roughness);
 // first triangle holds the closing edge P[m+1] -> P[0]. Appends m triangles,
 // and their corner wedges from W (parallel to P) when W is not null.
 void zigzagTriangulate(const uint32_t* P, const uint32_t* W, int m, std::vector<uint32_t>& out, std::vector<uint32_t>* wedgesOut);
+// The same m triangles into out[0 .. 3m - 1].
+void zigzagTriangulate(const uint32_t* P, int m, uint32_t* out);
 
 }  // namespace pwmesh
