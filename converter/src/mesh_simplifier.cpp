@@ -80,7 +80,7 @@ class Simplifier {
     double score;
     int i, s;
     double error = 0;  // holeError's part of the score, before errorWeight_ (options() fills it)
-    bool weighed = false;  // whether error is set
+    bool weighed = false;  // whether error is exact (else 0, or a lower bound where holeError stopped)
     static bool before(const Option& a, const Option& b) {
       return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
     }
@@ -334,7 +334,6 @@ double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& opti
   double error = option.error;
   if (error == std::numeric_limits<double>::infinity()) return error;
   fillHole(ring, option);
-  auto at = [&](uint32_t u) { return exact(u); };
   // Only how much further from the surface the new triangles put a vertex
   // counts, since one that lies beyond v's star is about as far from its
   // triangles as from the hole's.
@@ -345,11 +344,11 @@ double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& opti
     // raising the error, however near v's star it was; otherwise toNew is
     // its distance to the new triangles, and only then is its distance to
     // the star needed (the costlier half, kept for the other options).
-    const Vec3d q = at(carried[i]);
+    const Vec3d q = exact(carried[i]);
     const double floor = error / kCarriedWeight;
     double toNew = std::numeric_limits<double>::infinity();
     for (size_t t = 0; t < 3 * size_t(holeCount_) && toNew > floor * floor; t += 3)
-      toNew = std::min(toNew, closestPointOnTriangle(q, at(holeTriangles_[t]), at(holeTriangles_[t + 1]), at(holeTriangles_[t + 2])).squaredDistance);
+      toNew = std::min(toNew, closestPointOnTriangle(q, exact(holeTriangles_[t]), exact(holeTriangles_[t + 1]), exact(holeTriangles_[t + 2])).squaredDistance);
     if (toNew <= floor * floor) continue;
     if (carriedOld_[i] < 0) carriedOld_[i] = std::sqrt(squaredDistanceToStar(q, star, 0));
     error = std::max(error, kCarriedWeight * (std::sqrt(toNew) - carriedOld_[i]));
@@ -379,10 +378,9 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   }
   const double enough2 = enough * enough;
   if (planeGap[nearestPlane] > enough2) return std::sqrt(planeGap[nearestPlane]);  // no nearer than its plane
-  auto at = [&](uint32_t u) { return exact(u); };
-  const Vec3d c = at(v);
+  const Vec3d c = exact(v);
   auto toHole = [&](size_t i) {
-    return closestPointOnTriangle(c, at(holeTriangles_[3 * i]), at(holeTriangles_[3 * i + 1]), at(holeTriangles_[3 * i + 2])).squaredDistance;
+    return closestPointOnTriangle(c, exact(holeTriangles_[3 * i]), exact(holeTriangles_[3 * i + 1]), exact(holeTriangles_[3 * i + 2])).squaredDistance;
   };
   double nearest = toHole(size_t(nearestPlane));
   for (size_t i = 0; i < size_t(holeCount_); ++i)
@@ -394,7 +392,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // A centroid as near as `farthest` cannot raise it.
   double farthest = nearest;
   for (size_t t = 0; t < 3 * size_t(holeCount_) && farthest <= enough2; t += 3) {
-    const Vec3d p0 = at(holeTriangles_[t]), p1 = at(holeTriangles_[t + 1]), p2 = at(holeTriangles_[t + 2]);
+    const Vec3d p0 = exact(holeTriangles_[t]), p1 = exact(holeTriangles_[t + 1]), p2 = exact(holeTriangles_[t + 2]);
     const Vec3d centroid{(p0.x + p1.x + p2.x) / 3, (p0.y + p1.y + p2.y) / 3, (p0.z + p1.z + p2.z) / 3};
     const double toOld = squaredDistanceToStar(centroid, star, farthest);
     farthest = std::max(farthest, toOld);

@@ -82,7 +82,8 @@ constexpr int kHighErrorNeighbours = 2;
 // 23.24 against 23.3). The same weight in every pass gave -61.8% with cow at
 // 22.74; the carried vertices' part alone twice, -58.7%. A larger weight lets
 // fewer options be skipped unweighed (Simplifier::options); holeError's
-// early stop keeps cow's encode at 2% more instructions than with 1.
+// early stop held cow's encode to 2% more instructions than with 1 (and with
+// b77f25c's fixed hole array, 1% fewer than 2daba42's encoder).
 constexpr double kCoarseErrorWeight = 3.0;
 
 // The weight above for a general pass over `live` of the mesh's `vertices`
