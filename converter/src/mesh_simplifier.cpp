@@ -84,6 +84,13 @@ class Simplifier {
     static bool before(const Option& a, const Option& b) {
       return a.score != b.score ? a.score < b.score : (a.i != b.i ? a.i < b.i : a.s < b.s);
     }
+    // Raises the error to e, and the score with it. A fold's infinite error
+    // keeps the score infinite: inf - inf would make it NaN, which orders
+    // nowhere (the options and the greedy's candidates were sorted with it).
+    void raiseError(double e, double weight) {
+      score = e == std::numeric_limits<double>::infinity() ? e : score + weight * (e - error);
+      error = e;
+    }
   };
   // The options, best first: splitOptions' midpoint distances plus the
   // surface error of each (holeError) times errorWeight_, both in grid units.
@@ -242,14 +249,10 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carrie
       best = std::numeric_limits<double>::infinity();
       for (int j = 0; j < n && out[j].score <= best; ++j) {
         if (!out[j].weighed) {
-          const double own = holeError(v, ring, out[j], star);
-          out[j].score += errorWeight_ * (own - out[j].error);  // out[j].error: 0, or where holeError stopped
-          out[j].error = own;
+          out[j].raiseError(holeError(v, ring, out[j], star), errorWeight_);  // from 0, or where holeError stopped
           out[j].weighed = true;
         }
-        const double error = carriedError(v, ring, out[j], star);
-        out[j].score += errorWeight_ * (error - out[j].error);
-        out[j].error = error;
+        out[j].raiseError(carriedError(v, ring, out[j], star), errorWeight_);
         best = std::min(best, out[j].score);
       }
       std::sort(out, out + n, Option::before);
