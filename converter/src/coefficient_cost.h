@@ -10,16 +10,29 @@
 
 namespace pwmesh {
 
-// 2 log2(1 + m) + 1: roughly what a coefficient of magnitude m costs (its
-// exponent, mantissa and sign). A table for the common magnitudes, since the
-// predictor choice asks 243 times per new vertex.
-inline double estimatedBits(int64_t m) {
+// 2 log2(1 + m) + 1 for m below kEstimatedBitsTableSize: roughly what a
+// coefficient of magnitude m costs (its exponent, mantissa and sign). A table,
+// since the predictor choice asks 243 times per new vertex.
+constexpr int64_t kEstimatedBitsTableSize = 4096;
+inline const double* estimatedBitsTable() {
   static const std::vector<double> table = [] {
-    std::vector<double> t(4096);
+    std::vector<double> t(kEstimatedBitsTableSize);
     for (size_t i = 0; i < t.size(); ++i) t[i] = 2.0 * std::log2(1.0 + double(i)) + 1.0;
     return t;
   }();
-  return m < int64_t(table.size()) ? table[size_t(m)] : 2.0 * std::log2(1.0 + double(m)) + 1.0;
+  return table.data();
+}
+inline double estimatedBits(int64_t m, const double* table) {
+  return m < kEstimatedBitsTableSize ? table[size_t(m)] : 2.0 * std::log2(1.0 + double(m)) + 1.0;
+}
+inline double estimatedBits(int64_t m) { return estimatedBits(m, estimatedBitsTable()); }
+
+// floor(x) as an integer, for |x| < 2^62: a truncation, one lower for a
+// negative x with a fraction. The same value as std::floor, without its call
+// on a CPU that has no SSE4.1 rounding instruction.
+inline int64_t floorToInt(double x) {
+  const int64_t t = static_cast<int64_t>(x);
+  return t - (double(t) > x ? 1 : 0);
 }
 
 // The estimated bits of a level's details under every predictor (t, u) of
@@ -38,12 +51,14 @@ class PredictorCosts {
     // Each term once, summed in the same order as before (the same doubles).
     double curvature[kU];
     for (int u = 0; u < kU; ++u) curvature[u] = u / 16.0 * laplacian;
+    const double* table = estimatedBitsTable();
+    const int64_t exact = static_cast<int64_t>(truth);
     for (int t = 0; t < kT; ++t) {
       const double centred = mid + t / 8.0 * towardsCentroid;
       double* cost = &cost_[size_t(t) * kU];
       for (int u = 0; u < kU; ++u) {
-        const double d = truth - std::floor(centred + curvature[u] + 0.5);
-        cost[u] += estimatedBits(static_cast<int64_t>(std::abs(d)));
+        const int64_t d = exact - floorToInt(centred + curvature[u] + 0.5);
+        cost[u] += estimatedBits(d < 0 ? -d : d, table);
       }
     }
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <unordered_set>
+#include <utility>
 
 #include "carried_vertices.h"
 #include "edge_key.h"
@@ -91,14 +92,24 @@ class Simplifier {
       score = e == std::numeric_limits<double>::infinity() ? e : score + weight * (e - error);
       error = e;
     }
+    // Swaps the first of out[from, n) by `before` into out[from]. Cheaper than
+    // sorting them, whose comparisons mispredict: sorting the options was 7%
+    // of cow's encode time.
+    static void bringFirst(Option* out, int from, int n) {
+      int first = from;
+      for (int j = from + 1; j < n; ++j)
+        if (before(out[j], out[first])) first = j;
+      std::swap(out[from], out[first]);
+    }
   };
-  // The options, best first: splitOptions' midpoint distances plus the
+  // The options, the best first and the rest in no order: splitOptions' midpoint distances plus the
   // surface error of each (holeError) times errorWeight_, both in grid units.
   // The vertices v stands for are weighed only when the best option's own
   // error is within carriedWithin (a candidate over the budget waits anyway;
   // run() weighs them if the budget grows past that error).
   int options(uint32_t v, const Ring& ring, Option* out,
               double carriedWithin = std::numeric_limits<double>::infinity()) const;
+  // Every way of taking v out, scored by its midpoint distance alone, in no order.
   int splitOptions(uint32_t v, const Ring& ring, Option* out) const;
   // The one option along v's coarse edge in options_.midpoints, if v has one
   // and it is an option.
@@ -231,7 +242,10 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carrie
     Star star;
     starOf(v, star);
     for (int j = 0; j < n; ++j) {
-      if (out[j].score >= best) continue;
+      // Best midpoint score first: once one is no better than the best total,
+      // neither is any after it.
+      Option::bringFirst(out, j, n);
+      if (out[j].score >= best) break;
       // An error past `enough` cannot come first: holeError may stop there,
       // and the option stays unweighed (its score a lower bound).
       const double enough = (best - out[j].score) / errorWeight_;
@@ -240,14 +254,16 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carrie
       out[j].score += errorWeight_ * out[j].error;
       best = std::min(best, out[j].score);
     }
-    std::sort(out, out + n, Option::before);
-    // The vertices v stands for can only raise an option's error, so in the
-    // order above, once an option's score so far is past the best total, no
+    Option::bringFirst(out, 0, n);
+    // The vertices v stands for can only raise an option's error, so taken
+    // best first, once an option's score so far is past the best total, no
     // later one can come first either.
     if (options_.carried && !options_.carried->of(v).empty() && out[0].error <= carriedWithin) {
       carriedOld_.clear();
       best = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < n && out[j].score <= best; ++j) {
+      for (int j = 0; j < n; ++j) {
+        if (j > 0) Option::bringFirst(out, j, n);
+        if (out[j].score > best) break;
         if (!out[j].weighed) {
           out[j].raiseError(holeError(v, ring, out[j], star), errorWeight_);  // from 0, or where holeError stopped
           out[j].weighed = true;
@@ -255,7 +271,7 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carrie
         out[j].raiseError(carriedError(v, ring, out[j], star), errorWeight_);
         best = std::min(best, out[j].score);
       }
-      std::sort(out, out + n, Option::before);
+      Option::bringFirst(out, 0, n);
     }
   }
   return n;
@@ -308,6 +324,8 @@ double Simplifier::squaredDistanceToStar(const Vec3d& q, const Star& star, doubl
     const Vec3 d{star.planes[j].centroid.x - q.x, star.planes[j].centroid.y - q.y, star.planes[j].centroid.z - q.z};
     if (dot(d, d) < firstGap) firstGap = dot(d, d), first = j;
   }
+  // A centroid lies on its triangle, so the nearest one bounds the distance.
+  if (firstGap <= enough) return firstGap;
   auto distanceTo = [&](const Star::Plane& p) {
     return closestPointOnTriangle(q, exact(p.corners[0]), exact(p.corners[1]), exact(p.corners[2])).squaredDistance;
   };
@@ -469,7 +487,6 @@ int Simplifier::splitOptions(uint32_t v, const Ring& ring, Option* out) const {
       if (!passesWgc(v, p1, p2)) continue;
       out[n++] = {score(p1, p2), i, s};
     }
-  std::sort(out, out + n, Option::before);
   return n;
 }
 
@@ -635,6 +652,7 @@ std::vector<RemovedVertex> Simplifier::run() {
       if (tryRemove(cand.v, ring, bestOption[cand.v]) || options_.midpoints) continue;
       // Rarely, an edge the best option needs was made by an earlier removal.
       const int n = options(cand.v, ring, opts);
+      std::sort(opts + 1, opts + n, Option::before);
       for (int j = 1; j < n; ++j)
         if (tryRemove(cand.v, ring, opts[j])) break;
     }

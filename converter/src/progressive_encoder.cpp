@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "adaptive_precision.h"
@@ -172,12 +173,15 @@ struct LevelOracle {
 // or change one.
 bool sameTriangles(const std::vector<uint32_t>& input, const std::vector<uint32_t>& decoded, const std::vector<uint32_t>& decodedToSource) {
   if (input.size() != decoded.size()) return false;
+  // Sorted as (two corners, third corner) pairs: std::array's comparison
+  // made these sorts 2.6% of cow's encode.
   auto normalizedList = [](const std::vector<uint32_t>& t, const std::vector<uint32_t>* map) {
-    std::vector<OrientedTriangle> out(t.size() / 3);
+    std::vector<std::pair<uint64_t, uint32_t>> out(t.size() / 3);
     for (size_t f = 0; f < out.size(); ++f) {
       OrientedTriangle v;
       for (int k = 0; k < 3; ++k) v[size_t(k)] = map ? (*map)[t[3 * f + size_t(k)]] : t[3 * f + size_t(k)];
-      out[f] = rotatedToSmallest(v);
+      v = rotatedToSmallest(v);
+      out[f] = {uint64_t(v[0]) << 32 | v[1], v[2]};
     }
     std::sort(out.begin(), out.end());
     return out;

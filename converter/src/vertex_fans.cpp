@@ -29,15 +29,20 @@ bool VertexFans::ringOf(uint32_t v, Ring& ring) const {
       wt[j] = wedges_[3 * f + size_t((k + 2) % 3)];
     }
   }
-  // Each ring vertex may start and end at most one fan triangle.
+  // Each ring vertex may start and end at most one fan triangle. Then a
+  // triangle's successor, the one that starts where it ends, is unique.
   int start = -1, starts = 0;
+  int successor[kMaxRing];
+  for (int j = 0; j < faces; ++j) successor[j] = -1;
   for (int j = 0; j < faces; ++j) {
+    for (int i = 0; i < j; ++i)
+      if (from[i] == from[j] || to[i] == to[j]) return false;
     bool hasPredecessor = false;
-    for (int i = 0; i < faces; ++i) {
-      if (i != j && from[i] == from[j]) return false;
-      if (i != j && to[i] == to[j]) return false;
-      if (to[i] == from[j]) hasPredecessor = true;
-    }
+    for (int i = 0; i < faces; ++i)
+      if (to[i] == from[j]) {
+        hasPredecessor = true;
+        successor[i] = j;
+      }
     if (!hasPredecessor) {
       start = j;
       ++starts;
@@ -54,9 +59,7 @@ bool VertexFans::ringOf(uint32_t v, Ring& ring) const {
       ring.to[step] = wt[j];
     }
     ring.v[ring.size++] = from[j];
-    int next = -1;
-    for (int i = 0; i < faces; ++i)
-      if (from[i] == to[j]) next = i;
+    const int next = successor[j];
     if (step + 1 < faces) {
       if (next < 0) return false;
       j = next;
