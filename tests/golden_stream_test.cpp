@@ -145,7 +145,9 @@ TEST(GoldenStream, AdaptiveSphere) {
 // were kept from 12% (grid_q10_wgc_two_unit; the others kept their bytes),
 // and every stream of the one before the hole error weighed the vertices a
 // candidate stands for (suffix _thin_pass), and every stream of the one
-// before the coarse passes weighed the hole error 3 x (suffix _carried).
+// before the coarse passes weighed the hole error 3 x (suffix _carried), and
+// the torus streams that changed when folded options stopped scoring NaN
+// (suffix _coarse_weight; the others kept their bytes).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
@@ -166,6 +168,9 @@ TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   expectDecodesTo(earlierEncoderPath("sphere_lifted_q12_hole_budget.pwm"), sphere);
   expectDecodesTo(earlierEncoderPath("grid_q10_wgc_hole_budget.pwm"), grid);
   expectDecodesTo(earlierEncoderPath("grid_q10_wgc_two_unit.pwm"), grid);
+  expectDecodesTo(earlierEncoderPath("torus_q12_coarse_weight.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("torus_texcoord_q12_coarse_weight.pwm"), torus);
+  expectDecodesTo(earlierEncoderPath("torus_texcoord_lifted_q12_coarse_weight.pwm"), torus);
   // Adaptive precision is lossy, but a vertex's precision comes from its
   // nearest neighbour in the final mesh, not from the analysis: the earlier
   // streams decode to the same mesh as the current one.
