@@ -102,8 +102,9 @@ class Simplifier {
       std::swap(out[from], out[first]);
     }
   };
-  // The options, the best first and the rest in no order: splitOptions' midpoint distances plus the
-  // surface error of each (holeError) times errorWeight_, both in grid units.
+  // The options, the best first and the rest in no order: splitOptions'
+  // midpoint distances plus the surface error of each (holeError) times
+  // errorWeight_, both in grid units.
   // The vertices v stands for are weighed only when the best option's own
   // error is within carriedWithin (a candidate over the budget waits anyway;
   // run() weighs them if the budget grows past that error).
@@ -652,7 +653,7 @@ std::vector<RemovedVertex> Simplifier::run() {
       if (tryRemove(cand.v, ring, bestOption[cand.v]) || options_.midpoints) continue;
       // Rarely, an edge the best option needs was made by an earlier removal.
       const int n = options(cand.v, ring, opts);
-      std::sort(opts + 1, opts + n, Option::before);
+      std::sort(opts + 1, opts + n, Option::before);  // options() put only the best first
       for (int j = 1; j < n; ++j)
         if (tryRemove(cand.v, ring, opts[j])) break;
     }
