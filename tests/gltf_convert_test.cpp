@@ -3,6 +3,7 @@
 // level is the input on the quantization grid, and the rest of the asset survives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "glb_test_helpers.h"
+#include "gltf_test_assets.h"
 #include "node_tools.h"
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/converted_check.h"
@@ -20,6 +22,7 @@
 #include "pwmesh/gltf_source.h"
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/scene_reader.h"
+#include "test_meshes.h"
 #include "test_paths.h"
 
 namespace pwmesh {
@@ -248,6 +251,69 @@ TEST(Convert, IsDeterministic) {
     ASSERT_TRUE(a && b);
     EXPECT_EQ(a->glb, b->glb) << name;
   }
+}
+
+// Two primitives whose indices each use half of one shared POSITION accessor
+// (as exporters that keep a mesh's vertices in one buffer write them). Each
+// stream holds its own vertices only, exactly as if its half were alone.
+TEST(Convert, PrimitivesSharingAVertexAccessorEncodeOnlyTheirOwnVertices) {
+  const test::TestMesh a = test::makeTorus(24, 12);
+  test::TestMesh both = a;
+  test::TestMesh b = test::makeTorus(20, 10, 0.8f, 0.3f);
+  for (size_t i = 0; i < b.positions.size(); i += 3) b.positions[i] += 3.0f;
+  both.append(b);
+  const std::vector<uint32_t> indicesA(both.indices.begin(), both.indices.begin() + long(a.indices.size()));
+  const std::vector<uint32_t> indicesB(both.indices.begin() + long(a.indices.size()), both.indices.end());
+  auto positionAccessor = [](test::TestAsset& asset, const std::vector<float>& positions) {
+    nlohmann::json accessor = {{"bufferView", asset.addViewOf(positions)}, {"componentType", 5126},
+                               {"count", positions.size() / 3}, {"type", "VEC3"}};
+    std::vector<float> lo(3, 1e30f), hi(3, -1e30f);
+    for (size_t i = 0; i < positions.size(); ++i) lo[i % 3] = std::min(lo[i % 3], positions[i]), hi[i % 3] = std::max(hi[i % 3], positions[i]);
+    accessor["min"] = lo;
+    accessor["max"] = hi;
+    return asset.addAccessor(accessor);
+  };
+  test::TestAsset shared;
+  const int position = positionAccessor(shared, both.positions);
+  shared.addPrimitive({{"attributes", {{"POSITION", position}}}, {"indices", shared.addAccessorOf(indicesA, 5125, "SCALAR", 1)}});
+  shared.addPrimitive({{"attributes", {{"POSITION", position}}}, {"indices", shared.addAccessorOf(indicesB, 5125, "SCALAR", 1)}});
+  shared.doc["nodes"] = {{{"mesh", 0}}};
+  shared.doc["scenes"] = {{{"nodes", {0}}}};
+  test::TestAsset alone;
+  alone.addPrimitive({{"attributes", {{"POSITION", positionAccessor(alone, a.positions)}}},
+                      {"indices", alone.addAccessorOf(a.indices, 5125, "SCALAR", 1)}});
+  alone.doc["nodes"] = {{{"mesh", 0}}};
+  alone.doc["scenes"] = {{{"nodes", {0}}}};
+
+  const std::string sharedPath = shared.writeGlb("shared_accessor");
+  Result<ConvertResult> converted = convertFile(sharedPath, FallbackMode::Base);
+  Result<ConvertResult> single = convertFile(alone.writeGlb("shared_accessor_alone"), FallbackMode::Base);
+  ASSERT_TRUE(converted && single);
+  ASSERT_EQ(converted->primitives.size(), 2u);
+  const ConvertedPrimitive& first = converted->primitives[0];
+  EXPECT_EQ(first.sourceVertices, both.vertexCount());
+  EXPECT_EQ(first.unreferencedVertices, b.vertexCount());
+  EXPECT_EQ(first.levels.back().positions, a.vertexCount());
+  EXPECT_EQ(converted->primitives[1].unreferencedVertices, a.vertexCount());
+  EXPECT_EQ(converted->primitives[1].levels.back().positions, b.vertexCount());
+  EXPECT_EQ(first.bytes, single->primitives[0].bytes);
+  ASSERT_EQ(first.levels.size(), single->primitives[0].levels.size());
+  EXPECT_EQ(first.levels[0].positions, single->primitives[0].levels[0].positions);
+  size_t said = 0;
+  for (const std::string& w : converted->warnings) said += w.find("are not encoded: no triangle uses them") != std::string::npos;
+  EXPECT_EQ(said, 2u);
+  EXPECT_EQ(single->warnings.size(), 0u);
+
+  // The converted file still matches its source, primitive by primitive.
+  Result<Scene> original = readScene(sharedPath);
+  ASSERT_TRUE(original);
+  const std::string out = test::tempPath("shared_accessor_out.glb");
+  ASSERT_TRUE(writeFileBytes(out, converted->glb).isOk());
+  Result<Scene> written = readScene(out);
+  ASSERT_TRUE(written) << written.status().message();
+  Result<ConvertedCheck> checked = checkConverted(*original, *written);
+  ASSERT_TRUE(checked) << checked.status().message();
+  EXPECT_EQ(checked->progressive.size(), 2u);
 }
 
 TEST(Convert, CoarserLevelsHaveLargerErrors) {

@@ -11,6 +11,7 @@
 #include "pwmesh/gltf_source.h"
 #include "pwmesh/lossless_check.h"
 #include "pwmesh/position_quantizer.h"
+#include "pwmesh/referenced_vertices.h"
 
 namespace pwmesh {
 namespace {
@@ -53,7 +54,11 @@ Result<std::pair<const uint8_t*, size_t>> viewBytes(const GltfSource& source, co
 
 }  // namespace
 
-WedgeGridMesh originalOnGrid(const Primitive& p, const codec::StreamHeader& header, Status* status) {
+WedgeGridMesh originalOnGrid(const Primitive& source, const codec::StreamHeader& header, Status* status) {
+  // The converter encodes only the vertices the triangles use.
+  const bool compact = unreferencedVertexCount(source) > 0;
+  const Primitive compacted = compact ? withReferencedVerticesOnly(source) : Primitive();
+  const Primitive& p = compact ? compacted : source;
   WedgeGridMesh s;
   s.positions = quantizePositions(p.positions.data(), p.vertexCount(), header.grid);
   s.triangles = p.indices;

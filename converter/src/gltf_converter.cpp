@@ -429,6 +429,10 @@ Result<ConvertResult> convert(const Scene& scene, const ConvertOptions& options)
     levels->summary.mesh = mesh;
     levels->summary.primitive = primitive;
     levels->summary.sceneIndex = i;
+    if (const uint32_t n = levels->summary.unreferencedVertices)
+      result.warnings.push_back(primitiveName(mesh, primitive) + ": " + std::to_string(n) + " of its " +
+                                std::to_string(levels->summary.sourceVertices) +
+                                " vertices are not encoded: no triangle uses them, so no client draws them");
     replaced.insert({mesh, primitive});
     encoded.push_back(std::move(*levels));
   }

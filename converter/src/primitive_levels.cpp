@@ -4,6 +4,7 @@
 #include <string>
 
 #include "parallel_for.h"
+#include "pwmesh/referenced_vertices.h"
 #include "pwmesh/codec/stream_decoder.h"
 #include "pwmesh/surface_distance.h"
 
@@ -77,8 +78,11 @@ codec::AttributeDescriptor attributeDescriptorFor(const VertexAttribute& a, cons
   return d;
 }
 
-Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const ConvertOptions& options,
+Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& source, const ConvertOptions& options,
                                               const std::function<void(double fraction)>& progress, unsigned levelThreads) {
+  const uint32_t unreferenced = unreferencedVertexCount(source);
+  const Primitive compacted = unreferenced ? withReferencedVerticesOnly(source) : Primitive();
+  const Primitive& primitive = unreferenced ? compacted : source;
   std::vector<AttributeInput> inputs;
   for (const VertexAttribute& a : primitive.attributes) {
     if (a.components < 1 || a.components > 4 || a.values.size() != size_t(primitive.vertexCount()) * size_t(a.components))
@@ -97,7 +101,8 @@ Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& primitive, const 
   ConvertedPrimitive& summary = out.summary;
   summary.mesh = primitive.mesh;
   summary.primitive = primitive.primitive;
-  summary.sourceVertices = primitive.vertexCount();
+  summary.sourceVertices = source.vertexCount();
+  summary.unreferencedVertices = unreferenced;
   summary.sourceTriangles = primitive.triangleCount();
   summary.bytes = out.stream.size();
   summary.attributes = encoded->attributes;

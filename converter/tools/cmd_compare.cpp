@@ -8,6 +8,7 @@
 #include "command.h"
 #include "pwmesh/bare_mesh.h"
 #include "pwmesh/rate_distortion.h"
+#include "pwmesh/referenced_vertices.h"
 #include "pwmesh/scene_reader.h"
 
 namespace pwmesh::cli {
@@ -24,11 +25,15 @@ struct CompareArgs {
   int runs = 7;
 };
 
-Result<BareMesh> loadMesh(const std::string& path) {
+// The mesh both codecs get: without the vertices no triangle uses, which
+// Draco leaves out of its stream (and the LOD chain out of its meshes), so
+// that pwmesh is not charged for them alone. *unreferenced: how many.
+Result<BareMesh> loadMesh(const std::string& path, uint32_t* unreferenced) {
   Result<Scene> scene = readScene(path);
   if (!scene) return scene.status();
   if (scene->primitives.size() != 1) return Status(StatusCode::Unsupported, path + ": compare takes a file with one mesh");
-  return bareMeshOf(scene->primitives[0]);
+  *unreferenced = unreferencedVertexCount(scene->primitives[0]);
+  return bareMeshOf(*unreferenced ? withReferencedVerticesOnly(scene->primitives[0]) : scene->primitives[0]);
 }
 
 std::string fmt(const char* f, double v) {
@@ -103,8 +108,12 @@ CompareOptions optionsOf(const CompareArgs& a) {
 }
 
 void runOne(const CompareArgs& args, Context& ctx) {
-  Result<BareMesh> mesh = loadMesh(args.input);
+  uint32_t unreferenced = 0;
+  Result<BareMesh> mesh = loadMesh(args.input, &unreferenced);
   if (!mesh) return fail(ctx, mesh.status().message());
+  if (unreferenced)
+    std::fprintf(stderr, "pwmesh: %s: %u vertices that no triangle uses are left out, as Draco leaves them out\n",
+                 args.input.c_str(), unreferenced);
   Result<CompareReport> r = compareMesh(*mesh, optionsOf(args));
   if (!r) return fail(ctx, args.input + ": " + r.status().message());
   if (!args.plot.empty()) {
@@ -142,8 +151,10 @@ void runAll(const CompareArgs& args, Context& ctx) {
                    "run, single thread.\n\n"
                    "| model | V | pwmesh bpv | conn / geom | adaptive bpv | Draco cl7 | Draco cl10 | pwmesh / cl10 | BD-rate | BD-rate adaptive | below LOD chain | adaptive: below LOD chain | lifted: size | lifted: BD-rate | lifted: below LOD chain | decode Mtri/s | vs cl7 |\n"
                    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string leftOut;  // "model (count)" for each model with vertices no triangle uses
   for (const fs::path& file : files) {
-    Result<BareMesh> mesh = loadMesh(file.string());
+    uint32_t unreferenced = 0;
+    Result<BareMesh> mesh = loadMesh(file.string(), &unreferenced);
     if (!mesh) {
       std::cerr << "pwmesh: " << mesh.status().message() << " (skipped)\n";
       continue;
@@ -154,6 +165,7 @@ void runAll(const CompareArgs& args, Context& ctx) {
       continue;
     }
     const std::string stem = file.stem().string();
+    if (unreferenced) leftOut += (leftOut.empty() ? "" : ", ") + stem + " " + std::to_string(unreferenced);
     std::ofstream(outDir / (stem + "-q" + std::to_string(args.quant) + ".svg"))
         << compareReportSvg(*r, stem + ", Q=" + std::to_string(args.quant));
     const RdPoint* d7 = nullptr;
@@ -179,6 +191,9 @@ void runAll(const CompareArgs& args, Context& ctx) {
           " | " + fmt("%.2f", s.triangles / (s.oursDecodeMs * 1e3)) + " | " + fmt("%.2fx", s.dracoCl7DecodeMs / s.oursDecodeMs) + " |\n";
     std::fprintf(stderr, "compare: %s done\n", stem.c_str());
   }
+  if (!leftOut.empty())
+    md += "\nV counts the vertices that triangles use. Those that none uses were left out of every codec's input, since "
+          "Draco leaves them out of its stream and no client draws them: " + leftOut + ".\n";
   md += "\nPlots: one `<model>-q" + std::to_string(args.quant) + ".svg` per model next to this report.\n";
   std::ofstream f(args.out);
   f << md;

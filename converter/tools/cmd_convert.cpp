@@ -137,6 +137,7 @@ void runConvert(ConvertArgs& args, Context& ctx) {
       j["primitives"].push_back({{"mesh", p.mesh},
                                  {"primitive", p.primitive},
                                  {"vertices", vertices},
+                                 {"unreferencedVertices", p.unreferencedVertices},
                                  {"triangles", p.levels.back().triangles},
                                  {"levels", levels},
                                  {"bytes", p.bytes},

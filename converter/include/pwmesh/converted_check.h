@@ -43,8 +43,9 @@ struct ConvertedCheck {
 // be read.
 Result<ConvertedCheck> checkConverted(const Scene& original, const Scene& converted);
 
-// The original primitive as the codec must reproduce it: positions on the
-// stream's grid, attributes quantized as the stream's descriptors say. Sets
+// The original primitive as the codec must reproduce it: the vertices its
+// triangles use (the converter encodes no others), positions on the stream's
+// grid, attributes quantized as the stream's descriptors say. Sets
 // *status (Corrupt) when the stream's attributes are not the primitive's.
 WedgeGridMesh originalOnGrid(const Primitive& p, const codec::StreamHeader& header, Status* status);
 

@@ -70,6 +70,7 @@ struct ConvertedPrimitive {
   size_t sceneIndex = 0;  // in Scene::primitives
   uint32_t sourceVertices = 0;
   uint32_t sourceTriangles = 0;
+  uint32_t unreferencedVertices = 0;  // of sourceVertices, not encoded: no triangle uses them (referenced_vertices.h)
   std::vector<ConvertedLevel> levels;
   uint64_t bytes = 0;  // the whole stream
   std::vector<codec::AttributeDescriptor> attributes;
