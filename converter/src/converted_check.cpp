@@ -56,9 +56,8 @@ Result<std::pair<const uint8_t*, size_t>> viewBytes(const GltfSource& source, co
 
 WedgeGridMesh originalOnGrid(const Primitive& source, const codec::StreamHeader& header, Status* status) {
   // The converter encodes only the vertices the triangles use.
-  const bool compact = unreferencedVertexCount(source) > 0;
-  const Primitive compacted = compact ? withReferencedVerticesOnly(source) : Primitive();
-  const Primitive& p = compact ? compacted : source;
+  Primitive storage;
+  const Primitive& p = referencedVerticesOf(source, storage);
   WedgeGridMesh s;
   s.positions = quantizePositions(p.positions.data(), p.vertexCount(), header.grid);
   s.triangles = p.indices;

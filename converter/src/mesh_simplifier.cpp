@@ -145,6 +145,10 @@ class Simplifier {
   // The hole's new triangles under `option` into holeTriangles_.
   void fillHole(const Ring& ring, const Option& option) const;
   Vec3d exact(uint32_t u) const { return {double(pos_[3 * u]), double(pos_[3 * u + 1]), double(pos_[3 * u + 2])}; }
+  // q's squared distance to the triangle of the three corners at t.
+  double squaredDistanceTo(const Vec3d& q, const uint32_t* t) const {
+    return closestPointOnTriangle(q, exact(t[0]), exact(t[1]), exact(t[2])).squaredDistance;
+  }
   // How far the hole's new triangles under `option` lie from the surface they
   // replace, both ways: v's distance to them, and the largest distance from a
   // new triangle's centroid to v's old triangles (a new triangle can leave the
@@ -250,9 +254,8 @@ int Simplifier::options(uint32_t v, const Ring& ring, Option* out, double carrie
       // An error past `enough` cannot come first: holeError may stop there,
       // and the option stays unweighed (its score a lower bound).
       const double enough = (best - out[j].score) / errorWeight_;
-      out[j].error = holeError(v, ring, out[j], star, enough);
+      out[j].raiseError(holeError(v, ring, out[j], star, enough), errorWeight_);
       out[j].weighed = out[j].error <= enough;
-      out[j].score += errorWeight_ * out[j].error;
       best = std::min(best, out[j].score);
     }
     Option::bringFirst(out, 0, n);
@@ -327,16 +330,13 @@ double Simplifier::squaredDistanceToStar(const Vec3d& q, const Star& star, doubl
   }
   // A centroid lies on its triangle, so the nearest one bounds the distance.
   if (firstGap <= enough) return firstGap;
-  auto distanceTo = [&](const Star::Plane& p) {
-    return closestPointOnTriangle(q, exact(p.corners[0]), exact(p.corners[1]), exact(p.corners[2])).squaredDistance;
-  };
-  double nearest = star.planeCount ? distanceTo(star.planes[first]) : std::numeric_limits<double>::infinity();
+  double nearest = star.planeCount ? squaredDistanceTo(q, star.planes[first].corners) : std::numeric_limits<double>::infinity();
   for (int j = 0; j < star.planeCount && nearest > enough; ++j) {
     if (j == first) continue;
     const Star::Plane& p = star.planes[j];
     const double off = p.unit.x * q.x + p.unit.y * q.y + p.unit.z * q.z - p.offset;
     if (off * off > nearest * (1 + 1e-9) + 1e-9) continue;  // a margin for rounding: the bound must not skip a tie
-    nearest = std::min(nearest, distanceTo(p));
+    nearest = std::min(nearest, squaredDistanceTo(q, p.corners));
   }
   return nearest;
 }
@@ -370,7 +370,7 @@ double Simplifier::carriedError(uint32_t v, const Ring& ring, const Option& opti
     const double floor = error / kCarriedWeight;
     double toNew = std::numeric_limits<double>::infinity();
     for (size_t t = 0; t < 3 * size_t(holeCount_) && toNew > floor * floor; t += 3)
-      toNew = std::min(toNew, closestPointOnTriangle(q, exact(holeTriangles_[t]), exact(holeTriangles_[t + 1]), exact(holeTriangles_[t + 2])).squaredDistance);
+      toNew = std::min(toNew, squaredDistanceTo(q, &holeTriangles_[t]));
     if (toNew <= floor * floor) continue;
     if (carriedOld_[i] < 0) carriedOld_[i] = std::sqrt(squaredDistanceToStar(q, star, 0));
     error = std::max(error, kCarriedWeight * (std::sqrt(toNew) - carriedOld_[i]));
@@ -387,6 +387,7 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   // Each new triangle's squared distance from v's plane: no nearer than
   // that to v, so v tries the nearest plane first and skips those further
   // than the nearest triangle found.
+  if (holeCount_ == 0) return 0;  // never, for a ring the options accept: a hole has k - 2 >= 1 triangles
   const Vec3 cv = point(v);
   double planeGap[kMaxRing];
   int nearestPlane = 0;
@@ -401,12 +402,10 @@ double Simplifier::holeError(uint32_t v, const Ring& ring, const Option& option,
   const double enough2 = enough * enough;
   if (planeGap[nearestPlane] > enough2) return std::sqrt(planeGap[nearestPlane]);  // no nearer than its plane
   const Vec3d c = exact(v);
-  auto toHole = [&](size_t i) {
-    return closestPointOnTriangle(c, exact(holeTriangles_[3 * i]), exact(holeTriangles_[3 * i + 1]), exact(holeTriangles_[3 * i + 2])).squaredDistance;
-  };
-  double nearest = toHole(size_t(nearestPlane));
+  double nearest = squaredDistanceTo(c, &holeTriangles_[3 * size_t(nearestPlane)]);
   for (size_t i = 0; i < size_t(holeCount_); ++i)
-    if (int(i) != nearestPlane && planeGap[i] <= nearest * (1 + 1e-9) + 1e-9) nearest = std::min(nearest, toHole(i));
+    if (int(i) != nearestPlane && planeGap[i] <= nearest * (1 + 1e-9) + 1e-9)
+      nearest = std::min(nearest, squaredDistanceTo(c, &holeTriangles_[3 * i]));
   // The other way, which v's distance alone missed: measured against it, the
   // 30 uniform streams are 0.13% smaller and the coarse levels closer to the
   // surface (mean Q12 BD-rate against Draco cl10 over fandisk, cow, horse,

@@ -80,9 +80,9 @@ codec::AttributeDescriptor attributeDescriptorFor(const VertexAttribute& a, cons
 
 Result<PrimitiveLevels> encodePrimitiveLevels(const Primitive& source, const ConvertOptions& options,
                                               const std::function<void(double fraction)>& progress, unsigned levelThreads) {
-  const uint32_t unreferenced = unreferencedVertexCount(source);
-  const Primitive compacted = unreferenced ? withReferencedVerticesOnly(source) : Primitive();
-  const Primitive& primitive = unreferenced ? compacted : source;
+  uint32_t unreferenced = 0;
+  Primitive storage;
+  const Primitive& primitive = referencedVerticesOf(source, storage, &unreferenced);
   std::vector<AttributeInput> inputs;
   for (const VertexAttribute& a : primitive.attributes) {
     if (a.components < 1 || a.components > 4 || a.values.size() != size_t(primitive.vertexCount()) * size_t(a.components))

@@ -3,54 +3,40 @@
 #include <vector>
 
 namespace pwmesh {
-namespace {
 
-std::vector<uint8_t> usedVertices(const Primitive& p) {
-  std::vector<uint8_t> used(p.vertexCount(), 0);
+const Primitive& referencedVerticesOf(const Primitive& p, Primitive& storage, uint32_t* unreferenced) {
+  // Each used vertex's number among the kept ones (0 marks it used until it is numbered).
+  std::vector<uint32_t> newIndex(p.vertexCount(), UINT32_MAX);
   for (uint32_t v : p.indices)
-    if (v < used.size()) used[v] = 1;
-  return used;
-}
-
-}  // namespace
-
-uint32_t unreferencedVertexCount(const Primitive& p) {
-  uint32_t count = 0;
-  for (uint8_t u : usedVertices(p)) count += u ? 0 : 1;
-  return count;
-}
-
-Primitive withReferencedVerticesOnly(const Primitive& p) {
-  const std::vector<uint8_t> used = usedVertices(p);
-  std::vector<uint32_t> newIndex(used.size(), UINT32_MAX);
+    if (v < newIndex.size()) newIndex[v] = 0;
   uint32_t kept = 0;
-  for (size_t v = 0; v < used.size(); ++v)
-    if (used[v]) newIndex[v] = kept++;
+  for (uint32_t& n : newIndex)
+    if (n == 0) n = kept++;
+  if (unreferenced) *unreferenced = p.vertexCount() - kept;
+  if (kept == p.vertexCount()) return p;
 
-  Primitive out;
-  out.mesh = p.mesh;
-  out.primitive = p.primitive;
-  out.sourceMode = p.sourceMode;
-  out.sourceIndexed = p.sourceIndexed;
-  out.positions.reserve(3 * size_t(kept));
-  for (size_t v = 0; v < used.size(); ++v)
-    if (used[v]) out.positions.insert(out.positions.end(), &p.positions[3 * v], &p.positions[3 * v] + 3);
+  auto keepVertices = [&](const std::vector<float>& values, size_t n) {
+    std::vector<float> out;
+    out.reserve(size_t(kept) * n);
+    for (size_t v = 0; v < newIndex.size(); ++v)
+      if (newIndex[v] != UINT32_MAX) out.insert(out.end(), &values[v * n], &values[v * n] + n);
+    return out;
+  };
+  storage = Primitive();
+  storage.mesh = p.mesh;
+  storage.primitive = p.primitive;
+  storage.sourceMode = p.sourceMode;
+  storage.sourceIndexed = p.sourceIndexed;
+  storage.positions = keepVertices(p.positions, 3);
   for (const VertexAttribute& a : p.attributes) {
     VertexAttribute b = a;
-    b.values.clear();
-    const size_t n = size_t(a.components);
-    if (a.values.size() == used.size() * n) {
-      b.values.reserve(size_t(kept) * n);
-      for (size_t v = 0; v < used.size(); ++v)
-        if (used[v]) b.values.insert(b.values.end(), &a.values[v * n], &a.values[v * n] + n);
-    } else {
-      b.values = a.values;  // a malformed attribute stays as it is, for the encoder to refuse
-    }
-    out.attributes.push_back(std::move(b));
+    // A malformed attribute stays as it is, for the encoder to refuse.
+    if (a.values.size() == newIndex.size() * size_t(a.components)) b.values = keepVertices(a.values, size_t(a.components));
+    storage.attributes.push_back(std::move(b));
   }
-  out.indices.reserve(p.indices.size());
-  for (uint32_t v : p.indices) out.indices.push_back(v < newIndex.size() ? newIndex[v] : v);
-  return out;
+  storage.indices.reserve(p.indices.size());
+  for (uint32_t v : p.indices) storage.indices.push_back(v < newIndex.size() ? newIndex[v] : v);
+  return storage;
 }
 
 }  // namespace pwmesh

@@ -32,8 +32,8 @@ Result<BareMesh> loadMesh(const std::string& path, uint32_t* unreferenced) {
   Result<Scene> scene = readScene(path);
   if (!scene) return scene.status();
   if (scene->primitives.size() != 1) return Status(StatusCode::Unsupported, path + ": compare takes a file with one mesh");
-  *unreferenced = unreferencedVertexCount(scene->primitives[0]);
-  return bareMeshOf(*unreferenced ? withReferencedVerticesOnly(scene->primitives[0]) : scene->primitives[0]);
+  Primitive storage;
+  return bareMeshOf(referencedVerticesOf(scene->primitives[0], storage, unreferenced));
 }
 
 std::string fmt(const char* f, double v) {

@@ -12,11 +12,9 @@
 
 namespace pwmesh {
 
-// How many of p's vertices no triangle uses.
-uint32_t unreferencedVertexCount(const Primitive& p);
-
-// p without those vertices: the others keep their order, and every attribute
-// and index follows them.
-Primitive withReferencedVerticesOnly(const Primitive& p);
+// p when its triangles use every vertex; else p without the others, built in
+// `storage` (the vertices kept in their order, every attribute and index
+// following them). *unreferenced, when given: how many were left out.
+const Primitive& referencedVerticesOf(const Primitive& p, Primitive& storage, uint32_t* unreferenced = nullptr);
 
 }  // namespace pwmesh
