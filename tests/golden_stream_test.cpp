@@ -147,11 +147,13 @@ TEST(GoldenStream, AdaptiveSphere) {
 // candidate stands for (suffix _thin_pass), and every stream of the one
 // before the coarse passes weighed the hole error 3 x (suffix _carried), and
 // the torus streams that changed when folded options stopped scoring NaN
-// (suffix _coarse_weight; the others kept their bytes).
+// (suffix _coarse_weight; the others kept their bytes), and the uniform
+// streams of the one before the coarsest passes weighed the hole error 6 x
+// (suffix _coarsest; the adaptive sphere kept its bytes).
 TEST(GoldenStream, EarlierEncoderStreamsStillDecode) {
   const test::TestMesh torus = test::makeTorus(24, 12), icosahedron = test::makeSubdividedIcosahedron(3);
   const test::TestMesh sphere = test::makeSphere(16, 24), grid = test::makeGrid(16);
-  for (const char* suffix : {"", "_roughness_cap", "_two_way", "_low_error", "_thin_pass", "_carried"}) {
+  for (const char* suffix : {"", "_roughness_cap", "_two_way", "_low_error", "_thin_pass", "_carried", "_coarsest"}) {
     auto path = [suffix](const std::string& stem) { return earlierEncoderPath(stem + suffix + ".pwm"); };
     expectDecodesTo(path("torus_q12"), torus);
     expectDecodesTo(path("torus_texcoord_q12"), torus);

@@ -3,7 +3,8 @@
 // ways, and infinite for a fold. A removal whose re-triangulated hole has a
 // triangle facing away from the removed vertex's star is not taken while
 // another chord or a later pass can do better. In the coarse passes the hole
-// error counts kCoarseErrorWeight times in an option's score.
+// error counts kCoarseErrorWeight times in an option's score, and in the
+// coarsest passes kCoarsestErrorWeight times.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -89,9 +90,17 @@ TEST(HoleError, WeighsMoreOnceNoMoreThan60PercentOfTheVerticesRemain) {
   EXPECT_EQ(coarseErrorWeight(1000, 1000), 1.0);
   EXPECT_EQ(coarseErrorWeight(601, 1000), 1.0);
   EXPECT_EQ(coarseErrorWeight(600, 1000), kCoarseErrorWeight);
-  EXPECT_EQ(coarseErrorWeight(10, 1000), kCoarseErrorWeight);
+  EXPECT_EQ(coarseErrorWeight(301, 1000), kCoarseErrorWeight);
   EXPECT_EQ(coarseErrorWeight(10, 0), 1.0);  // no mesh size given: as before
   EXPECT_GT(kCoarseErrorWeight, 1.0);
+}
+
+TEST(HoleError, WeighsMostOnceNoMoreThan30PercentOfTheVerticesRemain) {
+  EXPECT_EQ(coarseErrorWeight(300, 1000), kCoarsestErrorWeight);
+  EXPECT_EQ(coarseErrorWeight(10, 1000), kCoarsestErrorWeight);
+  EXPECT_GT(kCoarsestErrorWeight, kCoarseErrorWeight);
+  // An adaptive stream asks for the coarse weight there too.
+  EXPECT_EQ(coarseErrorWeight(10, 1000, kCoarseErrorWeight), kCoarseErrorWeight);
 }
 
 // A bumpy grid: the same pass, told that it runs over 60% or over all of the

@@ -14,8 +14,10 @@
 
 namespace pwmesh {
 
-double coarseErrorWeight(size_t live, size_t vertices) {
-  return vertices > 0 && double(live) <= HoleErrorBudget::kLowErrorPassShare * double(vertices) ? kCoarseErrorWeight : 1.0;
+double coarseErrorWeight(size_t live, size_t vertices, double coarsest) {
+  if (vertices == 0) return 1.0;
+  if (double(live) <= kCoarsestPassShare * double(vertices)) return coarsest;
+  return double(live) <= HoleErrorBudget::kLowErrorPassShare * double(vertices) ? kCoarseErrorWeight : 1.0;
 }
 
 double roughnessCap(std::vector<double> roughness) {
@@ -44,7 +46,7 @@ class Simplifier {
              const SimplifierOptions& options)
       : pos_(positions), tris_(triangles), wedges_(wedges), hasWedges_(!wedges.empty()), options_(options),
         vertexCount_(static_cast<uint32_t>(positions.size() / 3)), fans_(triangles, wedges, vertexCount_),
-        errorWeight_(options.midpoints ? 1.0 : coarseErrorWeight(options.liveVertices, options.meshVertices)) {}
+        errorWeight_(options.midpoints ? 1.0 : coarseErrorWeight(options.liveVertices, options.meshVertices, options.coarsestErrorWeight)) {}
 
   std::vector<RemovedVertex> run();
 
@@ -178,7 +180,7 @@ class Simplifier {
   std::vector<uint32_t> newWedges_;
   uint32_t vertexCount_;
   VertexFans fans_;  // of the fine mesh: built before the pass, which changes tris_ only at its end
-  double errorWeight_;  // kCoarseErrorWeight in a coarse general pass, else 1
+  double errorWeight_;  // coarseErrorWeight: more than 1 in a coarse general pass
   std::unordered_set<uint64_t> newEdges_;       // edges created by this pass
   std::vector<uint8_t> state_;                  // 0 free, 1 locked (neighbour of a removed one), 2 removed
   std::vector<uint8_t> sharp_;

@@ -28,6 +28,52 @@ struct RemovedVertex {
 
 class CarriedVertices;
 
+// How many grid units of midpoint distance one grid unit of hole error costs
+// in an option's score, in the coarse passes: those of a general analysis
+// once no more than HoleErrorBudget::kLowErrorPassShare of the mesh's
+// vertices remain. The finer passes, which hold most of the bytes, weigh them
+// alike (1): there a detail's bits matter most. In the coarse ones the surface
+// error does, and the midpoint distance, which grows with the coarse edges,
+// had outweighed it. Against 1 (the encoder of 2daba42), over fandisk, cow,
+// horse, feline and armadillo (pwmesh compare): at Q12 the mean BD-rate
+// against Draco cl10 -58.8% -> -60.5%, 48 of 57 -> 52 of 56 levels below the
+// discrete LOD chain, the error at the chain's 1/16 point 1.17, 1.31, 1.18,
+// 1.12, 1.12 -> 1.14, 1.14, 1.04, 1.06, 1.02 times the chain's; at Q10
+// -72.9% -> -73.6%, 35 of 55 -> 38 of 54; the 30 streams of docs/sizes.md
+// +0.14% (Q10 +0.25%, Q12 +0.02%). Measured with the weight kept at 1 under
+// an unlimited budget (about the same): 2 gave -60.0% and 50 of 57, 4 -60.6%
+// and 55 of 56, 6 -61.1% and 55 of 56, for +0.05, +0.26 and +0.54% of size.
+// What bounds it is cow's adaptive stream, against the paper's Table 1.1
+// (22.6 bpv at most; 22.44 with 1), which moves by a tenth of a bit either
+// way with any weight: 22.58 with 2, 22.64 with 2.5, 22.57 with 3, 22.69 with
+// 3.25, 22.65 with 4. 3 is the largest measured weight within it (venus_body
+// 23.24 against 23.3). The same weight in every pass gave -61.8% with cow at
+// 22.74; the carried vertices' part alone twice, -58.7%. A larger weight lets
+// fewer options be skipped unweighed (Simplifier::options); holeError's
+// early stop held cow's encode to 2% more instructions than with 1 (and with
+// b77f25c's fixed hole array, 1% fewer than 2daba42's encoder).
+constexpr double kCoarseErrorWeight = 3.0;
+
+// The weight once no more than kCoarsestPassShare of the vertices remain, in
+// uniform streams. These levels hold a few hundred vertices on the smaller
+// models, where a client shows the first mesh, and the discrete LOD chain's
+// first LOD (1/16 of the triangles) sits among them. Against 3 there (the
+// encoder of 70bbfd6), over fandisk, cow, horse, feline and armadillo (pwmesh
+// compare): at Q12 52 of 56 -> 58 of 58 levels below the chain, mean BD-rate
+// against Draco cl10 -60.4% -> -60.9%, the error at the chain's 1/16 point
+// 1.14, 1.14, 1.04, 1.06, 1.02 -> 0.91, 1.13, 0.95, 1.01, 1.00 times the
+// chain's; at Q10 38 of 54 -> 39 of 53, -73.6% -> -73.7%. Shares of 0.15 and
+// 0.2 gave 56 of 58 (cow 8 of 10), a weight of 4 or 5 cow 8 or 9 of 10.
+// Adaptive streams keep kCoarseErrorWeight (SimplifierOptions): with 6
+// cow's is 22.72 bpv, over the paper's Table 1.1 (22.6), with 3 22.58.
+constexpr double kCoarsestPassShare = 0.3;
+constexpr double kCoarsestErrorWeight = 6.0;
+
+// The weight of the hole error for a general pass over `live` of the mesh's
+// `vertices`: 1 for a finer pass (or when the mesh's size is not given),
+// kCoarseErrorWeight in a coarse one, and `coarsest` in the coarsest.
+double coarseErrorWeight(size_t live, size_t vertices, double coarsest = kCoarsestErrorWeight);
+
 struct SimplifierOptions {
   bool wgc = false;             // Wavelet Geometric Criterion: keep sharp features
   double wgcThreshold = 0.25;   // |w x e| / |e|^2 must stay below this for sharp vertices
@@ -56,39 +102,11 @@ struct SimplifierOptions {
   // removal moves the vertices it stands for from the surface, times
   // kCarriedWeight (carried_vertices.h).
   const CarriedVertices* carried = nullptr;
+  // The hole error's weight in the coarsest general passes (coarseErrorWeight).
+  double coarsestErrorWeight = kCoarsestErrorWeight;
 };
 
 constexpr int kHighErrorNeighbours = 2;
-
-// How many grid units of midpoint distance one grid unit of hole error costs
-// in an option's score, in the coarse passes: those of a general analysis
-// once no more than HoleErrorBudget::kLowErrorPassShare of the mesh's
-// vertices remain. The finer passes, which hold most of the bytes, weigh them
-// alike (1): there a detail's bits matter most. In the coarse ones the surface
-// error does, and the midpoint distance, which grows with the coarse edges,
-// had outweighed it. Against 1 (the encoder of 2daba42), over fandisk, cow,
-// horse, feline and armadillo (pwmesh compare): at Q12 the mean BD-rate
-// against Draco cl10 -58.8% -> -60.5%, 48 of 57 -> 52 of 56 levels below the
-// discrete LOD chain, the error at the chain's 1/16 point 1.17, 1.31, 1.18,
-// 1.12, 1.12 -> 1.14, 1.14, 1.04, 1.06, 1.02 times the chain's; at Q10
-// -72.9% -> -73.6%, 35 of 55 -> 38 of 54; the 30 streams of docs/sizes.md
-// +0.14% (Q10 +0.25%, Q12 +0.02%). Measured with the weight kept at 1 under
-// an unlimited budget (about the same): 2 gave -60.0% and 50 of 57, 4 -60.6%
-// and 55 of 56, 6 -61.1% and 55 of 56, for +0.05, +0.26 and +0.54% of size.
-// What bounds it is cow's adaptive stream, against the paper's Table 1.1
-// (22.6 bpv at most; 22.44 with 1), which moves by a tenth of a bit either
-// way with any weight: 22.58 with 2, 22.64 with 2.5, 22.57 with 3, 22.69 with
-// 3.25, 22.65 with 4. 3 is the largest measured weight within it (venus_body
-// 23.24 against 23.3). The same weight in every pass gave -61.8% with cow at
-// 22.74; the carried vertices' part alone twice, -58.7%. A larger weight lets
-// fewer options be skipped unweighed (Simplifier::options); holeError's
-// early stop held cow's encode to 2% more instructions than with 1 (and with
-// b77f25c's fixed hole array, 1% fewer than 2daba42's encoder).
-constexpr double kCoarseErrorWeight = 3.0;
-
-// The weight above for a general pass over `live` of the mesh's `vertices`
-// (1 for a finer pass, or when the mesh's size is not given).
-double coarseErrorWeight(size_t live, size_t vertices);
 
 // Removes one independent set of vertices. `triangles` (3 per triangle, over
 // `positions`' vertices) becomes the coarse mesh, and `cornerWedges` (the

@@ -380,6 +380,7 @@ Result<EncodedStream> encodeOnce(const float* positions, uint32_t vertexCount, c
   const std::vector<uint32_t> inputTriangles = triangles;  // for the check at the end
   SimplifierOptions simplifier;
   simplifier.wgc = options.wgc;
+  if (options.adaptive) simplifier.coarsestErrorWeight = kCoarseErrorWeight;  // for the paper's Table 1.1 (mesh_simplifier.h)
   std::vector<CoarseEdge> midpoints;
   if (midpointsFirst) midpoints = findSubdivisionMidpoints(triangles, geometryCount);
   simplifier.midpoints = midpoints.empty() ? nullptr : &midpoints;
