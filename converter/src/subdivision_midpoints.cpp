@@ -9,8 +9,15 @@ namespace {
 
 // Seeds tried: the first few irregular vertices, and more only when one of
 // those already finds a subdivision (a better labelling saves up to 0.6%).
+// When none of the first kHopelessAfter seeds finds a third of the vertices
+// to be midpoints (half are needed), the mesh is taken to be no subdivision
+// and the search stops: each seed labels the whole mesh, and on cow, which is
+// none, the 16 seeds took 2.6% of the encode time (perf). Their first four
+// find at most 26% on cow and 14% on feline, the subdivided mannequin 72%;
+// the 15 shared models keep their bytes.
 constexpr size_t kFirstSeeds = 16;
 constexpr size_t kSeedsTried = 64;
+constexpr size_t kHopelessAfter = 4;
 
 // Every interior vertex's closed ring (VertexFans::ringOf), walked once and
 // kept: each seed's labelling reads them all again. Others have an empty ring.
@@ -109,6 +116,7 @@ std::vector<CoarseEdge> findSubdivisionMidpoints(const std::vector<uint32_t>& tr
   std::vector<CoarseEdge> best;
   size_t bestCount = 0;
   for (size_t i = 0; i < seeds.size(); ++i) {
+    if (i == kHopelessAfter && 3 * bestCount < vertexCount) break;
     if (i == kFirstSeeds && 2 * bestCount < vertexCount) break;
     const uint32_t seed = seeds[i];
     size_t count = 0;
