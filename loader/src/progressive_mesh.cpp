@@ -272,11 +272,15 @@ struct ProgressiveMesh::State {
       } else {
         // A user allocator may refuse (a budget): ask it first, so that the
         // mesh stays at level k-1 and can try again. Otherwise grow the output
-        // after the level, once the decoder has dropped its working buffers
-        // (a lower peak); failing then is running out of memory.
-        if (!sharesIndices()) PWMESH_RETURN_IF_ERROR(reserveOutput(k, /*geometric=*/true));
+        // first too, before the level's working buffers grow, except for the
+        // last level: after it the decoder drops them, and the output grows
+        // after it (a lower peak; failing then is running out of memory).
+        // Growing it after every level put fandisk's peak, streamed level by
+        // level, in the second-to-last one: 3.06 x the final mesh, now 2.99 x.
+        const bool afterLevel = sharesIndices() && k + 1 == info.levels.size();
+        if (!afterLevel) PWMESH_RETURN_IF_ERROR(reserveOutput(k, /*geometric=*/true));
         PWMESH_RETURN_IF_ERROR(decoder.decodeNext(data, size));
-        if (sharesIndices()) {
+        if (afterLevel) {
           const Status grown = reserveOutput(k, /*geometric=*/true);
           if (!grown) {
             broken = true;
