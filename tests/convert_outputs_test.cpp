@@ -212,9 +212,7 @@ TEST(ConvertOutputs, VerifyFindsAChangedDocument) {
   ASSERT_TRUE(original) << original.status().message();
   Result<ConvertResult> converted = convertScene(*original);
   ASSERT_TRUE(converted) << converted.status().message();
-  const std::string out = test::tempPath("outputs_verify_fox.glb");
-  ASSERT_TRUE(writeFileBytes(out, converted->glb).isOk());
-  Result<Scene> good = readGltf(out);
+  Result<Scene> good = test::readBackGlb(converted->glb, "outputs_verify_fox.glb");
   ASSERT_TRUE(good) << good.status().message();
   Result<ConvertedCheck> ok = checkConverted(*original, *good);
   ASSERT_TRUE(ok) << ok.status().message();
@@ -369,9 +367,7 @@ TEST(ConvertOutputs, SeamsStayClosedAtEveryLevel) {
     ASSERT_TRUE(scene) << scene.status().message();
     Result<ConvertResult> converted = convertScene(*scene);
     ASSERT_TRUE(converted) << converted.status().message();
-    const std::string out = test::tempPath("outputs_seams_" + safeName(asset.name) + ".glb");
-    ASSERT_TRUE(writeFileBytes(out, converted->glb).isOk());
-    Result<Scene> written = readGltf(out);
+    Result<Scene> written = test::readBackGlb(converted->glb, "outputs_seams_" + safeName(asset.name) + ".glb");
     ASSERT_TRUE(written) << written.status().message();
     const GltfSource& source = *written->gltf;
     size_t levels = 0, seams = 0;

@@ -12,8 +12,10 @@
 #include <utility>
 #include <vector>
 
+#include "pwmesh/file_io.h"
 #include "pwmesh/glb_container.h"
 #include "pwmesh/gltf_source.h"
+#include "pwmesh/scene_reader.h"
 #include "test_paths.h"
 
 namespace pwmesh::test {
@@ -23,6 +25,14 @@ inline constexpr bool kSanitized = true;
 #else
 inline constexpr bool kSanitized = false;
 #endif
+
+// Writes a converted GLB to the temporary file `name` and reads it back as a
+// scene, as a user of the converter would open it.
+inline Result<Scene> readBackGlb(const std::vector<uint8_t>& glb, const std::string& name) {
+  const std::string path = tempPath(name);
+  if (Status written = writeFileBytes(path, glb); !written) return written;
+  return readGltf(path);
+}
 
 struct ConversionAsset {
   std::string name, path;

@@ -183,9 +183,7 @@ TEST(Convert, FoxKeepsItsSkinAndAnimations) {
   ASSERT_TRUE(input) << input.status().message();
   Result<ConvertResult> converted = convertFile(path, FallbackMode::Base);
   ASSERT_TRUE(converted) << converted.status().message();
-  const std::string outPath = test::tempPath("convert_fox_skin.glb");
-  ASSERT_TRUE(writeFileBytes(outPath, converted->glb).isOk());
-  Result<Scene> output = readGltf(outPath);
+  Result<Scene> output = test::readBackGlb(converted->glb, "convert_fox_skin.glb");
   ASSERT_TRUE(output) << output.status().message();
   const json& a = input->gltf->document;
   const json& b = output->gltf->document;
@@ -224,9 +222,7 @@ TEST(Convert, MorphTargetsPassThroughIntact) {
   Result<ConvertResult> converted = convertFile(path, FallbackMode::Base);
   ASSERT_TRUE(converted) << converted.status().message();
   EXPECT_FALSE(converted->warnings.empty());
-  const std::string outPath = test::tempPath("convert_morph.glb");
-  ASSERT_TRUE(writeFileBytes(outPath, converted->glb).isOk());
-  Result<Scene> output = readGltf(outPath);
+  Result<Scene> output = test::readBackGlb(converted->glb, "convert_morph.glb");
   ASSERT_TRUE(output) << output.status().message();
   for (const GltfPassThroughPrimitive& p : input->gltf->passedThrough) {
     const json& before = input->gltf->document["meshes"][size_t(p.mesh)]["primitives"][size_t(p.primitive)];
@@ -307,9 +303,7 @@ TEST(Convert, PrimitivesSharingAVertexAccessorEncodeOnlyTheirOwnVertices) {
   // The converted file still matches its source, primitive by primitive.
   Result<Scene> original = readScene(sharedPath);
   ASSERT_TRUE(original);
-  const std::string out = test::tempPath("shared_accessor_out.glb");
-  ASSERT_TRUE(writeFileBytes(out, converted->glb).isOk());
-  Result<Scene> written = readScene(out);
+  Result<Scene> written = test::readBackGlb(converted->glb, "shared_accessor_out.glb");
   ASSERT_TRUE(written) << written.status().message();
   Result<ConvertedCheck> checked = checkConverted(*original, *written);
   ASSERT_TRUE(checked) << checked.status().message();
